@@ -1,0 +1,85 @@
+//! `kfvs bench`: fixed steps of the seed case, no output, cell updates per second.
+//!
+//! Each repeat runs `steps` steps of the seed problem (gamma = 3,
+//! (2,0,4)|(1,0,1)) on `n` cells at CFL 0.8, timing the time loop only (setup
+//! and allocation excluded). `cells_per_s = n * steps / seconds`, the median of
+//! the repeats; min and max are printed too.
+
+use crate::boundary::{Boundaries, Boundary};
+use crate::cases;
+use crate::config::MAX_CELLS;
+use crate::error::{KfvsError, Result};
+use crate::flux::FluxName;
+use crate::gas::Gas;
+use crate::grid::Grid;
+use crate::solver::{self, RunParams};
+
+#[derive(Debug, Clone, Copy)]
+pub struct BenchParams {
+    pub flux: FluxName,
+    pub n: usize,
+    pub steps: usize,
+    pub threads: usize,
+    pub repeats: usize,
+}
+
+/// Run the benchmark; returns the line to print.
+pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize)> {
+    if p.n < 2 || p.n > MAX_CELLS {
+        return Err(KfvsError::invalid("--n", p.n, format!("2 ... {MAX_CELLS} cells")));
+    }
+    if p.steps < 1 {
+        return Err(KfvsError::invalid("--steps", p.steps, "at least 1"));
+    }
+    if p.threads < 1 || p.threads > 1024 {
+        return Err(KfvsError::invalid("--threads", p.threads, "1 ... 1024"));
+    }
+    if p.repeats < 1 || p.repeats > 1000 {
+        return Err(KfvsError::invalid("--repeats", p.repeats, "1 ... 1000"));
+    }
+    let problem = cases::find("seed").expect("built-in").problem;
+    let gas = Gas::new(problem.gamma);
+    let grid = Grid::new(p.n, problem.domain[0], problem.domain[1]);
+    let initial = problem.initial_cells(&grid);
+    let params = RunParams {
+        flux: p.flux,
+        cfl: 0.8,
+        t_end: f64::INFINITY,
+        boundaries: Boundaries::both(Boundary::Transmissive),
+        threads: p.threads,
+        max_steps: Some(p.steps),
+    };
+    let mut rates = Vec::with_capacity(p.repeats);
+    let mut steps = 0;
+    for _ in 0..p.repeats {
+        let r = solver::run(gas, grid, &initial, &params);
+        if let Some(f) = r.failure {
+            return Err(KfvsError::RunFailed(format!("benchmark run failed: {f}")));
+        }
+        steps = r.steps;
+        rates.push((p.n * r.steps) as f64 / r.wall_seconds);
+    }
+    rates.sort_by(f64::total_cmp);
+    Ok((rates, steps))
+}
+
+pub fn run(p: &BenchParams) -> Result<String> {
+    let (rates, steps) = run_bench(p)?;
+    let median = if rates.len() % 2 == 1 {
+        rates[rates.len() / 2]
+    } else {
+        0.5 * (rates[rates.len() / 2 - 1] + rates[rates.len() / 2])
+    };
+    Ok(format!(
+        "flux={} n={} steps={} threads={} repeats={} cells_per_s={:.4e} min={:.4e} max={:.4e} ns_per_cell={:.2}",
+        p.flux,
+        p.n,
+        steps,
+        p.threads,
+        rates.len(),
+        median,
+        rates[0],
+        rates[rates.len() - 1],
+        1e9 / median
+    ))
+}

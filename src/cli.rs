@@ -1,0 +1,231 @@
+//! Command-line interface (clap): `kfvs riemann`, `kfvs run`, `kfvs bench`.
+//! Flags have the names of the TOML keys (`--t-end` is `t_end`).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::bench::{self, BenchParams};
+use crate::config::{self, FluxList, Layer};
+use crate::driver;
+use crate::error::KfvsError;
+use crate::flux::FluxName;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "kfvs",
+    version,
+    about = "Kinetic flux-vector splitting for the Euler equations, judged by the exact Riemann solver"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Solve a shock-tube (Riemann) problem with each flux and compare with the exact solution.
+    Riemann(ProblemArgs),
+    /// Run a scene file (runs/*.toml); flags override the file's values.
+    Run {
+        /// Scene file.
+        scene: PathBuf,
+        #[command(flatten)]
+        args: ProblemArgs,
+    },
+    /// Time fixed steps of the seed case and print cells_per_s (cell updates per second).
+    Bench(BenchArgs),
+}
+
+/// Flags shared by `riemann` and `run`; each overrides the key of the same name.
+#[derive(Debug, Args, Default)]
+pub struct ProblemArgs {
+    /// Built-in case: seed, sod, toro1 ... toro5, toro1-sonic, lax.
+    #[arg(long)]
+    pub case: Option<String>,
+    /// Left state, primitive RHO,U,P.
+    #[arg(long, value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = parse_triple)]
+    pub left: Option<[f64; 3]>,
+    /// Right state, primitive RHO,U,P.
+    #[arg(long, value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = parse_triple)]
+    pub right: Option<[f64; 3]>,
+    /// Ratio of specific heats (1 < gamma <= 3 for the kinetic splittings).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gamma: Option<f64>,
+    /// Diaphragm position.
+    #[arg(long, allow_hyphen_values = true)]
+    pub x0: Option<f64>,
+    /// Domain A,B.
+    #[arg(long, value_name = "A,B", allow_hyphen_values = true, value_parser = parse_pair)]
+    pub domain: Option<[f64; 2]>,
+    /// End time.
+    #[arg(long, allow_hyphen_values = true)]
+    pub t_end: Option<f64>,
+    /// Number of cells.
+    #[arg(long)]
+    pub n: Option<usize>,
+    /// CFL number against each flux's own largest signal speed (see README).
+    #[arg(long, allow_hyphen_values = true)]
+    pub cfl: Option<f64>,
+    /// Flux or comma-separated fluxes: kaniel, maxwell, sanders-prendergast, godunov, or all.
+    #[arg(long, value_name = "NAME[,NAME...]|all")]
+    pub flux: Option<String>,
+    /// Boundary: transmissive, reflective, periodic, or LEFT,RIGHT.
+    #[arg(long)]
+    pub boundary: Option<String>,
+    /// Scheme preset file (schemes/*.toml).
+    #[arg(long)]
+    pub scheme: Option<PathBuf>,
+    /// Threads for the update (1: serial).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder (default: out/<case>, git-ignored).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+impl ProblemArgs {
+    pub fn layer(&self) -> Layer {
+        Layer {
+            case: self.case.clone(),
+            scheme: self.scheme.clone(),
+            gamma: self.gamma,
+            left: self.left,
+            right: self.right,
+            x0: self.x0,
+            domain: self.domain,
+            t_end: self.t_end,
+            n: self.n,
+            cfl: self.cfl,
+            flux: self.flux.clone().map(FluxList::One),
+            boundary: self.boundary.clone(),
+            threads: self.threads,
+            out: self.out.clone(),
+            description: None,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// One flux.
+    #[arg(long, default_value = "kaniel")]
+    pub flux: String,
+    /// Number of cells.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub n: usize,
+    /// Steps per repeat.
+    #[arg(long, default_value_t = 100)]
+    pub steps: usize,
+    /// Threads (K > 1 uses rayon).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// Timed repeats; the median is reported.
+    #[arg(long, default_value_t = 5)]
+    pub repeats: usize,
+}
+
+fn parse_numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != N {
+        return Err(format!("expected {what} ({N} comma-separated numbers), got {text:?}"));
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = p
+            .trim()
+            .parse()
+            .map_err(|_| format!("{:?} in {text:?} is not a number (expected {what})", p.trim()))?;
+    }
+    Ok(out)
+}
+
+fn parse_triple(text: &str) -> std::result::Result<[f64; 3], String> {
+    parse_numbers(text, "RHO,U,P")
+}
+
+fn parse_pair(text: &str) -> std::result::Result<[f64; 2], String> {
+    parse_numbers(text, "A,B")
+}
+
+/// What a command printed, for main to show: normal output and warnings.
+pub struct Outcome {
+    pub stdout: String,
+    pub warnings: Vec<String>,
+}
+
+/// Run a parsed command. Errors carry their exit code ([`KfvsError::exit_code`]).
+pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
+    match cli.command {
+        Command::Riemann(args) => {
+            let layers = config::command_line_layers(args.layer()).map_err(no_output)?;
+            solve(config::resolve(&layers, None).map_err(no_output)?)
+        }
+        Command::Run { scene, args } => {
+            let layers = config::scene_layers(&scene, args.layer()).map_err(no_output)?;
+            let stem = scene.file_stem().map(PathBuf::from).unwrap_or_else(|| "scene".into());
+            let default_out = PathBuf::from("out").join(stem);
+            solve(config::resolve(&layers, Some(&default_out)).map_err(no_output)?)
+        }
+        Command::Bench(args) => {
+            let flux = FluxName::parse(&args.flux)
+                .ok_or_else(|| {
+                    KfvsError::invalid("--flux", &args.flux, format!("one of {}", FluxName::VALID))
+                })
+                .map_err(no_output)?;
+            let params = BenchParams {
+                flux,
+                n: args.n,
+                steps: args.steps,
+                threads: args.threads,
+                repeats: args.repeats,
+            };
+            let line = bench::run(&params).map_err(no_output)?;
+            Ok(Outcome {
+                stdout: line + "\n",
+                warnings: vec![],
+            })
+        }
+    }
+}
+
+fn no_output(e: KfvsError) -> (KfvsError, Outcome) {
+    (
+        e,
+        Outcome {
+            stdout: String::new(),
+            warnings: vec![],
+        },
+    )
+}
+
+fn solve(cfg: config::RunConfig) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
+    let warnings = config::warnings(&cfg);
+    let report = match driver::execute(&cfg) {
+        Ok(r) => r,
+        Err(e) => return Err((e, Outcome { stdout: String::new(), warnings })),
+    };
+    let mut stdout = report.table();
+    stdout += &format!("wrote {}\n", cfg.out.display());
+    let failures = report.failures();
+    let outcome = Outcome { stdout, warnings };
+    if failures.is_empty() {
+        Ok(outcome)
+    } else {
+        let msg = format!(
+            "{} (outputs of the last good step written to {})",
+            failures.join("; "),
+            cfg.out.display()
+        );
+        Err((KfvsError::RunFailed(msg), outcome))
+    }
+}
+
+/// Parse `std::env::args`-style arguments (for tests).
+pub fn parse<I, T>(args: I) -> std::result::Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    Cli::try_parse_from(args)
+}

@@ -1,0 +1,178 @@
+//! Runs a resolved configuration end to end: every flux, the exact reference,
+//! errors, and all output files. Used by `kfvs riemann` and `kfvs run`.
+//! Prints nothing; the caller gets a [`Report`].
+
+use crate::analysis::{l1_errors, L1Errors};
+use crate::boundary::Boundary;
+use crate::config::RunConfig;
+use crate::error::{KfvsError, Result};
+use crate::gas::{Gas, Primitive};
+use crate::grid::Grid;
+use crate::output::{self, FluxSummary, Profile, Summary};
+use crate::riemann::ExactRiemann;
+use crate::solver::{run, RunParams, RunResult};
+
+/// What a run did, for printing.
+#[derive(Debug, Clone)]
+pub struct Report {
+    pub config: RunConfig,
+    pub exact_is_reference: bool,
+    pub runs: Vec<FluxSummary>,
+}
+
+impl Report {
+    /// The table of L1 errors per flux, as printed by the command line.
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "{} n = {} cfl = {} t_end = {} gamma = {}  (L1 = sum dx |q - q_exact|)\n",
+            self.config.case.as_deref().unwrap_or("custom problem"),
+            self.config.n,
+            self.config.cfl,
+            self.config.t_end,
+            self.config.gamma
+        );
+        s += &format!(
+            "{:<20} {:>7} {:>10} {:>12} {:>12} {:>12} {:>12}  status\n",
+            "flux", "steps", "wall_ms", "L1_rho", "L1_u", "L1_p", "L1_T"
+        );
+        for r in &self.runs {
+            let e = |f: fn(&L1Errors) -> f64| {
+                r.l1.as_ref().map(|l| format!("{:>12.5e}", f(l))).unwrap_or(format!("{:>12}", "-"))
+            };
+            s += &format!(
+                "{:<20} {:>7} {:>10.2} {} {} {} {}  {}\n",
+                r.flux,
+                r.steps,
+                r.wall_seconds * 1e3,
+                e(|l| l.rho),
+                e(|l| l.u),
+                e(|l| l.p),
+                e(|l| l.t),
+                r.status
+            );
+        }
+        if !self.exact_is_reference {
+            s += "(no errors: a wave reached a non-transmissive boundary before t_end, so the exact solution of the Riemann problem is no reference)\n";
+        }
+        s
+    }
+
+    pub fn failures(&self) -> Vec<String> {
+        self.runs
+            .iter()
+            .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", r.flux)))
+            .collect()
+    }
+}
+
+/// Run every flux of `cfg` and write its outputs into `cfg.out`.
+/// A flux whose run fails is recorded (and its last good step written); the
+/// others still run. Returns an error only for what stops all output.
+pub fn execute(cfg: &RunConfig) -> Result<Report> {
+    output::prepare_dir(&cfg.out)?;
+    output::write_text(&cfg.out.join("config.toml"), &cfg.to_toml())?;
+    let problem = cfg.problem();
+    let gas = Gas::new(problem.gamma);
+    let grid = Grid::new(cfg.n, problem.domain[0], problem.domain[1]);
+    let x = grid.centres();
+    let initial = problem.initial_cells(&grid);
+    let exact = ExactRiemann::new(gas, problem.left, problem.right)
+        .map_err(|e| KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string()))?;
+    let exact_cells = exact.sample_at(&x, problem.x0, problem.t_end);
+    let boundaries = cfg.boundaries();
+    let (s_min, s_max) = exact.wave_speeds();
+    let inside = problem.x0 + s_min * problem.t_end >= grid.x_min
+        && problem.x0 + s_max * problem.t_end <= grid.x_max;
+    let exact_is_reference = inside
+        || (boundaries.left == Boundary::Transmissive && boundaries.right == Boundary::Transmissive);
+
+    let mut results: Vec<RunResult> = Vec::new();
+    let mut runs = Vec::new();
+    let start_totals = crate::grid::State::from_primitive(gas, &initial).totals(grid.dx);
+    for &flux in &cfg.flux {
+        let params = RunParams {
+            flux,
+            cfl: cfg.cfl,
+            t_end: problem.t_end,
+            boundaries,
+            threads: cfg.threads,
+            max_steps: None,
+        };
+        let result = run(gas, grid, &initial, &params);
+        let cells = result.primitives();
+        output::write_profile(&cfg.out.join(format!("{flux}.csv")), gas, &x, &cells)?;
+        let end = result.state.totals(grid.dx);
+        let change = end - start_totals;
+        runs.push(FluxSummary {
+            flux: flux.to_string(),
+            status: if result.failure.is_some() { "failed" } else { "ok" }.into(),
+            steps: result.steps,
+            t: result.t,
+            wall_seconds: result.wall_seconds,
+            cells_per_second: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
+            l1: (exact_is_reference && result.failure.is_none())
+                .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
+            conservation_change: [change.rho, change.mom, change.e_total],
+            failure: result.failure.map(|f| f.to_string()),
+        });
+        results.push(result);
+    }
+
+    output::write_profile(&cfg.out.join("exact.csv"), gas, &x, &exact_cells)?;
+    write_figures(cfg, &grid, &x, &results, &exact, exact_is_reference)?;
+    let summary = Summary {
+        kfvs_version: env!("CARGO_PKG_VERSION"),
+        config: cfg,
+        exact_is_reference,
+        runs: runs.clone(),
+    };
+    output::write_summary(&cfg.out.join("summary.json"), &summary)?;
+    Ok(Report {
+        config: cfg.clone(),
+        exact_is_reference,
+        runs,
+    })
+}
+
+fn write_figures(
+    cfg: &RunConfig,
+    grid: &Grid,
+    x: &[f64],
+    results: &[RunResult],
+    exact: &ExactRiemann,
+    exact_is_reference: bool,
+) -> Result<()> {
+    let problem = cfg.problem();
+    // The exact solution drawn finely enough to show its discontinuities sharply.
+    let fine = Grid::new(2000.max(2 * grid.n).min(20_000), grid.x_min, grid.x_max);
+    let exact_x = fine.centres();
+    let exact_fine: Vec<Primitive> = exact.sample_at(&exact_x, problem.x0, problem.t_end);
+    let cells: Vec<Vec<Primitive>> = results.iter().map(RunResult::primitives).collect();
+    let labels: Vec<String> = results
+        .iter()
+        .map(|r| match r.failure {
+            None => r.flux.to_string(),
+            Some(_) => format!("{} (failed at t = {:.4})", r.flux, r.t),
+        })
+        .collect();
+    let profiles: Vec<Profile<'_>> = labels
+        .iter()
+        .zip(&cells)
+        .map(|(label, cells)| Profile { label, cells })
+        .collect();
+    let title = format!(
+        "{}, n = {}, t = {}",
+        cfg.case.as_deref().unwrap_or("custom"),
+        cfg.n,
+        cfg.t_end
+    );
+    output::write_figures(
+        &cfg.out,
+        &title,
+        x,
+        &profiles,
+        &exact_x,
+        exact_is_reference.then_some(exact_fine.as_slice()),
+        grid.n <= 200,
+    )
+}

@@ -1,0 +1,71 @@
+//! The library's errors: structured, carrying the values they are about.
+//! The library never prints or exits; the binary maps these to messages and
+//! exit codes ([`KfvsError::exit_code`]).
+
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum KfvsError {
+    /// A value given by the user (flag, scene key or case) that is not valid.
+    #[error("{what} = {value} is not valid: {valid}")]
+    Invalid {
+        what: String,
+        value: String,
+        valid: String,
+    },
+
+    /// A configuration file that cannot be read or parsed.
+    #[error("{path}{}: {msg}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Config {
+        path: PathBuf,
+        line: Option<usize>,
+        msg: String,
+    },
+
+    /// A file or folder that cannot be written or read.
+    #[error("cannot {action} {path}: {source}")]
+    Io {
+        action: &'static str,
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+
+    /// A run reached a non-physical state; the outputs of its last good step
+    /// were written.
+    #[error("{0}")]
+    RunFailed(String),
+}
+
+impl KfvsError {
+    pub fn invalid(what: impl Into<String>, value: impl ToString, valid: impl Into<String>) -> Self {
+        Self::Invalid {
+            what: what.into(),
+            value: value.to_string(),
+            valid: valid.into(),
+        }
+    }
+
+    pub fn io(action: &'static str, path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Self::Io {
+            action,
+            path: path.into(),
+            source,
+        }
+    }
+
+    /// Exit code of the command line: 2 for bad input (values, files, an
+    /// output folder that cannot be written), 3 for a run that failed.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            KfvsError::RunFailed(_) => 3,
+            KfvsError::Plot(_) => 1,
+            _ => 2,
+        }
+    }
+}
+
+pub type Result<T> = std::result::Result<T, KfvsError>;

@@ -1,0 +1,57 @@
+//! The Maxwellian splitting: equilibrium flux method (EFM) / Deshpande's KFVS.
+//!
+//! `f*(xi) = exp(-xi^2/2) / sqrt(2 pi)` (Pullin, J. Comput. Phys. 34, 1980;
+//! Deshpande, NASA TP 2613, 1986; KINETIC.md table). With `phi(s) = f*(s)`:
+//!
+//! ```text
+//! M0+ = (1 + erf(s/sqrt2))/2 = erfc(-s/sqrt2)/2    M1+ = phi(s)
+//! M2+ = M0+ - s phi(s)                             M3+ = (s^2 + 2) phi(s)
+//! M0- = erfc(s/sqrt2)/2   M1- = -phi   M2- = M0- + s phi   M3- = -(s^2 + 2) phi
+//! ```
+//!
+//! The smaller of `M0+`, `M0-` is taken from `erfc(|s|/sqrt2)/2` (accurate to a few
+//! ulp, also deep in the tail) and the larger as `1 -` it, so the two halves are
+//! exact mirror images and sum to 1 to round-off. `erfc` is [`crate::special::erfc`],
+//! a branch-light implementation tested against libm.
+//!
+//! The support is unbounded, so the one-cell restriction of the three-point
+//! scheme can only hold for most molecules: the time step counts speeds up to
+//! `|u| + 3 sqrt(T)` (99.73% of the molecules; the usual EFM convention).
+
+use super::{HalfMoments, Moments, Splitting};
+use crate::special::erfc;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Maxwell;
+
+const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
+
+impl Splitting for Maxwell {
+    const NAME: &'static str = "maxwell";
+    /// Three standard deviations: see the module documentation.
+    const XI_MAX: f64 = 3.0;
+
+    #[inline(always)]
+    fn half_moments(s: f64) -> HalfMoments {
+        let phi = FRAC_1_SQRT_2PI * (-0.5 * s * s).exp();
+        let small = 0.5 * erfc(s.abs() * std::f64::consts::FRAC_1_SQRT_2);
+        let big = 1.0 - small;
+        let (m0_plus, m0_minus) = if s >= 0.0 { (big, small) } else { (small, big) };
+        let s_phi = s * phi;
+        let m3 = (s * s + 2.0) * phi;
+        HalfMoments {
+            plus: Moments {
+                m0: m0_plus,
+                m1: phi,
+                m2: m0_plus - s_phi,
+                m3,
+            },
+            minus: Moments {
+                m0: m0_minus,
+                m1: -phi,
+                m2: m0_minus + s_phi,
+                m3: -m3,
+            },
+        }
+    }
+}

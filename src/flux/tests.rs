@@ -1,0 +1,243 @@
+//! Identity tests of the splittings at many states.
+
+use super::*;
+
+const GAMMAS: [f64; 5] = [1.1, 1.4, 5.0 / 3.0, 2.0, 3.0];
+
+/// States over Mach -5 ... 5 and p/rho over six decades, for each gamma.
+fn states() -> Vec<(Gas, Primitive)> {
+    let mut out = Vec::new();
+    for &gamma in &GAMMAS {
+        let gas = Gas::new(gamma);
+        for k in 0..=6 {
+            let t = 10f64.powi(k - 3); // T = p/rho from 1e-3 to 1e3
+            for j in 0..=40 {
+                let mach = -5.0 + 0.25 * j as f64;
+                for rho in [1e-3, 0.7, 5.0] {
+                    let c = (gamma * t).sqrt();
+                    out.push((gas, Primitive::new(rho, mach * c, rho * t)));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Scales of the three flux components, for relative tolerances.
+fn scales(gas: Gas, w: &Primitive) -> [f64; 3] {
+    let t = w.temperature();
+    let a = t.sqrt();
+    let speed = w.u.abs() + a;
+    let e = gas.conserved(w).e_total;
+    [w.rho * speed, w.rho * (w.u * w.u + t), (e + w.p) * speed]
+}
+
+fn check_all<S: Splitting>() {
+    for (gas, w) in states() {
+        let f = split_flux_of::<S>(gas, &w);
+        let exact = gas.flux(&w);
+        let sum = f.plus + f.minus;
+        let sc = scales(gas, &w);
+        // F+ + F- = F: a few dozen rounding errors of the terms, each at most
+        // the scale times 1.1e-16; 1e-14 relative leaves a margin of ~10.
+        for (got, want, s) in [
+            (sum.rho, exact.rho, sc[0]),
+            (sum.mom, exact.mom, sc[1]),
+            (sum.e_total, exact.e_total, sc[2]),
+        ] {
+            assert!(
+                (got - want).abs() <= 1e-14 * s,
+                "{}: F+ + F- = {got} but F = {want} at {w:?}, gamma {}",
+                S::NAME,
+                gas.gamma
+            );
+        }
+        // Mirror symmetry, bit for bit: F-(W) = -R F+(R W).
+        let m = split_flux_of::<S>(gas, &w.mirrored());
+        assert_eq!(f.minus.rho, -m.plus.rho, "{} mirror mass at {w:?}", S::NAME);
+        assert_eq!(f.minus.mom, m.plus.mom, "{} mirror momentum at {w:?}", S::NAME);
+        assert_eq!(f.minus.e_total, -m.plus.e_total, "{} mirror energy at {w:?}", S::NAME);
+        // Direction of the mass flux. Mathematically F+_mass >= 0 >= F-_mass;
+        // deep in the tail it is the difference of two nearly equal terms, so
+        // allow a rounding error of the larger term (1e-15 of the scale).
+        assert!(f.plus.rho >= -1e-15 * sc[0], "{} F+ mass {} at {w:?}", S::NAME, f.plus.rho);
+        assert!(f.minus.rho <= 1e-15 * sc[0], "{} F- mass {} at {w:?}", S::NAME, f.minus.rho);
+    }
+}
+
+#[test]
+fn kaniel_identities() {
+    check_all::<Kaniel>();
+}
+
+#[test]
+fn maxwell_identities() {
+    check_all::<Maxwell>();
+}
+
+#[test]
+fn sanders_prendergast_identities() {
+    check_all::<SandersPrendergast>();
+}
+
+fn check_moments<S: Splitting>() {
+    for j in 0..=400 {
+        let s = -10.0 + 0.05 * j as f64;
+        let m = S::half_moments(s);
+        let full = [
+            m.plus.m0 + m.minus.m0,
+            m.plus.m1 + m.minus.m1,
+            m.plus.m2 + m.minus.m2,
+            m.plus.m3 + m.minus.m3,
+        ];
+        // Plus and minus halves make the full moments (1, 0, 1, 0); rounding
+        // of terms of size ~ (s^2 + 2) phi and 1 gives 4e-16.
+        for (k, (got, want)) in full.iter().zip([1.0, 0.0, 1.0, 0.0]).enumerate() {
+            assert!((got - want).abs() < 4e-16 * (1.0 + s * s), "{} M{k} at s = {s}: {got}", S::NAME);
+        }
+    }
+}
+
+#[test]
+fn half_moments_add_up() {
+    check_moments::<Kaniel>();
+    check_moments::<Maxwell>();
+    check_moments::<SandersPrendergast>();
+}
+
+/// The Maxwellian split flux in the closed form of Pullin's EFM (KINETIC.md;
+/// Mandal & Deshpande 1994), with `beta = rho/(2p)`, `s = u sqrt(beta)`:
+/// `F+ = (rho u A + rho B, (p + rho u^2) A + rho u B, (E + p) u A + (E + p/2) B)`.
+fn efm_plus(gas: Gas, w: &Primitive) -> Conserved {
+    let beta = w.rho / (2.0 * w.p);
+    let s = w.u * beta.sqrt();
+    let a = 0.5 * (1.0 + libm::erf(s));
+    let b = (-s * s).exp() / (2.0 * (std::f64::consts::PI * beta).sqrt());
+    let e = gas.conserved(w).e_total;
+    Conserved::new(
+        w.rho * w.u * a + w.rho * b,
+        (w.p + w.rho * w.u * w.u) * a + w.rho * w.u * b,
+        (e + w.p) * w.u * a + (e + 0.5 * w.p) * b,
+    )
+}
+
+#[test]
+fn maxwell_matches_efm_closed_form_for_every_gamma() {
+    for (gas, w) in states() {
+        let ours = split_flux_of::<Maxwell>(gas, &w).plus;
+        let efm = efm_plus(gas, &w);
+        let sc = scales(gas, &w);
+        // Two algebraically equal forms; libm erf vs erfc differ by ~2 ulp.
+        assert!((ours.rho - efm.rho).abs() <= 1e-14 * sc[0], "{w:?}");
+        assert!((ours.mom - efm.mom).abs() <= 1e-14 * sc[1], "{w:?}");
+        assert!((ours.e_total - efm.e_total).abs() <= 1e-14 * sc[2], "{w:?}");
+    }
+}
+
+/// Kaniel's F+ integrated directly in velocity space: molecules uniform on
+/// `[u - sqrt3 a, u + sqrt3 a]`, those with `v > 0` carry `v (1, v, v^2/2 + I)`.
+/// For gamma = 3 (`I = 0`) this is the seed's closed form with `g(x)`.
+fn kaniel_plus_direct(gas: Gas, w: &Primitive) -> Conserved {
+    let t = w.temperature();
+    let a = t.sqrt();
+    let r3 = 3f64.sqrt();
+    let hi = (w.u + r3 * a).max(0.0);
+    let lo = (w.u - r3 * a).max(0.0);
+    let k = w.rho / (2.0 * r3 * a);
+    let i = t / (gas.gamma - 1.0) - 0.5 * t;
+    let mass = k * (hi * hi - lo * lo) / 2.0;
+    Conserved::new(
+        mass,
+        k * (hi.powi(3) - lo.powi(3)) / 3.0,
+        k * (hi.powi(4) - lo.powi(4)) / 8.0 + i * mass,
+    )
+}
+
+#[test]
+fn kaniel_matches_velocity_space_integral() {
+    for (gas, w) in states() {
+        let ours = split_flux_of::<Kaniel>(gas, &w).plus;
+        let direct = kaniel_plus_direct(gas, &w);
+        let sc = scales(gas, &w);
+        // Same integral, different rounding: 1e-14 relative.
+        assert!((ours.rho - direct.rho).abs() <= 1e-14 * sc[0], "{w:?}: {ours:?} vs {direct:?}");
+        assert!((ours.mom - direct.mom).abs() <= 1e-14 * sc[1], "{w:?}");
+        assert!((ours.e_total - direct.e_total).abs() <= 1e-14 * sc[2], "{w:?}");
+    }
+}
+
+/// Steger–Warming's F+ (Steger & Warming, J. Comput. Phys. 40, 1981; Toro
+/// sec. 8.4.2): eigenvalues `u - c, u, u + c`, positive parts `l+ = (l + |l|)/2`.
+fn steger_warming_plus(gamma: f64, w: &Primitive) -> Conserved {
+    let c = (gamma * w.p / w.rho).sqrt();
+    let pos = |l: f64| 0.5 * (l + l.abs());
+    let (l1, l2, l3) = (pos(w.u - c), pos(w.u), pos(w.u + c));
+    let k = w.rho / (2.0 * gamma);
+    let g1 = gamma - 1.0;
+    Conserved::new(
+        k * (2.0 * g1 * l2 + l1 + l3),
+        k * (2.0 * g1 * l2 * w.u + l1 * (w.u - c) + l3 * (w.u + c)),
+        k * (g1 * l2 * w.u * w.u
+            + 0.5 * l1 * (w.u - c).powi(2)
+            + 0.5 * l3 * (w.u + c).powi(2)
+            + (3.0 - gamma) * (l1 + l3) * c * c / (2.0 * g1)),
+    )
+}
+
+#[test]
+fn sanders_prendergast_is_steger_warming_at_gamma_3() {
+    let gas = Gas::new(3.0);
+    for (g, w) in states() {
+        if g.gamma != 3.0 {
+            continue;
+        }
+        let ours = split_flux_of::<SandersPrendergast>(gas, &w).plus;
+        let sw = steger_warming_plus(3.0, &w);
+        let sc = scales(gas, &w);
+        assert!((ours.rho - sw.rho).abs() <= 1e-14 * sc[0], "{w:?}: {ours:?} vs {sw:?}");
+        assert!((ours.mom - sw.mom).abs() <= 1e-14 * sc[1], "{w:?}");
+        assert!((ours.e_total - sw.e_total).abs() <= 1e-14 * sc[2], "{w:?}");
+    }
+}
+
+#[test]
+fn supersonic_limits() {
+    for &gamma in &GAMMAS {
+        let gas = Gas::new(gamma);
+        let c = gamma.sqrt();
+        // Bounded supports: past |u| = sqrt3 a every molecule moves one way,
+        // and the other half is zero to the bit.
+        for mach in [2.0, 3.0, 5.0] {
+            let w = Primitive::new(1.0, mach * c, 1.0);
+            if w.u > 3f64.sqrt() {
+                for f in [split_flux_of::<Kaniel>(gas, &w), split_flux_of::<SandersPrendergast>(gas, &w)] {
+                    assert_eq!(f.minus, Conserved::default(), "gamma {gamma} Mach {mach}");
+                    let full = gas.flux(&w);
+                    assert!(f.plus.max_abs_diff(&full) < 1e-14 * full.e_total.abs());
+                }
+                let back = split_flux_of::<Kaniel>(gas, &w.mirrored());
+                assert_eq!(back.plus, Conserved::default());
+            }
+        }
+        // Maxwell: the tail beyond s = 10 carries exp(-50) ~ 2e-22 of the flux.
+        let w = Primitive::new(1.0, 10.0, 1.0);
+        let f = split_flux_of::<Maxwell>(gas, &w);
+        let full = gas.flux(&w);
+        assert!(f.minus.rho.abs() < 1e-20 * full.rho);
+        assert!(f.minus.e_total.abs() < 1e-20 * full.e_total);
+    }
+}
+
+#[test]
+fn flux_names_round_trip() {
+    for f in FluxName::ALL {
+        assert_eq!(FluxName::parse(f.as_str()), Some(f));
+    }
+    assert_eq!(FluxName::parse_list("all").unwrap(), FluxName::ALL.to_vec());
+    assert_eq!(
+        FluxName::parse_list("sp,kaniel").unwrap(),
+        vec![FluxName::SandersPrendergast, FluxName::Kaniel]
+    );
+    let err = FluxName::parse_list("nonsense").unwrap_err();
+    assert!(err.contains("kaniel") && err.contains("nonsense"));
+}

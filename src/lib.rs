@@ -1,0 +1,32 @@
+//! kfvs: a finite-volume kinetic flux-vector-splitting (KFVS) solver for the
+//! Euler equations, with the exact Riemann solver as judge.
+//!
+//! Layout (one job per module):
+//! - [`gas`]: ideal gas, conservative and primitive states;
+//! - [`flux`]: the splittings (half-range moments) behind one trait, the
+//!   shared F+/F- assembly, and the Godunov reference flux;
+//! - [`riemann`]: exact Riemann solver (Toro ch. 4);
+//! - [`grid`], [`boundary`], [`scheme`] (the three-point lane kernel),
+//!   [`solver`] (time loop);
+//! - [`cases`] (built-in problems), [`analysis`] (errors, orders);
+//! - [`config`] (layered TOML/CLI configuration), [`output`] and [`plot`]
+//!   (CSV, JSON, PNG), [`driver`] (a configured run end to end);
+//! - [`cli`], [`bench`]: the command line.
+
+pub mod analysis;
+pub mod bench;
+pub mod boundary;
+pub mod cases;
+pub mod cli;
+pub mod config;
+pub mod driver;
+pub mod error;
+pub mod flux;
+pub mod gas;
+pub mod grid;
+pub mod output;
+pub mod plot;
+pub mod riemann;
+pub mod scheme;
+pub mod solver;
+pub mod special;

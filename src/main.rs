@@ -1,0 +1,33 @@
+//! `kfvs`: parse, run, print, exit. Exit codes: 0 ok, 2 bad input (clap's
+//! usage errors too), 3 a run that stopped on a non-physical state (its last
+//! good step written), 1 anything else.
+
+use clap::Parser;
+
+fn main() {
+    let cli = kfvs::cli::Cli::parse();
+    let code = match kfvs::cli::execute(cli) {
+        Ok(out) => {
+            for w in &out.warnings {
+                eprintln!("warning: {w}");
+            }
+            print!("{}", out.stdout);
+            0
+        }
+        Err((e, out)) => {
+            for w in &out.warnings {
+                eprintln!("warning: {w}");
+            }
+            print!("{}", out.stdout);
+            let mut msg = format!("error: {e}");
+            let mut source = std::error::Error::source(&e);
+            while let Some(s) = source {
+                msg += &format!(": {s}");
+                source = s.source();
+            }
+            eprintln!("{msg}");
+            e.exit_code()
+        }
+    };
+    std::process::exit(code);
+}

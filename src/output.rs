@@ -1,0 +1,138 @@
+//! Files a run writes: per-flux and exact CSV profiles, the three figures,
+//! `summary.json` and the effective `config.toml`.
+//!
+//! CSV columns: `x,rho,u,p,T,mom,e_total` (one row per cell centre; `T = p/rho`).
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::analysis::L1Errors;
+use crate::config::RunConfig;
+use crate::error::{KfvsError, Result};
+use crate::gas::{Gas, Primitive};
+use crate::plot::{draw_png, Figure, Series, Style};
+
+pub const CSV_HEADER: [&str; 7] = ["x", "rho", "u", "p", "T", "mom", "e_total"];
+
+/// Create the output folder, or say why it cannot be.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| KfvsError::io("create output folder", dir, e))?;
+    // Creating an existing folder succeeds even when it is read-only: probe.
+    let probe = dir.join(".kfvs-write-test");
+    std::fs::write(&probe, b"").map_err(|e| KfvsError::io("write into output folder", dir, e))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Write a profile as CSV.
+pub fn write_profile(path: &Path, gas: Gas, x: &[f64], cells: &[Primitive]) -> Result<()> {
+    let io = |e: csv::Error| {
+        let source = match e.into_kind() {
+            csv::ErrorKind::Io(e) => e,
+            other => std::io::Error::other(format!("{other:?}")),
+        };
+        KfvsError::io("write", path, source)
+    };
+    let mut w = csv::Writer::from_path(path).map_err(io)?;
+    w.write_record(CSV_HEADER).map_err(io)?;
+    for (x, c) in x.iter().zip(cells) {
+        let u = gas.conserved(c);
+        let row = [*x, c.rho, c.u, c.p, c.temperature(), u.mom, u.e_total];
+        w.write_record(row.iter().map(|v| format!("{v:.15e}"))).map_err(io)?;
+    }
+    w.flush().map_err(|e| KfvsError::io("write", path, e))
+}
+
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| KfvsError::io("write", path, e))
+}
+
+/// The record of one flux's run in `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct FluxSummary {
+    pub flux: String,
+    /// `ok` or `failed`.
+    pub status: String,
+    pub steps: usize,
+    /// Time reached (the end time, or the last good step's).
+    pub t: f64,
+    pub wall_seconds: f64,
+    pub cells_per_second: f64,
+    /// L1 errors against the exact solution (absent when it is not a valid
+    /// reference: a wave reached a non-transmissive boundary).
+    pub l1: Option<L1Errors>,
+    /// Total mass, momentum and energy change over the run (`sum U dx`).
+    pub conservation_change: [f64; 3],
+    pub failure: Option<String>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary<'a> {
+    pub kfvs_version: &'static str,
+    pub config: &'a RunConfig,
+    /// Whether the exact solution is a valid reference at `t_end`.
+    pub exact_is_reference: bool,
+    pub runs: Vec<FluxSummary>,
+}
+
+pub fn write_summary(path: &Path, summary: &Summary<'_>) -> Result<()> {
+    let text = serde_json::to_string_pretty(summary).map_err(|e| KfvsError::io("write", path, e.into()))?;
+    write_text(path, &(text + "\n"))
+}
+
+/// One numerical profile for the figures.
+pub struct Profile<'a> {
+    pub label: &'a str,
+    pub cells: &'a [Primitive],
+}
+
+/// `density.png`, `velocity.png`, `temperature.png`: every profile (with
+/// markers on coarse grids) over the exact solution (a finely sampled line),
+/// as the seed's figures 3.1-3.3.
+pub fn write_figures(
+    dir: &Path,
+    title: &str,
+    x: &[f64],
+    profiles: &[Profile<'_>],
+    exact_x: &[f64],
+    exact: Option<&[Primitive]>,
+    markers: bool,
+) -> Result<()> {
+    let quantities: [(&str, &str, fn(&Primitive) -> f64); 3] = [
+        ("density", "density rho", |w| w.rho),
+        ("velocity", "velocity u", |w| w.u),
+        ("temperature", "temperature T = p/rho", |w| w.temperature()),
+    ];
+    for (file, label, get) in quantities {
+        let exact_y: Vec<f64> = exact.map(|e| e.iter().map(get).collect()).unwrap_or_default();
+        let ys: Vec<Vec<f64>> = profiles.iter().map(|p| p.cells.iter().map(get).collect()).collect();
+        let mut series = Vec::new();
+        if exact.is_some() {
+            series.push(Series {
+                label: "exact".into(),
+                x: exact_x,
+                y: &exact_y,
+                style: Style::Line,
+            });
+        }
+        for (p, y) in profiles.iter().zip(&ys) {
+            series.push(Series {
+                label: p.label.to_string(),
+                x,
+                y,
+                style: if markers { Style::LineMarkers } else { Style::Line },
+            });
+        }
+        let fig = Figure {
+            title: format!("{title}: {label}"),
+            x_label: "x".into(),
+            y_label: label.into(),
+            series,
+            log_x: false,
+            log_y: false,
+        };
+        draw_png(&fig, &dir.join(format!("{file}.png")), 1000, 700)?;
+    }
+    Ok(())
+}
