@@ -26,7 +26,11 @@ pub struct BenchParams {
 /// Run the benchmark; returns the line to print.
 pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize)> {
     if p.n < 2 || p.n > MAX_CELLS {
-        return Err(KfvsError::invalid("--n", p.n, format!("2 ... {MAX_CELLS} cells")));
+        return Err(KfvsError::invalid(
+            "--n",
+            p.n,
+            format!("2 ... {MAX_CELLS} cells"),
+        ));
     }
     if p.steps < 1 {
         return Err(KfvsError::invalid("--steps", p.steps, "at least 1"));

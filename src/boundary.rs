@@ -61,7 +61,11 @@ impl Boundaries {
         let parts: Vec<&str> = text.split(',').collect();
         let one = |s: &str| {
             Boundary::parse(s).ok_or_else(|| {
-                format!("unknown boundary {:?}: valid are {}", s.trim(), Boundary::VALID)
+                format!(
+                    "unknown boundary {:?}: valid are {}",
+                    s.trim(),
+                    Boundary::VALID
+                )
             })
         };
         let b = match parts.as_slice() {
@@ -148,11 +152,17 @@ mod tests {
 
         Boundaries::both(Boundary::Reflective).fill(&mut s);
         let c0 = interior(&s, 0);
-        assert_eq!(raw(&s, GHOSTS - 1), Conserved::new(c0.rho, -c0.mom, c0.e_total));
+        assert_eq!(
+            raw(&s, GHOSTS - 1),
+            Conserved::new(c0.rho, -c0.mom, c0.e_total)
+        );
         let c1 = interior(&s, 1);
         assert_eq!(raw(&s, 0), Conserved::new(c1.rho, -c1.mom, c1.e_total));
         let cn = interior(&s, n - 1);
-        assert_eq!(raw(&s, GHOSTS + n), Conserved::new(cn.rho, -cn.mom, cn.e_total));
+        assert_eq!(
+            raw(&s, GHOSTS + n),
+            Conserved::new(cn.rho, -cn.mom, cn.e_total)
+        );
 
         Boundaries::both(Boundary::Transmissive).fill(&mut s);
         assert_eq!(raw(&s, 0), interior(&s, 0));
@@ -169,6 +179,8 @@ mod tests {
             }
         );
         assert!(Boundaries::parse("periodic,reflective").is_err());
-        assert!(Boundaries::parse("sticky").unwrap_err().contains("transmissive"));
+        assert!(Boundaries::parse("sticky")
+            .unwrap_err()
+            .contains("transmissive"));
     }
 }

@@ -29,7 +29,13 @@ impl RiemannProblem {
     /// Point values at cell centres: left state for `x < x0`, right otherwise.
     pub fn initial_cells(&self, grid: &Grid) -> Vec<Primitive> {
         (0..grid.n)
-            .map(|i| if grid.x(i) < self.x0 { self.left } else { self.right })
+            .map(|i| {
+                if grid.x(i) < self.x0 {
+                    self.left
+                } else {
+                    self.right
+                }
+            })
             .collect()
     }
 }
@@ -75,8 +81,24 @@ pub const CASES: [Case; 9] = [
         0.5,
         0.15,
     ),
-    case("sod", "Sod's shock tube", 1.4, (1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5, 0.2),
-    case("toro1", "Toro test 1 (Sod)", 1.4, (1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.3, 0.2),
+    case(
+        "sod",
+        "Sod's shock tube",
+        1.4,
+        (1.0, 0.0, 1.0),
+        (0.125, 0.0, 0.1),
+        0.5,
+        0.2,
+    ),
+    case(
+        "toro1",
+        "Toro test 1 (Sod)",
+        1.4,
+        (1.0, 0.0, 1.0),
+        (0.125, 0.0, 0.1),
+        0.3,
+        0.2,
+    ),
     case(
         "toro1-sonic",
         "Toro's modified Sod, sonic rarefaction",
@@ -86,9 +108,33 @@ pub const CASES: [Case; 9] = [
         0.3,
         0.2,
     ),
-    case("toro2", "Toro test 2 (123 problem)", 1.4, (1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.5, 0.15),
-    case("toro3", "Toro test 3 (left blast)", 1.4, (1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.5, 0.012),
-    case("toro4", "Toro test 4 (right blast)", 1.4, (1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.4, 0.035),
+    case(
+        "toro2",
+        "Toro test 2 (123 problem)",
+        1.4,
+        (1.0, -2.0, 0.4),
+        (1.0, 2.0, 0.4),
+        0.5,
+        0.15,
+    ),
+    case(
+        "toro3",
+        "Toro test 3 (left blast)",
+        1.4,
+        (1.0, 0.0, 1000.0),
+        (1.0, 0.0, 0.01),
+        0.5,
+        0.012,
+    ),
+    case(
+        "toro4",
+        "Toro test 4 (right blast)",
+        1.4,
+        (1.0, 0.0, 0.01),
+        (1.0, 0.0, 100.0),
+        0.4,
+        0.035,
+    ),
     case(
         "toro5",
         "Toro test 5 (colliding shocks)",
@@ -98,7 +144,15 @@ pub const CASES: [Case; 9] = [
         0.8,
         0.035,
     ),
-    case("lax", "Lax's shock tube", 1.4, (0.445, 0.698, 3.528), (0.5, 0.0, 0.571), 0.5, 0.14),
+    case(
+        "lax",
+        "Lax's shock tube",
+        1.4,
+        (0.445, 0.698, 3.528),
+        (0.5, 0.0, 0.571),
+        0.5,
+        0.14,
+    ),
 ];
 
 pub fn names() -> String {
@@ -106,5 +160,7 @@ pub fn names() -> String {
 }
 
 pub fn find(name: &str) -> Option<&'static Case> {
-    CASES.iter().find(|c| c.name.eq_ignore_ascii_case(name.trim()))
+    CASES
+        .iter()
+        .find(|c| c.name.eq_ignore_ascii_case(name.trim()))
 }

@@ -128,14 +128,18 @@ pub struct BenchArgs {
 fn parse_numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
     let parts: Vec<&str> = text.split(',').collect();
     if parts.len() != N {
-        return Err(format!("expected {what} ({N} comma-separated numbers), got {text:?}"));
+        return Err(format!(
+            "expected {what} ({N} comma-separated numbers), got {text:?}"
+        ));
     }
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .trim()
-            .parse()
-            .map_err(|_| format!("{:?} in {text:?} is not a number (expected {what})", p.trim()))?;
+        *o = p.trim().parse().map_err(|_| {
+            format!(
+                "{:?} in {text:?} is not a number (expected {what})",
+                p.trim()
+            )
+        })?;
     }
     Ok(out)
 }
@@ -163,7 +167,10 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
         }
         Command::Run { scene, args } => {
             let layers = config::scene_layers(&scene, args.layer()).map_err(no_output)?;
-            let stem = scene.file_stem().map(PathBuf::from).unwrap_or_else(|| "scene".into());
+            let stem = scene
+                .file_stem()
+                .map(PathBuf::from)
+                .unwrap_or_else(|| "scene".into());
             let default_out = PathBuf::from("out").join(stem);
             solve(config::resolve(&layers, Some(&default_out)).map_err(no_output)?)
         }
@@ -203,7 +210,15 @@ fn solve(cfg: config::RunConfig) -> std::result::Result<Outcome, (KfvsError, Out
     let warnings = config::warnings(&cfg);
     let report = match driver::execute(&cfg) {
         Ok(r) => r,
-        Err(e) => return Err((e, Outcome { stdout: String::new(), warnings })),
+        Err(e) => {
+            return Err((
+                e,
+                Outcome {
+                    stdout: String::new(),
+                    warnings,
+                },
+            ))
+        }
     };
     let mut stdout = report.table();
     stdout += &format!("wrote {}\n", cfg.out.display());

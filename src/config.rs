@@ -32,6 +32,14 @@ pub enum FluxList {
 }
 
 impl FluxList {
+    /// The list as the user wrote it.
+    pub fn text(&self) -> String {
+        match self {
+            FluxList::One(s) => format!("{s:?}"),
+            FluxList::Many(v) => format!("{v:?}"),
+        }
+    }
+
     fn parse(&self) -> std::result::Result<Vec<FluxName>, String> {
         match self {
             FluxList::One(s) => FluxName::parse_list(s),
@@ -254,7 +262,7 @@ impl SourcedLayer {
             }
         }
         if let Some(g) = layer.gamma {
-            if !(g > 1.0) || !g.is_finite() {
+            if !(g.is_finite() && g > 1.0) {
                 return Err(KfvsError::invalid(
                     name("gamma"),
                     g,
@@ -264,7 +272,7 @@ impl SourcedLayer {
         }
         for (key, state) in [("left", layer.left), ("right", layer.right)] {
             if let Some([rho, u, p]) = state {
-                if !(rho > 0.0) || !rho.is_finite() {
+                if !(rho.is_finite() && rho > 0.0) {
                     return Err(KfvsError::invalid(
                         format!("{} density rho", name(key)),
                         rho,
@@ -278,7 +286,7 @@ impl SourcedLayer {
                         "velocity must be finite",
                     ));
                 }
-                if !(p > 0.0) || !p.is_finite() {
+                if !(p.is_finite() && p > 0.0) {
                     return Err(KfvsError::invalid(
                         format!("{} pressure p", name(key)),
                         p,
@@ -288,7 +296,7 @@ impl SourcedLayer {
             }
         }
         if let Some([a, b]) = layer.domain {
-            if !(a < b) || !a.is_finite() || !b.is_finite() {
+            if !(a.is_finite() && b.is_finite() && a < b) {
                 return Err(KfvsError::invalid(
                     name("domain"),
                     format!("{a},{b}"),
@@ -297,8 +305,12 @@ impl SourcedLayer {
             }
         }
         if let Some(t) = layer.t_end {
-            if !(t > 0.0) || !t.is_finite() {
-                return Err(KfvsError::invalid(name("t_end"), t, "t_end must be finite and > 0"));
+            if !(t.is_finite() && t > 0.0) {
+                return Err(KfvsError::invalid(
+                    name("t_end"),
+                    t,
+                    "t_end must be finite and > 0",
+                ));
             }
         }
         if let Some(n) = layer.n {
@@ -317,22 +329,31 @@ impl SourcedLayer {
             }
         }
         if let Some(c) = layer.cfl {
-            if !(c > 0.0) || !c.is_finite() {
-                return Err(KfvsError::invalid(name("cfl"), c, "cfl must be finite and > 0"));
+            if !(c.is_finite() && c > 0.0) {
+                return Err(KfvsError::invalid(
+                    name("cfl"),
+                    c,
+                    "cfl must be finite and > 0",
+                ));
             }
         }
         if let Some(t) = layer.threads {
-            if t < 1 || t > 1024 {
-                return Err(KfvsError::invalid(name("threads"), t, "threads must be 1 ... 1024"));
+            if !(1..=1024).contains(&t) {
+                return Err(KfvsError::invalid(
+                    name("threads"),
+                    t,
+                    "threads must be 1 ... 1024",
+                ));
             }
         }
         if let Some(b) = &layer.boundary {
             Boundaries::parse(b).map_err(|msg| KfvsError::invalid(name("boundary"), b, msg))?;
         }
         let fluxes = match &layer.flux {
-            Some(list) => Some(list.parse().map_err(|msg| {
-                KfvsError::invalid(name("flux"), format!("{list:?}"), msg)
-            })?),
+            Some(list) => Some(
+                list.parse()
+                    .map_err(|msg| KfvsError::invalid(name("flux"), list.text(), msg))?,
+            ),
             None => None,
         };
         Ok(Self {

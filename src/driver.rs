@@ -37,7 +37,9 @@ impl Report {
         );
         for r in &self.runs {
             let e = |f: fn(&L1Errors) -> f64| {
-                r.l1.as_ref().map(|l| format!("{:>12.5e}", f(l))).unwrap_or(format!("{:>12}", "-"))
+                r.l1.as_ref()
+                    .map(|l| format!("{:>12.5e}", f(l)))
+                    .unwrap_or(format!("{:>12}", "-"))
             };
             s += &format!(
                 "{:<20} {:>7} {:>10.2} {} {} {} {}  {}\n",
@@ -76,15 +78,17 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
     let grid = Grid::new(cfg.n, problem.domain[0], problem.domain[1]);
     let x = grid.centres();
     let initial = problem.initial_cells(&grid);
-    let exact = ExactRiemann::new(gas, problem.left, problem.right)
-        .map_err(|e| KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string()))?;
+    let exact = ExactRiemann::new(gas, problem.left, problem.right).map_err(|e| {
+        KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string())
+    })?;
     let exact_cells = exact.sample_at(&x, problem.x0, problem.t_end);
     let boundaries = cfg.boundaries();
     let (s_min, s_max) = exact.wave_speeds();
     let inside = problem.x0 + s_min * problem.t_end >= grid.x_min
         && problem.x0 + s_max * problem.t_end <= grid.x_max;
     let exact_is_reference = inside
-        || (boundaries.left == Boundary::Transmissive && boundaries.right == Boundary::Transmissive);
+        || (boundaries.left == Boundary::Transmissive
+            && boundaries.right == Boundary::Transmissive);
 
     let mut results: Vec<RunResult> = Vec::new();
     let mut runs = Vec::new();
@@ -105,7 +109,12 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         let change = end - start_totals;
         runs.push(FluxSummary {
             flux: flux.to_string(),
-            status: if result.failure.is_some() { "failed" } else { "ok" }.into(),
+            status: if result.failure.is_some() {
+                "failed"
+            } else {
+                "ok"
+            }
+            .into(),
             steps: result.steps,
             t: result.t,
             wall_seconds: result.wall_seconds,

@@ -41,7 +41,11 @@ pub enum KfvsError {
 }
 
 impl KfvsError {
-    pub fn invalid(what: impl Into<String>, value: impl ToString, valid: impl Into<String>) -> Self {
+    pub fn invalid(
+        what: impl Into<String>,
+        value: impl ToString,
+        valid: impl Into<String>,
+    ) -> Self {
         Self::Invalid {
             what: what.into(),
             value: value.to_string(),

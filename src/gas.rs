@@ -79,13 +79,20 @@ impl Primitive {
     /// The same state seen in a mirror (`x -> -x`): the velocity flips.
     #[inline]
     pub fn mirrored(&self) -> Self {
-        Self { u: -self.u, ..*self }
+        Self {
+            u: -self.u,
+            ..*self
+        }
     }
 
     /// Admissible for the Euler equations: finite, `rho > 0` and `p > 0`.
     #[inline]
     pub fn is_admissible(&self) -> bool {
-        self.rho > 0.0 && self.p > 0.0 && self.u.is_finite() && self.rho.is_finite() && self.p.is_finite()
+        self.rho > 0.0
+            && self.p > 0.0
+            && self.u.is_finite()
+            && self.rho.is_finite()
+            && self.p.is_finite()
     }
 }
 

@@ -19,13 +19,8 @@ fn main() {
                 eprintln!("warning: {w}");
             }
             print!("{}", out.stdout);
-            let mut msg = format!("error: {e}");
-            let mut source = std::error::Error::source(&e);
-            while let Some(s) = source {
-                msg += &format!(": {s}");
-                source = s.source();
-            }
-            eprintln!("{msg}");
+            // Messages are complete in themselves (sources included).
+            eprintln!("error: {e}");
             e.exit_code()
         }
     };

@@ -39,7 +39,8 @@ pub fn write_profile(path: &Path, gas: Gas, x: &[f64], cells: &[Primitive]) -> R
     for (x, c) in x.iter().zip(cells) {
         let u = gas.conserved(c);
         let row = [*x, c.rho, c.u, c.p, c.temperature(), u.mom, u.e_total];
-        w.write_record(row.iter().map(|v| format!("{v:.15e}"))).map_err(io)?;
+        w.write_record(row.iter().map(|v| format!("{v:.15e}")))
+            .map_err(io)?;
     }
     w.flush().map_err(|e| KfvsError::io("write", path, e))
 }
@@ -77,9 +78,13 @@ pub struct Summary<'a> {
 }
 
 pub fn write_summary(path: &Path, summary: &Summary<'_>) -> Result<()> {
-    let text = serde_json::to_string_pretty(summary).map_err(|e| KfvsError::io("write", path, e.into()))?;
+    let text = serde_json::to_string_pretty(summary)
+        .map_err(|e| KfvsError::io("write", path, e.into()))?;
     write_text(path, &(text + "\n"))
 }
+
+/// A quantity of the figures: file stem, axis label, and how to get it.
+type Quantity = (&'static str, &'static str, fn(&Primitive) -> f64);
 
 /// One numerical profile for the figures.
 pub struct Profile<'a> {
@@ -99,14 +104,19 @@ pub fn write_figures(
     exact: Option<&[Primitive]>,
     markers: bool,
 ) -> Result<()> {
-    let quantities: [(&str, &str, fn(&Primitive) -> f64); 3] = [
+    let quantities: [Quantity; 3] = [
         ("density", "density rho", |w| w.rho),
         ("velocity", "velocity u", |w| w.u),
         ("temperature", "temperature T = p/rho", |w| w.temperature()),
     ];
     for (file, label, get) in quantities {
-        let exact_y: Vec<f64> = exact.map(|e| e.iter().map(get).collect()).unwrap_or_default();
-        let ys: Vec<Vec<f64>> = profiles.iter().map(|p| p.cells.iter().map(get).collect()).collect();
+        let exact_y: Vec<f64> = exact
+            .map(|e| e.iter().map(get).collect())
+            .unwrap_or_default();
+        let ys: Vec<Vec<f64>> = profiles
+            .iter()
+            .map(|p| p.cells.iter().map(get).collect())
+            .collect();
         let mut series = Vec::new();
         if exact.is_some() {
             series.push(Series {
@@ -121,7 +131,11 @@ pub fn write_figures(
                 label: p.label.to_string(),
                 x,
                 y,
-                style: if markers { Style::LineMarkers } else { Style::Line },
+                style: if markers {
+                    Style::LineMarkers
+                } else {
+                    Style::Line
+                },
             });
         }
         let fig = Figure {

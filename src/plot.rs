@@ -18,8 +18,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use plotters::coord::Shift;
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// How a series is drawn.
@@ -362,7 +362,11 @@ impl Axis {
         } else {
             (linear_ticks(lo, hi, target), Vec::new())
         };
-        let mut ticks: Vec<f64> = major.iter().map(|t| t.0).chain(minor.iter().copied()).collect();
+        let mut ticks: Vec<f64> = major
+            .iter()
+            .map(|t| t.0)
+            .chain(minor.iter().copied())
+            .collect();
         ticks.sort_by(f64::total_cmp);
         Self {
             log,
@@ -456,8 +460,15 @@ fn legend_glyph<'e, DB: DrawingBackend + 'e>(
         + PathElement::new(vec![(0, 0), (2 * g.half, 0)], line)
         + Circle::new(c, g.r as u32, pick(Shape::Circle, fill))
         + TriangleMarker::new(c, g.r as u32 + 1, pick(Shape::Triangle, fill))
-        + Cross::new(c, g.r as u32, pick(Shape::Cross, g.color.stroke_width(g.marker_w)))
-        + Rectangle::new([(c.0 - g.r, -g.r), (c.0 + g.r, g.r)], pick(Shape::Square, fill))
+        + Cross::new(
+            c,
+            g.r as u32,
+            pick(Shape::Cross, g.color.stroke_width(g.marker_w)),
+        )
+        + Rectangle::new(
+            [(c.0 - g.r, -g.r), (c.0 + g.r, g.r)],
+            pick(Shape::Square, fill),
+        )
 }
 
 /// Top-left corner (in plot-area pixels) for a legend box of `size`: the
@@ -510,7 +521,10 @@ fn legend_corner(
     let hidden = |&(x0, y0): &(i32, i32)| {
         let pad = 4.0;
         let (x0, y0) = (f64::from(x0) - pad, f64::from(y0) - pad);
-        let (x1, y1) = (x0 + f64::from(bw) + 2.0 * pad, y0 + f64::from(bh) + 2.0 * pad);
+        let (x1, y1) = (
+            x0 + f64::from(bw) + 2.0 * pad,
+            y0 + f64::from(bh) + 2.0 * pad,
+        );
         samples
             .iter()
             .filter(|(x, y)| (x0..=x1).contains(x) && (y0..=y1).contains(y))
@@ -566,10 +580,26 @@ fn render(fig: &Figure, root: &Area, xr: Range<f64>, yr: Range<f64>, scale: f64)
     let (x0, x1, y0, y1) = (xa.lo, xa.hi, ya.lo, ya.hi);
     let minor_style = RGBColor(236, 236, 236).stroke_width(1);
     let major_style = RGBColor(208, 208, 208).stroke_width(1);
-    chart.draw_series(xa.minor.iter().map(|&t| PathElement::new(vec![(t, y0), (t, y1)], minor_style)))?;
-    chart.draw_series(ya.minor.iter().map(|&t| PathElement::new(vec![(x0, t), (x1, t)], minor_style)))?;
-    chart.draw_series(xa.major.iter().map(|&(t, _)| PathElement::new(vec![(t, y0), (t, y1)], major_style)))?;
-    chart.draw_series(ya.major.iter().map(|&(t, _)| PathElement::new(vec![(x0, t), (x1, t)], major_style)))?;
+    chart.draw_series(
+        xa.minor
+            .iter()
+            .map(|&t| PathElement::new(vec![(t, y0), (t, y1)], minor_style)),
+    )?;
+    chart.draw_series(
+        ya.minor
+            .iter()
+            .map(|&t| PathElement::new(vec![(x0, t), (x1, t)], minor_style)),
+    )?;
+    chart.draw_series(
+        xa.major
+            .iter()
+            .map(|&(t, _)| PathElement::new(vec![(t, y0), (t, y1)], major_style)),
+    )?;
+    chart.draw_series(
+        ya.major
+            .iter()
+            .map(|&(t, _)| PathElement::new(vec![(x0, t), (x1, t)], major_style)),
+    )?;
 
     chart
         .configure_mesh()
@@ -653,9 +683,10 @@ fn render(fig: &Figure, root: &Area, xr: Range<f64>, yr: Range<f64>, scale: f64)
         for l in &legend_labels {
             text.push_line(*l);
         }
-        let (tw, th) = text
-            .estimate_dimension()
-            .unwrap_or((px(150.0) as i32, (legend_labels.len() as u32 * px(20.0)) as i32));
+        let (tw, th) = text.estimate_dimension().unwrap_or((
+            px(150.0) as i32,
+            (legend_labels.len() as u32 * px(20.0)) as i32,
+        ));
         let size = (tw + glyph_area + 2 * margin, th + 2 * margin);
         let area = chart.plotting_area().dim_in_pixel();
         let (lx, ly) = legend_corner(fig, &xa, &ya, area, size, px(10.0) as i32);
@@ -701,7 +732,10 @@ mod tests {
 
     fn data(n: usize) -> Data {
         let x: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) / n as f64).collect();
-        let exact: Vec<f64> = x.iter().map(|&x| if x < 0.5 { 1.0 } else { 0.125 }).collect();
+        let exact: Vec<f64> = x
+            .iter()
+            .map(|&x| if x < 0.5 { 1.0 } else { 0.125 })
+            .collect();
         let a: Vec<f64> = x
             .iter()
             .map(|&x| 0.5625 - 0.4375 * ((x - 0.5) * 25.0).tanh())
@@ -802,7 +836,11 @@ mod tests {
         let y = [5.0, 5.0, 5.0];
         let zero = [0.0];
         let dir = scratch_dir("const");
-        for (log, xs, ys) in [(false, &x[..], &y[..]), (true, &x[..], &y[..]), (false, &zero[..], &zero[..])] {
+        for (log, xs, ys) in [
+            (false, &x[..], &y[..]),
+            (true, &x[..], &y[..]),
+            (false, &zero[..], &zero[..]),
+        ] {
             let fig = Figure {
                 title: "constant".into(),
                 x_label: String::new(),
@@ -909,9 +947,18 @@ mod tests {
             }],
             ..fig
         };
-        assert!(matches!(draw_png(&fig, &path, 400, 300), Err(PlotError::NoData { .. })));
-        let fig = Figure { series: vec![], ..fig };
-        assert!(matches!(draw_png(&fig, &path, 400, 300), Err(PlotError::NoData { .. })));
+        assert!(matches!(
+            draw_png(&fig, &path, 400, 300),
+            Err(PlotError::NoData { .. })
+        ));
+        let fig = Figure {
+            series: vec![],
+            ..fig
+        };
+        assert!(matches!(
+            draw_png(&fig, &path, 400, 300),
+            Err(PlotError::NoData { .. })
+        ));
     }
 
     /// Renders example PNGs next to Cargo.toml for a visual check:

@@ -56,9 +56,10 @@ impl<S: Splitting> FaceKernel for SplitKernel<S> {
 
     #[inline(always)]
     fn cell(&self, rho: f64, mom: f64, e_total: f64) -> SplitFlux {
-        let u = mom / rho;
+        let inv_rho = 1.0 / rho;
+        let u = mom * inv_rho;
         let p = self.gamma_minus_1 * (e_total - 0.5 * mom * u);
-        split_flux::<S>(&self.constants, rho, u, p)
+        split_flux::<S>(&self.constants, rho, u, p * inv_rho)
     }
 
     #[inline(always)]
@@ -95,7 +96,8 @@ impl FaceKernel for GodunovKernel {
 /// What a step learnt about the new state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepStats {
-    /// `max_j (|u_j| + k sqrt(T_j))` over the new interior cells.
+    /// `max_j (|u_j| + k sqrt(T_j))` over the new interior cells; infinite if
+    /// any cell is not admissible.
     pub max_speed: f64,
     /// Every new cell is finite with `rho > 0` and `p > 0`.
     pub admissible: bool,
@@ -113,6 +115,13 @@ impl StepStats {
         max_speed: 0.0,
         admissible: true,
     };
+
+    fn from_max(max_speed: f64) -> Self {
+        Self {
+            max_speed,
+            admissible: max_speed.is_finite(),
+        }
+    }
 }
 
 /// Constants of the state measurement: `p = (gamma-1)(E - m u/2)`,
@@ -124,25 +133,30 @@ pub struct Measure {
 }
 
 impl Measure {
-    /// Signal speed of one state, and whether it is admissible.
+    /// Signal speed of one state, or `+inf` if it is not admissible (not
+    /// finite, `rho <= 0` or `p <= 0`). Branch-free, so the update loop vectorizes.
     #[inline(always)]
-    pub fn speed(&self, rho: f64, mom: f64, e_total: f64) -> (f64, bool) {
-        let u = mom / rho;
+    pub fn speed(&self, rho: f64, mom: f64, e_total: f64) -> f64 {
+        let inv_rho = 1.0 / rho;
+        let u = mom * inv_rho;
         let p = self.gamma_minus_1 * (e_total - 0.5 * mom * u);
-        let speed = u.abs() + self.speed_coefficient * (p / rho).sqrt();
-        (speed, rho > 0.0 && p > 0.0 && speed.is_finite())
+        let speed = u.abs() + self.speed_coefficient * (p * inv_rho).sqrt();
+        let ok = (rho > 0.0) & (p > 0.0) & (speed < f64::INFINITY);
+        if ok {
+            speed
+        } else {
+            f64::INFINITY
+        }
     }
 
     /// Measure the interior of a state (for the first time step).
     pub fn state(&self, s: &State) -> StepStats {
         let n = s.n();
-        let mut stats = StepStats::EMPTY;
+        let mut max_speed = 0.0f64;
         for k in GHOSTS..GHOSTS + n {
-            let (speed, ok) = self.speed(s.rho[k], s.mom[k], s.e_total[k]);
-            stats.max_speed = stats.max_speed.max(speed);
-            stats.admissible &= ok;
+            max_speed = max_speed.max(self.speed(s.rho[k], s.mom[k], s.e_total[k]));
         }
-        stats
+        StepStats::from_max(max_speed)
     }
 }
 
@@ -154,24 +168,52 @@ struct OldLane<'a> {
     e_total: &'a [f64],
 }
 
-/// Advance the cells `first .. first + rho.len()` of the lane by one step,
-/// writing their new states into the given slices.
+/// The new states of a chunk of cells.
+struct NewLane<'a> {
+    rho: &'a mut [f64],
+    mom: &'a mut [f64],
+    e_total: &'a mut [f64],
+}
+
+/// Lanes of the max-speed reduction (a multiple of every SIMD width used).
+const LANES: usize = 8;
+
+/// Largest of `values`, reduced in `LANES` independent lanes so that it
+/// vectorizes (max is exact, so the order does not matter).
 #[inline(always)]
-fn advance_chunk<K: FaceKernel>(
+fn max_of(values: &[f64]) -> f64 {
+    let mut acc = [0.0f64; LANES];
+    let chunks = values.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..LANES {
+            acc[l] = if c[l] > acc[l] { c[l] } else { acc[l] };
+        }
+    }
+    let mut m = rest.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
+    for a in acc {
+        m = if a > m { a } else { m };
+    }
+    m
+}
+
+/// Advance the cells `first .. first + new.rho.len()` of the lane by one step.
+#[inline(always)]
+fn advance_chunk_body<K: FaceKernel>(
     kernel: &K,
     measure: &Measure,
     old: OldLane<'_>,
     first: usize,
     dt_dx: f64,
-    rho_new: &mut [f64],
-    mom_new: &mut [f64],
-    e_new: &mut [f64],
+    new: NewLane<'_>,
 ) -> StepStats {
     let mut cells = [K::Cell::default(); BLOCK + 2];
-    let mut faces = [Conserved::default(); BLOCK + 1];
+    let mut face_rho = [0.0f64; BLOCK + 1];
+    let mut face_mom = [0.0f64; BLOCK + 1];
+    let mut face_e = [0.0f64; BLOCK + 1];
+    let mut speeds = [0.0f64; BLOCK];
     let mut max_speed = 0.0f64;
-    let mut admissible = true;
-    let len = rho_new.len();
+    let len = new.rho.len();
     let mut start = 0;
     while start < len {
         let m = BLOCK.min(len - start);
@@ -186,29 +228,74 @@ fn advance_chunk<K: FaceKernel>(
             cells[i] = kernel.cell(rho[i], mom[i], e_total[i]);
         }
         for i in 0..m + 1 {
-            faces[i] = kernel.face(&cells[i], &cells[i + 1]);
+            let f = kernel.face(&cells[i], &cells[i + 1]);
+            face_rho[i] = f.rho;
+            face_mom[i] = f.mom;
+            face_e[i] = f.e_total;
         }
-        let rho_out = &mut rho_new[start..start + m];
-        let mom_out = &mut mom_new[start..start + m];
-        let e_out = &mut e_new[start..start + m];
+        let rho_out = &mut new.rho[start..start + m];
+        let mom_out = &mut new.mom[start..start + m];
+        let e_out = &mut new.e_total[start..start + m];
         for i in 0..m {
-            let (f_l, f_r) = (faces[i], faces[i + 1]);
-            let r = rho[i + 1] - dt_dx * (f_r.rho - f_l.rho);
-            let q = mom[i + 1] - dt_dx * (f_r.mom - f_l.mom);
-            let e = e_total[i + 1] - dt_dx * (f_r.e_total - f_l.e_total);
+            let r = rho[i + 1] - dt_dx * (face_rho[i + 1] - face_rho[i]);
+            let q = mom[i + 1] - dt_dx * (face_mom[i + 1] - face_mom[i]);
+            let e = e_total[i + 1] - dt_dx * (face_e[i + 1] - face_e[i]);
             rho_out[i] = r;
             mom_out[i] = q;
             e_out[i] = e;
-            let (speed, ok) = measure.speed(r, q, e);
-            max_speed = max_speed.max(speed);
-            admissible &= ok;
+            speeds[i] = measure.speed(r, q, e);
         }
+        max_speed = max_speed.max(max_of(&speeds[..m]));
         start += m;
     }
-    StepStats {
-        max_speed,
-        admissible,
+    StepStats::from_max(max_speed)
+}
+
+/// The kernel compiled for wider vector units, chosen at run time. No
+/// `mul_add` is used, so every build gives bitwise the results of the portable one.
+macro_rules! simd_variant {
+    ($name:ident, $features:literal) => {
+        /// # Safety
+        /// The CPU must support the enabled target features.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<K: FaceKernel>(
+            kernel: &K,
+            measure: &Measure,
+            old: OldLane<'_>,
+            first: usize,
+            dt_dx: f64,
+            new: NewLane<'_>,
+        ) -> StepStats {
+            advance_chunk_body(kernel, measure, old, first, dt_dx, new)
+        }
+    };
+}
+
+simd_variant!(advance_chunk_avx512, "avx512f,avx2,fma");
+simd_variant!(advance_chunk_avx2, "avx2,fma");
+
+fn advance_chunk<K: FaceKernel>(
+    kernel: &K,
+    measure: &Measure,
+    old: OldLane<'_>,
+    first: usize,
+    dt_dx: f64,
+    new: NewLane<'_>,
+) -> StepStats {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::is_x86_feature_detected as has;
+        if has!("avx512f") && has!("avx2") && has!("fma") {
+            // SAFETY: the features were detected on this CPU.
+            return unsafe { advance_chunk_avx512(kernel, measure, old, first, dt_dx, new) };
+        }
+        if has!("avx2") && has!("fma") {
+            // SAFETY: the features were detected on this CPU.
+            return unsafe { advance_chunk_avx2(kernel, measure, old, first, dt_dx, new) };
+        }
     }
+    advance_chunk_body(kernel, measure, old, first, dt_dx, new)
 }
 
 /// One step of the three-point scheme from `old` (ghosts filled) into `new`.
@@ -232,7 +319,12 @@ pub fn advance<K: FaceKernel>(
     let mom_new = &mut new.mom.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
     let e_new = &mut new.e_total.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
     if threads <= 1 || n < 4 * BLOCK {
-        return advance_chunk(kernel, measure, lane, 0, dt_dx, rho_new, mom_new, e_new);
+        let new = NewLane {
+            rho: rho_new,
+            mom: mom_new,
+            e_total: e_new,
+        };
+        return advance_chunk(kernel, measure, lane, 0, dt_dx, new);
     }
     let chunk = n.div_ceil(threads).div_ceil(BLOCK) * BLOCK;
     rho_new
@@ -240,6 +332,80 @@ pub fn advance<K: FaceKernel>(
         .zip(mom_new.par_chunks_mut(chunk))
         .zip(e_new.par_chunks_mut(chunk))
         .enumerate()
-        .map(|(c, ((r, q), e))| advance_chunk(kernel, measure, lane, c * chunk, dt_dx, r, q, e))
+        .map(|(c, ((rho, mom), e_total))| {
+            let new = NewLane { rho, mom, e_total };
+            advance_chunk(kernel, measure, lane, c * chunk, dt_dx, new)
+        })
         .reduce(|| StepStats::EMPTY, StepStats::merge)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flux::{Kaniel, Maxwell, SandersPrendergast};
+
+    /// Every compiled variant of the kernel gives the same bits (no FMA
+    /// contraction, same operations per cell), on a lane with a shock tube.
+    fn same_bits<K: FaceKernel>(kernel: &K, gas: Gas) {
+        let n = 3 * BLOCK + 17;
+        let cells: Vec<Primitive> = (0..n)
+            .map(|i| {
+                let x = i as f64 / n as f64;
+                if x < 0.4 {
+                    Primitive::new(2.0 + x, 0.3, 4.0)
+                } else {
+                    Primitive::new(1.0, -0.7 * x, 0.5 + x)
+                }
+            })
+            .collect();
+        let mut old = State::from_primitive(gas, &cells);
+        crate::boundary::Boundaries::both(crate::boundary::Boundary::Transmissive).fill(&mut old);
+        let measure = Measure {
+            gamma_minus_1: gas.gamma - 1.0,
+            speed_coefficient: 3.0,
+        };
+        let lane = OldLane {
+            rho: old.rho.as_slice().unwrap(),
+            mom: old.mom.as_slice().unwrap(),
+            e_total: old.e_total.as_slice().unwrap(),
+        };
+        let run = |variant: usize| {
+            let mut new = State::zeros(n);
+            let nl = NewLane {
+                rho: &mut new.rho.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
+                mom: &mut new.mom.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
+                e_total: &mut new.e_total.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
+            };
+            let stats = match variant {
+                0 => advance_chunk_body(kernel, &measure, lane, 0, 0.1, nl),
+                #[cfg(target_arch = "x86_64")]
+                1 => unsafe { advance_chunk_avx2(kernel, &measure, lane, 0, 0.1, nl) },
+                #[cfg(target_arch = "x86_64")]
+                _ => unsafe { advance_chunk_avx512(kernel, &measure, lane, 0, 0.1, nl) },
+                #[cfg(not(target_arch = "x86_64"))]
+                _ => unreachable!(),
+            };
+            (new, stats)
+        };
+        let portable = run(0);
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx2") && has!("fma") {
+                assert_eq!(run(1), portable, "avx2 variant");
+            }
+            if has!("avx512f") && has!("avx2") && has!("fma") {
+                assert_eq!(run(2), portable, "avx512 variant");
+            }
+        }
+    }
+
+    #[test]
+    fn every_simd_variant_gives_the_same_bits() {
+        let gas = Gas::new(1.4);
+        same_bits(&SplitKernel::<Kaniel>::new(gas), gas);
+        same_bits(&SplitKernel::<Maxwell>::new(gas), gas);
+        same_bits(&SplitKernel::<SandersPrendergast>::new(gas), gas);
+        same_bits(&GodunovKernel::new(gas), gas);
+    }
 }

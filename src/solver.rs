@@ -82,7 +82,10 @@ impl RunResult {
 pub fn run(gas: Gas, grid: Grid, initial: &[Primitive], params: &RunParams) -> RunResult {
     let start = State::from_primitive(gas, initial);
     if params.threads > 1 {
-        match rayon::ThreadPoolBuilder::new().num_threads(params.threads).build() {
+        match rayon::ThreadPoolBuilder::new()
+            .num_threads(params.threads)
+            .build()
+        {
             Ok(pool) => return pool.install(|| run_state(gas, grid, start, params)),
             // Fall back to one thread if the OS refuses threads.
             Err(_) => {
@@ -142,9 +145,16 @@ fn time_loop<K: FaceKernel>(
             dt = params.t_end - t;
         }
         params.boundaries.fill(&mut old);
-        stats = advance(kernel, &measure, &old, &mut new, dt / grid.dx, params.threads);
+        stats = advance(
+            kernel,
+            &measure,
+            &old,
+            &mut new,
+            dt / grid.dx,
+            params.threads,
+        );
         let t_new = if last { params.t_end } else { t + dt };
-        if !stats.admissible || !(stats.max_speed > 0.0) {
+        if !(stats.admissible && stats.max_speed > 0.0) {
             failure = Some(first_bad_cell(&new, gas, grid, steps + 1, t_new));
             break;
         }
@@ -167,11 +177,11 @@ fn time_loop<K: FaceKernel>(
 /// The first non-admissible cell of a state (the slow path after a failed step).
 fn first_bad_cell(s: &State, gas: Gas, grid: Grid, step: usize, t: f64) -> Failure {
     let cells = s.primitives(gas);
-    let cell = cells
-        .iter()
-        .position(|w| !w.is_admissible())
-        .unwrap_or(0);
-    let w = cells.get(cell).copied().unwrap_or(Primitive::new(f64::NAN, f64::NAN, f64::NAN));
+    let cell = cells.iter().position(|w| !w.is_admissible()).unwrap_or(0);
+    let w = cells
+        .get(cell)
+        .copied()
+        .unwrap_or(Primitive::new(f64::NAN, f64::NAN, f64::NAN));
     Failure {
         step,
         t,

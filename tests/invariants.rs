@@ -34,7 +34,12 @@ fn conservation_to_round_off_on_a_periodic_domain() {
         for flux in FluxName::ALL {
             let (grid, cells) = periodic_data(200);
             let start = State::from_primitive(gas, &cells).totals(grid.dx);
-            let r = run(gas, grid, &cells, &params(flux, 0.8, 0.3, Boundary::Periodic));
+            let r = run(
+                gas,
+                grid,
+                &cells,
+                &params(flux, 0.8, 0.3, Boundary::Periodic),
+            );
             assert!(r.failure.is_none(), "{flux}: {:?}", r.failure);
             assert!(r.steps > 50);
             let end = r.state.totals(grid.dx);
@@ -46,7 +51,10 @@ fn conservation_to_round_off_on_a_periodic_domain() {
                 (start.mom, end.mom, "momentum"),
                 (start.e_total, end.e_total, "energy"),
             ] {
-                assert!((a - b).abs() < 1e-13, "{flux} gamma {gamma}: {what} {a} -> {b}");
+                assert!(
+                    (a - b).abs() < 1e-13,
+                    "{flux} gamma {gamma}: {what} {a} -> {b}"
+                );
             }
         }
     }
@@ -73,7 +81,17 @@ fn a_uniform_state_stays_uniform() {
 
 #[test]
 fn mirror_image_problems_give_mirror_image_solutions() {
-    for case in ["seed", "sod", "toro1", "toro2", "toro3", "toro4", "toro5", "lax", "toro1-sonic"] {
+    for case in [
+        "seed",
+        "sod",
+        "toro1",
+        "toro2",
+        "toro3",
+        "toro4",
+        "toro5",
+        "lax",
+        "toro1-sonic",
+    ] {
         let p = problem(case);
         let m = mirrored(&p);
         for flux in FluxName::ALL {
@@ -93,9 +111,18 @@ fn mirror_image_problems_give_mirror_image_solutions() {
                     // The exact solver's Newton iteration is not bitwise symmetric
                     // in its two sides: round-off of the iteration, 1e-12 relative.
                     let scale = 1.0 + ua.e_total.abs();
-                    assert!((ua.rho - ub.rho).abs() < 1e-12 * scale, "{case} {flux} cell {i}");
-                    assert!((ua.mom + ub.mom).abs() < 1e-12 * scale, "{case} {flux} cell {i}");
-                    assert!((ua.e_total - ub.e_total).abs() < 1e-12 * scale, "{case} {flux} cell {i}");
+                    assert!(
+                        (ua.rho - ub.rho).abs() < 1e-12 * scale,
+                        "{case} {flux} cell {i}"
+                    );
+                    assert!(
+                        (ua.mom + ub.mom).abs() < 1e-12 * scale,
+                        "{case} {flux} cell {i}"
+                    );
+                    assert!(
+                        (ua.e_total - ub.e_total).abs() < 1e-12 * scale,
+                        "{case} {flux} cell {i}"
+                    );
                 }
             }
         }
@@ -111,9 +138,16 @@ fn positivity_on_toro_tests_at_the_default_cfl() {
             for n in [100, 400] {
                 let (r, _) = solve(&p, flux, n, cfl);
                 assert!(r.failure.is_none(), "{case} {flux} n {n}: {:?}", r.failure);
-                let min_rho = r.primitives().iter().map(|w| w.rho).fold(f64::MAX, f64::min);
+                let min_rho = r
+                    .primitives()
+                    .iter()
+                    .map(|w| w.rho)
+                    .fold(f64::MAX, f64::min);
                 let min_p = r.primitives().iter().map(|w| w.p).fold(f64::MAX, f64::min);
-                assert!(min_rho > 0.0 && min_p > 0.0, "{case} {flux}: {min_rho} {min_p}");
+                assert!(
+                    min_rho > 0.0 && min_p > 0.0,
+                    "{case} {flux}: {min_rho} {min_p}"
+                );
             }
         }
     }
@@ -153,9 +187,22 @@ fn a_blow_up_stops_with_step_time_and_cell_and_keeps_the_last_good_state() {
     let p = problem("toro3");
     let gas = Gas::new(p.gamma);
     let grid = Grid::new(100, 0.0, 1.0);
-    let r = run(gas, grid, &p.initial_cells(&grid), &params(FluxName::SandersPrendergast, 3.0, p.t_end, Boundary::Transmissive));
+    let r = run(
+        gas,
+        grid,
+        &p.initial_cells(&grid),
+        &params(
+            FluxName::SandersPrendergast,
+            3.0,
+            p.t_end,
+            Boundary::Transmissive,
+        ),
+    );
     let f = r.failure.expect("CFL 3 must fail");
     assert_eq!(f.step, r.steps + 1);
     assert!(f.t > r.t && f.cell < 100);
-    assert!(r.primitives().iter().all(|w| w.is_admissible()), "the kept state is the last good one");
+    assert!(
+        r.primitives().iter().all(|w| w.is_admissible()),
+        "the kept state is the last good one"
+    );
 }

@@ -36,15 +36,33 @@ fn l1_density_bounds_and_convergence_ratios() {
         let p = problem(case);
         let (_, coarse) = solve(&p, flux, 100, cfl);
         let (_, fine) = solve(&p, flux, 400, cfl);
-        assert!(coarse.rho <= 1.05 * e100, "{case} {flux} n=100: L1(rho) {} > {e100} + 5%", coarse.rho);
-        assert!(fine.rho <= 1.05 * e400, "{case} {flux} n=400: L1(rho) {} > {e400} + 5%", fine.rho);
+        assert!(
+            coarse.rho <= 1.05 * e100,
+            "{case} {flux} n=100: L1(rho) {} > {e100} + 5%",
+            coarse.rho
+        );
+        assert!(
+            fine.rho <= 1.05 * e400,
+            "{case} {flux} n=400: L1(rho) {} > {e400} + 5%",
+            fine.rho
+        );
         // A sudden improvement is as suspicious as a regression: the errors must
         // also stay above 95% of the measured ones.
-        assert!(coarse.rho >= 0.95 * e100, "{case} {flux} n=100: L1(rho) {} far below {e100}", coarse.rho);
+        assert!(
+            coarse.rho >= 0.95 * e100,
+            "{case} {flux} n=100: L1(rho) {} far below {e100}",
+            coarse.rho
+        );
         let ratio = fine.rho / coarse.rho;
         let measured = e400 / e100;
-        assert!(ratio <= measured + 0.03, "{case} {flux}: L1(400)/L1(100) = {ratio}, measured {measured}");
-        assert!(ratio < 0.5, "{case} {flux}: ratio {ratio} says the scheme does not converge at order >= 1/2");
+        assert!(
+            ratio <= measured + 0.03,
+            "{case} {flux}: L1(400)/L1(100) = {ratio}, measured {measured}"
+        );
+        assert!(
+            ratio < 0.5,
+            "{case} {flux}: ratio {ratio} says the scheme does not converge at order >= 1/2"
+        );
     }
 }
 
@@ -56,6 +74,11 @@ fn seed_case_kinetic_schemes_are_a_little_more_diffusive_than_godunov() {
     let (_, godunov) = solve(&p, Godunov, 100, 0.8);
     for flux in [Kaniel, Maxwell, SandersPrendergast] {
         let (_, e) = solve(&p, flux, 100, 0.8);
-        assert!(e.rho > godunov.rho && e.rho < 2.0 * godunov.rho, "{flux}: {} vs godunov {}", e.rho, godunov.rho);
+        assert!(
+            e.rho > godunov.rho && e.rho < 2.0 * godunov.rho,
+            "{flux}: {} vs godunov {}",
+            e.rho,
+            godunov.rho
+        );
     }
 }

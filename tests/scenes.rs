@@ -23,7 +23,10 @@ fn toml_files(dir: &str) -> Vec<std::path::PathBuf> {
 #[test]
 fn every_scene_runs() {
     let scenes = toml_files("runs");
-    assert!(scenes.len() >= 6, "runs/ holds the seed case and the Toro tests");
+    assert!(
+        scenes.len() >= 6,
+        "runs/ holds the seed case and the Toro tests"
+    );
     for scene in scenes {
         let out = tempfile::tempdir().unwrap();
         let cli = Layer {
@@ -31,9 +34,15 @@ fn every_scene_runs() {
             ..Layer::default()
         };
         let layers = config::scene_layers(&scene, cli).unwrap_or_else(|e| panic!("{e}"));
-        let cfg = config::resolve(&layers, None).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
+        let cfg =
+            config::resolve(&layers, None).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
         let report = driver::execute(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
-        assert!(report.failures().is_empty(), "{}: {:?}", scene.display(), report.failures());
+        assert!(
+            report.failures().is_empty(),
+            "{}: {:?}",
+            scene.display(),
+            report.failures()
+        );
         for r in &report.runs {
             assert_eq!(r.t, cfg.t_end, "{} {}", scene.display(), r.flux);
             // Every shipped scene is a shock tube with transmissive ends: the
@@ -42,12 +51,25 @@ fn every_scene_runs() {
             let l1 = r.l1.expect("errors against the exact solution");
             let length = cfg.domain[1] - cfg.domain[0];
             let range = exact_density_range(&cfg);
-            assert!(l1.rho < 0.1 * range * length, "{} {}: L1(rho) {}", scene.display(), r.flux, l1.rho);
+            assert!(
+                l1.rho < 0.1 * range * length,
+                "{} {}: L1(rho) {}",
+                scene.display(),
+                r.flux,
+                l1.rho
+            );
         }
         for f in &cfg.flux {
             assert!(out.path().join(format!("{f}.csv")).is_file());
         }
-        for f in ["exact.csv", "density.png", "velocity.png", "temperature.png", "summary.json", "config.toml"] {
+        for f in [
+            "exact.csv",
+            "density.png",
+            "velocity.png",
+            "temperature.png",
+            "summary.json",
+            "config.toml",
+        ] {
             assert!(out.path().join(f).is_file(), "{}: {f}", scene.display());
         }
     }
@@ -58,7 +80,11 @@ fn exact_density_range(cfg: &config::RunConfig) -> f64 {
     let p = cfg.problem();
     let exact = ExactRiemann::new(Gas::new(p.gamma), p.left, p.right).unwrap();
     let grid = Grid::new(10_000, p.domain[0], p.domain[1]);
-    let rho: Vec<f64> = exact.sample_at(&grid.centres(), p.x0, p.t_end).iter().map(|w| w.rho).collect();
+    let rho: Vec<f64> = exact
+        .sample_at(&grid.centres(), p.x0, p.t_end)
+        .iter()
+        .map(|w| w.rho)
+        .collect();
     rho.iter().copied().fold(f64::MIN, f64::max) - rho.iter().copied().fold(f64::MAX, f64::min)
 }
 

@@ -97,23 +97,22 @@ fn half_flux(rho: f64, u: f64, a: f64, t: f64, internal: f64, m: &Moments) -> Co
     let mass = rho * (u * m.m0 + a * m.m1);
     let u2 = u * u;
     let mom = rho * (u2 * m.m0 + 2.0 * u * a * m.m1 + t * m.m2);
-    let energy = 0.5
-        * rho
-        * (u2 * u * m.m0 + 3.0 * u2 * a * m.m1 + 3.0 * u * t * m.m2 + a * t * m.m3)
-        + internal * mass;
+    let energy =
+        0.5 * rho * (u2 * u * m.m0 + 3.0 * u2 * a * m.m1 + 3.0 * u * t * m.m2 + a * t * m.m3)
+            + internal * mass;
     Conserved::new(mass, mom, energy)
 }
 
-/// `F+` and `F-` of a cell with primitive state `(rho, u, p)`, for any
+/// `F+` and `F-` of a cell with density, velocity and temperature `T = p/rho`, for any
 /// `1 < gamma <= 3` (KINETIC.md; Mandal & Deshpande, Computers & Fluids 23, 1994,
 /// eqs. for the 1D split fluxes, generalised to any half-range moments).
 ///
-/// Limits: needs `rho > 0`, `p > 0` (checked by the caller once per step).
+/// Limits: needs `rho > 0`, `T > 0` (checked by the caller once per step).
 #[inline(always)]
-pub fn split_flux<S: Splitting>(c: &SplitConstants, rho: f64, u: f64, p: f64) -> SplitFlux {
-    let t = p / rho;
-    let a = t.sqrt();
-    let s = u / a;
+pub fn split_flux<S: Splitting>(c: &SplitConstants, rho: f64, u: f64, t: f64) -> SplitFlux {
+    let inv_a = 1.0 / t.sqrt();
+    let a = t * inv_a;
+    let s = u * inv_a;
     let m = S::half_moments(s);
     let internal = c.internal_per_t * t;
     SplitFlux {
@@ -124,7 +123,7 @@ pub fn split_flux<S: Splitting>(c: &SplitConstants, rho: f64, u: f64, p: f64) ->
 
 /// `split_flux` of a primitive state.
 pub fn split_flux_of<S: Splitting>(gas: Gas, w: &Primitive) -> SplitFlux {
-    split_flux::<S>(&SplitConstants::new(gas), w.rho, w.u, w.p)
+    split_flux::<S>(&SplitConstants::new(gas), w.rho, w.u, w.p / w.rho)
 }
 
 /// The interface fluxes a user can choose: the three kinetic splittings and the
@@ -203,7 +202,11 @@ impl FluxName {
                 continue;
             }
             let f = FluxName::parse(name).ok_or_else(|| {
-                format!("unknown flux {:?}: valid are {}", name.trim(), FluxName::VALID)
+                format!(
+                    "unknown flux {:?}: valid are {}",
+                    name.trim(),
+                    FluxName::VALID
+                )
             })?;
             if !out.contains(&f) {
                 out.push(f);

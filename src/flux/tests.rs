@@ -55,13 +55,33 @@ fn check_all<S: Splitting>() {
         // Mirror symmetry, bit for bit: F-(W) = -R F+(R W).
         let m = split_flux_of::<S>(gas, &w.mirrored());
         assert_eq!(f.minus.rho, -m.plus.rho, "{} mirror mass at {w:?}", S::NAME);
-        assert_eq!(f.minus.mom, m.plus.mom, "{} mirror momentum at {w:?}", S::NAME);
-        assert_eq!(f.minus.e_total, -m.plus.e_total, "{} mirror energy at {w:?}", S::NAME);
+        assert_eq!(
+            f.minus.mom,
+            m.plus.mom,
+            "{} mirror momentum at {w:?}",
+            S::NAME
+        );
+        assert_eq!(
+            f.minus.e_total,
+            -m.plus.e_total,
+            "{} mirror energy at {w:?}",
+            S::NAME
+        );
         // Direction of the mass flux. Mathematically F+_mass >= 0 >= F-_mass;
         // deep in the tail it is the difference of two nearly equal terms, so
         // allow a rounding error of the larger term (1e-15 of the scale).
-        assert!(f.plus.rho >= -1e-15 * sc[0], "{} F+ mass {} at {w:?}", S::NAME, f.plus.rho);
-        assert!(f.minus.rho <= 1e-15 * sc[0], "{} F- mass {} at {w:?}", S::NAME, f.minus.rho);
+        assert!(
+            f.plus.rho >= -1e-15 * sc[0],
+            "{} F+ mass {} at {w:?}",
+            S::NAME,
+            f.plus.rho
+        );
+        assert!(
+            f.minus.rho <= 1e-15 * sc[0],
+            "{} F- mass {} at {w:?}",
+            S::NAME,
+            f.minus.rho
+        );
     }
 }
 
@@ -93,7 +113,11 @@ fn check_moments<S: Splitting>() {
         // Plus and minus halves make the full moments (1, 0, 1, 0); rounding
         // of terms of size ~ (s^2 + 2) phi and 1 gives 4e-16.
         for (k, (got, want)) in full.iter().zip([1.0, 0.0, 1.0, 0.0]).enumerate() {
-            assert!((got - want).abs() < 4e-16 * (1.0 + s * s), "{} M{k} at s = {s}: {got}", S::NAME);
+            assert!(
+                (got - want).abs() < 4e-16 * (1.0 + s * s),
+                "{} M{k} at s = {s}: {got}",
+                S::NAME
+            );
         }
     }
 }
@@ -160,9 +184,15 @@ fn kaniel_matches_velocity_space_integral() {
         let direct = kaniel_plus_direct(gas, &w);
         let sc = scales(gas, &w);
         // Same integral, different rounding: 1e-14 relative.
-        assert!((ours.rho - direct.rho).abs() <= 1e-14 * sc[0], "{w:?}: {ours:?} vs {direct:?}");
+        assert!(
+            (ours.rho - direct.rho).abs() <= 1e-14 * sc[0],
+            "{w:?}: {ours:?} vs {direct:?}"
+        );
         assert!((ours.mom - direct.mom).abs() <= 1e-14 * sc[1], "{w:?}");
-        assert!((ours.e_total - direct.e_total).abs() <= 1e-14 * sc[2], "{w:?}");
+        assert!(
+            (ours.e_total - direct.e_total).abs() <= 1e-14 * sc[2],
+            "{w:?}"
+        );
     }
 }
 
@@ -194,7 +224,10 @@ fn sanders_prendergast_is_steger_warming_at_gamma_3() {
         let ours = split_flux_of::<SandersPrendergast>(gas, &w).plus;
         let sw = steger_warming_plus(3.0, &w);
         let sc = scales(gas, &w);
-        assert!((ours.rho - sw.rho).abs() <= 1e-14 * sc[0], "{w:?}: {ours:?} vs {sw:?}");
+        assert!(
+            (ours.rho - sw.rho).abs() <= 1e-14 * sc[0],
+            "{w:?}: {ours:?} vs {sw:?}"
+        );
         assert!((ours.mom - sw.mom).abs() <= 1e-14 * sc[1], "{w:?}");
         assert!((ours.e_total - sw.e_total).abs() <= 1e-14 * sc[2], "{w:?}");
     }
@@ -210,7 +243,10 @@ fn supersonic_limits() {
         for mach in [2.0, 3.0, 5.0] {
             let w = Primitive::new(1.0, mach * c, 1.0);
             if w.u > 3f64.sqrt() {
-                for f in [split_flux_of::<Kaniel>(gas, &w), split_flux_of::<SandersPrendergast>(gas, &w)] {
+                for f in [
+                    split_flux_of::<Kaniel>(gas, &w),
+                    split_flux_of::<SandersPrendergast>(gas, &w),
+                ] {
                     assert_eq!(f.minus, Conserved::default(), "gamma {gamma} Mach {mach}");
                     let full = gas.flux(&w);
                     assert!(f.plus.max_abs_diff(&full) < 1e-14 * full.e_total.abs());

@@ -30,10 +30,16 @@ pub fn params(flux: FluxName, cfl: f64, t_end: f64, b: Boundary) -> RunParams {
 pub fn solve(p: &RiemannProblem, flux: FluxName, n: usize, cfl: f64) -> (RunResult, L1Errors) {
     let gas = Gas::new(p.gamma);
     let grid = Grid::new(n, p.domain[0], p.domain[1]);
-    let r = run(gas, grid, &p.initial_cells(&grid), &params(flux, cfl, p.t_end, Boundary::Transmissive));
-    let exact = ExactRiemann::new(gas, p.left, p.right)
-        .unwrap()
-        .sample_at(&grid.centres(), p.x0, p.t_end);
+    let r = run(
+        gas,
+        grid,
+        &p.initial_cells(&grid),
+        &params(flux, cfl, p.t_end, Boundary::Transmissive),
+    );
+    let exact =
+        ExactRiemann::new(gas, p.left, p.right)
+            .unwrap()
+            .sample_at(&grid.centres(), p.x0, p.t_end);
     let e = l1_errors(grid.dx, &r.primitives(), &exact);
     (r, e)
 }

@@ -1,0 +1,234 @@
+//! The command line as a user meets it: files, headers, exit codes, messages.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn kfvs(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kfvs"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn csv_rows(path: &Path) -> (Vec<String>, usize) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header = r.headers().unwrap().iter().map(str::to_string).collect();
+    (header, r.records().count())
+}
+
+#[test]
+fn the_headline_command_writes_every_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o = kfvs(&[
+        "riemann",
+        "--flux",
+        "kaniel",
+        "--n",
+        "100",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("L1_rho") && stdout.contains("kaniel"),
+        "{stdout}"
+    );
+    for f in ["kaniel.csv", "exact.csv"] {
+        let (header, rows) = csv_rows(&out.join(f));
+        assert_eq!(&header[..5], ["x", "rho", "u", "p", "T"], "{f}");
+        assert_eq!(rows, 100, "{f}");
+    }
+    for f in ["density.png", "velocity.png", "temperature.png"] {
+        let bytes = std::fs::read(out.join(f)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let run = &summary["runs"][0];
+    assert_eq!(run["flux"], "kaniel");
+    assert_eq!(run["status"], "ok");
+    assert!(run["l1"]["rho"].as_f64().unwrap() > 0.0);
+    assert!(run["steps"].as_u64().unwrap() > 0);
+    let config = std::fs::read_to_string(out.join("config.toml")).unwrap();
+    assert!(
+        config.contains("flux = [\"kaniel\"]") && config.contains("n = 100"),
+        "{config}"
+    );
+}
+
+#[test]
+fn a_scene_file_with_flags_over_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let o = kfvs(&[
+        "run",
+        "runs/seed.toml",
+        "--n",
+        "60",
+        "--flux",
+        "sp,godunov",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = csv_rows(&out.join("sanders-prendergast.csv"));
+    assert_eq!(rows, 60, "--n overrides the scene's n");
+    assert!(out.join("godunov.csv").is_file());
+    assert!(
+        !out.join("kaniel.csv").exists(),
+        "--flux overrides the scheme's list"
+    );
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x");
+    let out = out.to_str().unwrap();
+    let broken = dir.path().join("broken.toml");
+    std::fs::write(&broken, "n = [oops\n").unwrap();
+    let unknown = dir.path().join("unknown.toml");
+    std::fs::write(&unknown, "n = 10\nwibble = 3\n").unwrap();
+    let blocked = dir.path().join("file");
+    std::fs::write(&blocked, "").unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["riemann", "--left", "-1,0,1", "--out", out],
+            "density rho = -1",
+        ),
+        (
+            vec!["riemann", "--right", "1,0,0", "--out", out],
+            "pressure p = 0",
+        ),
+        (
+            vec!["riemann", "--case", "sod", "--gamma", "1.0", "--out", out],
+            "gamma = 1",
+        ),
+        (
+            vec![
+                "riemann", "--gamma", "3.5", "--flux", "maxwell", "--out", out,
+            ],
+            "gamma <= 3",
+        ),
+        (vec!["riemann", "--n", "1", "--out", out], "n = 1"),
+        (vec!["riemann", "--cfl", "0", "--out", out], "cfl = 0"),
+        (vec!["riemann", "--cfl", "-0.5", "--out", out], "cfl = -0.5"),
+        (vec!["riemann", "--t-end", "0", "--out", out], "t-end = 0"),
+        (vec!["riemann", "--x0", "1.5", "--out", out], "x0 = 1.5"),
+        (
+            vec!["riemann", "--domain", "1,0", "--out", out],
+            "domain = 1,0",
+        ),
+        (
+            vec!["riemann", "--flux", "nonsense", "--out", out],
+            "valid are kaniel",
+        ),
+        (
+            vec!["riemann", "--case", "nonsense", "--out", out],
+            "seed, sod",
+        ),
+        (
+            vec!["riemann", "--boundary", "sticky", "--out", out],
+            "sticky",
+        ),
+        (
+            vec!["riemann", "--boundary", "periodic,reflective", "--out", out],
+            "both sides",
+        ),
+        (vec!["riemann", "--left", "1,0", "--out", out], "RHO,U,P"),
+        (
+            vec!["riemann", "--out", blocked.to_str().unwrap()],
+            "output folder",
+        ),
+        (vec!["run", broken.to_str().unwrap()], "broken.toml:1"),
+        (
+            vec!["run", unknown.to_str().unwrap()],
+            "unknown.toml:2: unknown field `wibble`",
+        ),
+        (vec!["run", "no-such-scene.toml"], "no-such-scene.toml"),
+        (vec!["bench", "--flux", "nonsense"], "nonsense"),
+        (vec!["bench", "--n", "1"], "--n = 1"),
+    ];
+    for (args, word) in cases {
+        let o = kfvs(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "kfvs {args:?}: {err}");
+        assert!(!err.contains("panicked"), "kfvs {args:?}: {err}");
+        assert!(
+            err.contains(word),
+            "kfvs {args:?}: message does not name {word:?}: {err}"
+        );
+        assert_eq!(
+            err.trim()
+                .lines()
+                .filter(|l| l.starts_with("error"))
+                .count(),
+            1,
+            "one line: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_run_that_blows_up_exits_3_and_keeps_its_last_good_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let o = kfvs(&[
+        "riemann",
+        "--case",
+        "toro3",
+        "--flux",
+        "godunov",
+        "--cfl",
+        "1.6",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("warning: cfl = 1.6"),
+        "a CFL above 1 is warned about: {err}"
+    );
+    assert!(
+        err.contains("step") && err.contains("cell") && err.contains("t = "),
+        "{err}"
+    );
+    let (_, rows) = csv_rows(&out.join("godunov.csv"));
+    assert_eq!(rows, 100);
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"failed\""), "{summary}");
+}
+
+#[test]
+fn bench_prints_cells_per_second() {
+    let o = kfvs(&[
+        "bench",
+        "--flux",
+        "maxwell",
+        "--n",
+        "2000",
+        "--steps",
+        "5",
+        "--repeats",
+        "3",
+        "--threads",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = String::from_utf8_lossy(&o.stdout);
+    let rate: f64 = line
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("cells_per_s="))
+        .expect("cells_per_s=<number>")
+        .parse()
+        .unwrap();
+    assert!(rate > 0.0, "{line}");
+}
