@@ -10,7 +10,9 @@
 //!
 //! No system fonts are used: the text font (DejaVu Sans) is embedded in the
 //! binary and registered with `plotters` on first use. Its licence is in
-//! `assets/fonts/DejaVu-LICENSE.txt`.
+//! `assets/fonts/DejaVu-LICENSE.txt`. Text is laid out here from the font's
+//! own metrics and drawn glyph by glyph, because plotters 0.3.7's ab_glyph
+//! renderer drops each glyph's side bearing and spaces letters unevenly.
 //!
 //! Nothing is printed; every failure is returned as a [`PlotError`].
 
@@ -19,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 /// How a series is drawn.
@@ -68,14 +70,6 @@ static FONT_BYTES: &[u8] = include_bytes!(concat!(
     "/assets/fonts/DejaVuSans.ttf"
 ));
 
-/// Registers the embedded font once; `false` if it could not be parsed.
-fn font_ready() -> bool {
-    static DONE: OnceLock<bool> = OnceLock::new();
-    *DONE.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT_BYTES).is_ok()
-    })
-}
-
 const FONT: &str = "sans-serif";
 
 /// Black for the reference series, then matplotlib's tab10 (less its grey).
@@ -104,8 +98,8 @@ const SHAPES: [Shape; 4] = [Shape::Circle, Shape::Triangle, Shape::Cross, Shape:
 
 /// Draw the figure as a PNG of width x height pixels (default use: 1000 x 700).
 ///
-/// The image format follows the extension of `path`, which should be `.png`.
-/// Sizes below 100 x 100 are refused.
+/// `path` must end in `.png`; sizes below 100 x 100 are refused. On error no
+/// partial file is left behind.
 pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
     let err = |msg: String| PlotError::Draw {
         path: path.to_path_buf(),
@@ -113,6 +107,12 @@ pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()
     };
     if width < 100 || height < 100 {
         return Err(err(format!("image size {width}x{height} is too small")));
+    }
+    if !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        return Err(err("the file name must end in .png".into()));
     }
     let (Some(xr), Some(yr)) = (
         axis_range(fig, fig.log_x, fig.log_y, true),
@@ -122,16 +122,21 @@ pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()
             title: fig.title.clone(),
         });
     };
-    if !font_ready() {
+    let Some(metrics) = font() else {
         return Err(err("the embedded font could not be loaded".into()));
-    }
+    };
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     let scale = (f64::from(width) / 1000.0)
         .min(f64::from(height) / 700.0)
         .clamp(0.4, 4.0);
-    render(fig, &root, xr, yr, scale)
-        .and_then(|()| root.present())
-        .map_err(|e| err(e.to_string()))
+    let result = render(fig, &root, metrics, xr, yr, scale).and_then(|()| root.present());
+    if let Err(e) = result {
+        // The backend saves what it has when dropped; leave no partial file.
+        drop(root);
+        let _ = std::fs::remove_file(path);
+        return Err(err(e.to_string()));
+    }
+    Ok(())
 }
 
 /// Whether a coordinate may be plotted on a (log or linear) axis.
@@ -181,8 +186,9 @@ fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Ra
             None => Some((v, v)),
             Some((a, b)) => Some((a.min(v), b.max(v))),
         })?;
-    let span = hi - lo;
-    let (lo, hi) = if span <= 1e-12 * lo.abs().max(hi.abs()) {
+    // Half the span, which cannot overflow.
+    let half = hi / 2.0 - lo / 2.0;
+    let (a, b) = if half <= 0.5e-12 * lo.abs().max(hi.abs()) {
         // Constant data: give the axis a visible extent around the value.
         let pad = if log {
             0.3 // about a factor of 2 either way
@@ -193,13 +199,20 @@ fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Ra
         };
         (lo - pad, hi + pad)
     } else {
-        (lo - 0.05 * span, hi + 0.05 * span)
+        (lo - 0.1 * half, hi + 0.1 * half)
     };
-    Some(if log {
-        10f64.powf(lo)..10f64.powf(hi)
+    // Where the padding overflows (or underflows to zero on a log axis),
+    // keep the data's own bound.
+    let (a, b) = if log {
+        (10f64.powf(a), 10f64.powf(b))
     } else {
-        lo..hi
-    })
+        (a, b)
+    };
+    let ok = |v: f64| v.is_finite() && (!log || v > 0.0);
+    let unlog = |v: f64| if log { 10f64.powf(v) } else { v };
+    let a = if ok(a) { a } else { unlog(lo) };
+    let b = if ok(b) { b } else { unlog(hi) };
+    (ok(a) && ok(b) && a < b).then_some(a..b)
 }
 
 /// A 1, 2 or 5 times a power of ten, giving about `target` steps over `span`.
@@ -221,7 +234,11 @@ fn nice_step(span: f64, target: usize) -> f64 {
 
 /// Multiples of a nice step inside `[lo, hi]`, with their labels.
 fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<(f64, String)> {
-    let step = nice_step(hi - lo, target);
+    let step = if (hi - lo).is_finite() {
+        nice_step(hi - lo, target)
+    } else {
+        nice_step(hi / 2.0 - lo / 2.0, (target / 2).max(1))
+    };
     if !(step.is_finite() && step > 0.0) {
         return Vec::new();
     }
@@ -234,17 +251,46 @@ fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<(f64, String)> {
         .map(|k| if k == 0 { 0.0 } else { k as f64 * step })
         .collect();
     let max_abs = ticks.iter().fold(0f64, |m, t| m.max(t.abs()));
-    let scientific = max_abs >= 1e5 || max_abs < 1e-3;
-    let decimals = (-(step.log10() + 1e-9).floor()).max(0.0) as usize;
-    ticks
-        .into_iter()
-        .map(|t| {
-            let label = if scientific {
-                sci(t)
+    let label: Box<dyn Fn(f64) -> String> = if max_abs >= 1e5 || (max_abs > 0.0 && max_abs < 1e-3) {
+        // A common power of ten: 0.5×10⁶, 1.0×10⁶, 1.5×10⁶.
+        let e = (max_abs.log10() + 1e-9).floor() as i32;
+        let f = 10f64.powi(e);
+        let decimals = (-((step / f).log10() + 1e-9).floor()).max(0.0) as usize;
+        Box::new(move |t| {
+            if t == 0.0 {
+                "0".into()
             } else {
-                format!("{t:.decimals$}")
-            };
-            (t, label)
+                format!("{:.decimals$}×10{}", t / f, superscript(e))
+            }
+        })
+    } else {
+        let decimals = (-(step.log10() + 1e-9).floor()).max(0.0) as usize;
+        Box::new(move |t| format!("{t:.decimals$}"))
+    };
+    ticks.into_iter().map(|t| (t, minus(&label(t)))).collect()
+}
+
+/// `s` with typographic minus signs.
+fn minus(s: &str) -> String {
+    s.replace('-', "\u{2212}")
+}
+
+/// The digits of `e` as superscripts.
+fn superscript(e: i32) -> String {
+    e.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            _ => '⁹',
         })
         .collect()
 }
@@ -253,6 +299,9 @@ fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<(f64, String)> {
 fn log_ticks(lo: f64, hi: f64, target: usize) -> (Vec<(f64, String)>, Vec<f64>) {
     let (a, b) = (lo.log10(), hi.log10());
     let span = b - a;
+    if !(span.is_finite() && span > 0.0) {
+        return (Vec::new(), Vec::new());
+    }
     let inside = |v: f64| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9);
     const ALL: [f64; 8] = [2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
     let (major_m, minor_m): (&[f64], &[f64]) = if span >= 2.5 {
@@ -263,7 +312,7 @@ fn log_ticks(lo: f64, hi: f64, target: usize) -> (Vec<(f64, String)>, Vec<f64>) 
         (&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], &[])
     };
     // Over many decades, label only every `every`-th one.
-    let every = ((span / target.max(1) as f64).ceil() as i32).max(1);
+    let every = (nice_step(span, target).ceil() as i32).max(1);
     let (mut major, mut minor) = (Vec::new(), Vec::new());
     for d in (a.floor() as i32)..=(b.ceil() as i32) {
         let p = 10f64.powi(d);
@@ -271,7 +320,7 @@ fn log_ticks(lo: f64, hi: f64, target: usize) -> (Vec<(f64, String)>, Vec<f64>) 
             if inside(p) {
                 if d.rem_euclid(every) == 0 {
                     major.push(p);
-                } else {
+                } else if span <= 40.0 {
                     minor.push(p);
                 }
             }
@@ -302,40 +351,14 @@ fn shortest(v: f64) -> String {
     format!("{rounded}")
 }
 
-/// Shortest scientific form with at most 7 significant digits: `2.5e-4`.
-fn sci(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let rounded: f64 = format!("{v:.6e}").parse().unwrap_or(v);
-    format!("{rounded:e}")
-}
-
 /// `10⁻⁴` or `5×10⁻⁴` for a positive `v`.
 fn power_label(v: f64) -> String {
     let e = (v.log10() + 1e-9).floor() as i32;
     let m: f64 = format!("{:.6e}", v / 10f64.powi(e)).parse().unwrap_or(1.0);
-    let sup: String = e
-        .to_string()
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            '0' => '⁰',
-            '1' => '¹',
-            '2' => '²',
-            '3' => '³',
-            '4' => '⁴',
-            '5' => '⁵',
-            '6' => '⁶',
-            '7' => '⁷',
-            '8' => '⁸',
-            _ => '⁹',
-        })
-        .collect();
     if m == 1.0 {
-        format!("10{sup}")
+        format!("10{}", superscript(e))
     } else {
-        format!("{m}×10{sup}")
+        format!("{m}×10{}", superscript(e))
     }
 }
 
@@ -383,7 +406,8 @@ impl Axis {
         if self.log {
             (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10())
         } else {
-            (v - self.lo) / (self.hi - self.lo)
+            // Halved so that even a range of +-f64::MAX does not overflow.
+            (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
         }
     }
 }
@@ -424,6 +448,274 @@ type Area<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
 type DrawResult =
     Result<(), DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
 
+// ---------------------------------------------------------------------------
+// Text layout.
+//
+// plotters 0.3.7's ab_glyph renderer places every glyph's ink box at the pen
+// position, dropping the glyph's left side bearing, which makes the letter
+// spacing visibly uneven. So text is laid out here from the font's own
+// metrics (cmap, hmtx, kern tables) and drawn one glyph at a time, each at
+// the position its bearing asks for.
+
+/// Horizontal metrics of the embedded TrueType font.
+struct Metrics {
+    data: &'static [u8],
+    /// Offset of the format-4 (Unicode BMP) cmap subtable.
+    cmap: usize,
+    hmtx: usize,
+    n_hmetrics: usize,
+    /// Offset of the first kerning pair and the number of pairs.
+    kern: Option<(usize, usize)>,
+    /// Ascender and descender distance in font units: ab_glyph's pixel size
+    /// maps this height to `size` pixels.
+    height: f64,
+    ascender: f64,
+}
+
+fn be_u16(d: &[u8], o: usize) -> Option<u16> {
+    Some(u16::from_be_bytes([*d.get(o)?, *d.get(o + 1)?]))
+}
+
+fn be_i16(d: &[u8], o: usize) -> Option<i16> {
+    be_u16(d, o).map(|v| v as i16)
+}
+
+fn be_u32(d: &[u8], o: usize) -> Option<u32> {
+    Some(u32::from_be_bytes([
+        *d.get(o)?,
+        *d.get(o + 1)?,
+        *d.get(o + 2)?,
+        *d.get(o + 3)?,
+    ]))
+}
+
+impl Metrics {
+    fn parse(data: &'static [u8]) -> Option<Self> {
+        let n_tables = usize::from(be_u16(data, 4)?);
+        let table = |tag: &[u8; 4]| {
+            (0..n_tables).find_map(|i| {
+                let rec = 12 + 16 * i;
+                if data.get(rec..rec + 4)? == tag {
+                    be_u32(data, rec + 8).map(|o| o as usize)
+                } else {
+                    None
+                }
+            })
+        };
+        let hhea = table(b"hhea")?;
+        let ascender = f64::from(be_i16(data, hhea + 4)?);
+        let descender = f64::from(be_i16(data, hhea + 6)?);
+        let n_hmetrics = usize::from(be_u16(data, hhea + 34)?);
+        let hmtx = table(b"hmtx")?;
+        let cm = table(b"cmap")?;
+        let cmap = (0..usize::from(be_u16(data, cm + 2)?)).find_map(|i| {
+            let rec = cm + 4 + 8 * i;
+            let (p, e) = (be_u16(data, rec)?, be_u16(data, rec + 2)?);
+            let sub = cm + be_u32(data, rec + 4)? as usize;
+            ((p == 3 && e == 1 || p == 0 && e == 3) && be_u16(data, sub)? == 4).then_some(sub)
+        })?;
+        // Version 0 'kern' table whose first subtable is format 0, horizontal.
+        let kern = table(b"kern").and_then(|k| {
+            let sub = k + 4;
+            let coverage = be_u16(data, sub + 4)?;
+            (be_u16(data, k)? == 0 && coverage & 0xff07 == 0x0001)
+                .then_some((sub + 14, usize::from(be_u16(data, sub + 6)?)))
+        });
+        (n_hmetrics > 0 && ascender > descender).then_some(Self {
+            data,
+            cmap,
+            hmtx,
+            n_hmetrics,
+            kern,
+            height: ascender - descender,
+            ascender,
+        })
+    }
+
+    /// Glyph index of `c` (0, the missing glyph, if the font lacks it).
+    fn glyph(&self, c: char) -> u16 {
+        self.glyph_opt(c).unwrap_or(0)
+    }
+
+    fn glyph_opt(&self, c: char) -> Option<u16> {
+        let code = u16::try_from(u32::from(c)).ok()?;
+        let d = self.data;
+        let seg_x2 = usize::from(be_u16(d, self.cmap + 6)?);
+        let ends = self.cmap + 14;
+        let starts = ends + seg_x2 + 2;
+        let deltas = starts + seg_x2;
+        let offsets = deltas + seg_x2;
+        // First segment whose end code is >= code.
+        let (mut lo, mut hi) = (0, seg_x2 / 2);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if be_u16(d, ends + 2 * mid)? < code {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        let i = lo;
+        let start = be_u16(d, starts + 2 * i)?;
+        if code < start {
+            return None;
+        }
+        let delta = be_u16(d, deltas + 2 * i)?;
+        let ro = usize::from(be_u16(d, offsets + 2 * i)?);
+        if ro == 0 {
+            return Some(code.wrapping_add(delta));
+        }
+        let g = be_u16(d, offsets + 2 * i + ro + 2 * usize::from(code - start))?;
+        (g != 0).then(|| g.wrapping_add(delta))
+    }
+
+    /// Advance width and left side bearing of glyph `g`, in font units.
+    fn h_metrics(&self, g: u16) -> (f64, f64) {
+        let g = usize::from(g);
+        let d = self.data;
+        let n = self.n_hmetrics;
+        let (adv, lsb) = if g < n {
+            (
+                be_u16(d, self.hmtx + 4 * g),
+                be_i16(d, self.hmtx + 4 * g + 2),
+            )
+        } else {
+            (
+                be_u16(d, self.hmtx + 4 * (n - 1)),
+                be_i16(d, self.hmtx + 4 * n + 2 * (g - n)),
+            )
+        };
+        (f64::from(adv.unwrap_or(0)), f64::from(lsb.unwrap_or(0)))
+    }
+
+    /// Kerning between glyphs `l` and `r`, in font units.
+    fn kerning(&self, l: u16, r: u16) -> f64 {
+        let Some((base, n)) = self.kern else {
+            return 0.0;
+        };
+        let key = (u32::from(l) << 16) | u32::from(r);
+        let (mut lo, mut hi) = (0, n);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            let Some(k) = be_u32(self.data, base + 6 * mid) else {
+                return 0.0;
+            };
+            match k.cmp(&key) {
+                std::cmp::Ordering::Less => lo = mid + 1,
+                std::cmp::Ordering::Greater => hi = mid,
+                std::cmp::Ordering::Equal => {
+                    return f64::from(be_i16(self.data, base + 6 * mid + 4).unwrap_or(0));
+                }
+            }
+        }
+        0.0
+    }
+
+    /// Ink start of each glyph along the line and the total advance, in
+    /// pixels, for text of pixel size `size`.
+    fn layout(&self, text: &str, size: f64) -> (Vec<(char, f64)>, f64) {
+        let k = size / self.height;
+        let mut pen = 0.0;
+        let mut prev = None;
+        let mut out = Vec::with_capacity(text.len());
+        for c in text.chars() {
+            let g = self.glyph(c);
+            if let Some(p) = prev {
+                pen += self.kerning(p, g) * k;
+            }
+            let (adv, lsb) = self.h_metrics(g);
+            out.push((c, pen + lsb * k));
+            pen += adv * k;
+            prev = Some(g);
+        }
+        (out, pen)
+    }
+
+    fn width(&self, text: &str, size: f64) -> f64 {
+        self.layout(text, size).1
+    }
+}
+
+/// The embedded font, registered with plotters, and its metrics; `None` if
+/// it could not be loaded.
+fn font() -> Option<&'static Metrics> {
+    static FONT_STATE: OnceLock<Option<Metrics>> = OnceLock::new();
+    FONT_STATE
+        .get_or_init(|| {
+            plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).ok()?;
+            Metrics::parse(FONT_BYTES)
+        })
+        .as_ref()
+}
+
+/// Alignment of a text line relative to its anchor.
+#[derive(Clone, Copy)]
+enum Align {
+    Start,
+    Middle,
+    End,
+}
+
+impl Align {
+    fn offset(self, extent: f64) -> f64 {
+        match self {
+            Align::Start => 0.0,
+            Align::Middle => -extent / 2.0,
+            Align::End => -extent,
+        }
+    }
+}
+
+/// A line of text to draw.
+struct Label<'t> {
+    text: &'t str,
+    size: f64,
+    color: RGBColor,
+    /// Alignment along the reading direction.
+    along: Align,
+    /// Alignment across it: `Start` puts the top of the text box (of height
+    /// `size`) at the anchor.
+    across: Align,
+    /// Read bottom to top (a y-axis label).
+    upward: bool,
+}
+
+/// Draws `l` anchored at `at`, glyph by glyph.
+fn draw_label(root: &Area, m: &Metrics, l: &Label, at: (i32, i32)) -> DrawResult {
+    let (glyphs, width) = m.layout(l.text, l.size);
+    let s0 = l.along.offset(width);
+    // plotters puts the baseline size/2 below the text position.
+    let baseline = l.across.offset(l.size) + m.ascender * l.size / m.height;
+    let across = baseline - l.size / 2.0;
+    let mut style = TextStyle::from((FONT, l.size).into_font()).color(&l.color);
+    if l.upward {
+        style = style.transform(FontTransform::Rotate270);
+    }
+    let mut buf = [0u8; 4];
+    for (c, ink) in glyphs {
+        if c.is_whitespace() {
+            continue;
+        }
+        // The glyph's ink box starts at the whole pixel below its bearing.
+        let along = (s0 + ink).floor();
+        let (w, h) = root.dim_in_pixel();
+        let inside = |p: (i32, i32)| p.0 >= 0 && p.1 >= 0 && p.0 < w as i32 && p.1 < h as i32;
+        let pos = if l.upward {
+            (at.0 + across.round() as i32, at.1 - along as i32)
+        } else {
+            (at.0 + along as i32, at.1 + across.round() as i32)
+        };
+        if !inside(pos) {
+            continue; // plotters would pile clipped glyphs up at the edge
+        }
+        root.draw(&Text::new(&*c.encode_utf8(&mut buf), pos, style.clone()))?;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// Legend.
+
 /// What a legend entry shows for one series.
 #[derive(Clone, Copy)]
 struct Glyph {
@@ -433,56 +725,40 @@ struct Glyph {
     color: RGBColor,
     shape: Shape,
     r: i32,
-    half: i32,
     marker_w: u32,
 }
 
-/// Legend sample starting at `(x, y)`: a short line and/or a marker. All
-/// parts are always present (so the element has one concrete type); unused
-/// ones are transparent.
-fn legend_glyph<'e, DB: DrawingBackend + 'e>(
-    x: i32,
-    y: i32,
-    g: Glyph,
-) -> impl IntoDynElement<'e, DB, (i32, i32)> {
-    let off: ShapeStyle = TRANSPARENT.filled();
-    let pick = |shape: Shape, on: ShapeStyle| {
-        if g.has_markers && shape == g.shape {
-            on
-        } else {
-            off
-        }
-    };
+/// Draws a marker of `shape` centred at pixel `c`.
+fn draw_marker(root: &Area, g: &Glyph, c: (i32, i32)) -> DrawResult {
     let fill = g.color.filled();
-    let c = (g.half, 0);
-    let line = if g.has_line { g.line_style } else { off };
-    EmptyElement::at((x, y))
-        + PathElement::new(vec![(0, 0), (2 * g.half, 0)], line)
-        + Circle::new(c, g.r as u32, pick(Shape::Circle, fill))
-        + TriangleMarker::new(c, g.r as u32 + 1, pick(Shape::Triangle, fill))
-        + Cross::new(
+    let r = g.r;
+    match g.shape {
+        Shape::Circle => root.draw(&Circle::new(c, r as u32, fill)),
+        Shape::Triangle => root.draw(&TriangleMarker::new(c, r as u32 + 1, fill)),
+        Shape::Cross => root.draw(&Cross::new(
             c,
-            g.r as u32,
-            pick(Shape::Cross, g.color.stroke_width(g.marker_w)),
-        )
-        + Rectangle::new(
-            [(c.0 - g.r, -g.r), (c.0 + g.r, g.r)],
-            pick(Shape::Square, fill),
-        )
+            r as u32 + 1,
+            g.color.stroke_width(g.marker_w),
+        )),
+        Shape::Square => root.draw(&Rectangle::new(
+            [(c.0 - r, c.1 - r), (c.0 + r, c.1 + r)],
+            fill,
+        )),
+    }
 }
 
 /// Top-left corner (in plot-area pixels) for a legend box of `size`: the
-/// corner that covers the fewest data points and line samples, upper right
-/// first among equals.
+/// candidate place that covers the fewest data points and line samples,
+/// upper right first among equals.
 fn legend_corner(
     fig: &Figure,
     xa: &Axis,
     ya: &Axis,
-    area: (u32, u32),
+    area: (i32, i32),
     size: (i32, i32),
     inset: i32,
 ) -> (i32, i32) {
-    let (aw, ah) = (area.0 as i32, area.1 as i32);
+    let (aw, ah) = area;
     let (bw, bh) = size;
     let to_px = |(x, y): (f64, f64)| {
         (
@@ -542,82 +818,117 @@ fn legend_corner(
     best
 }
 
-fn render(fig: &Figure, root: &Area, xr: Range<f64>, yr: Range<f64>, scale: f64) -> DrawResult {
-    let px = move |v: f64| (v * scale).round().max(1.0) as u32;
-    let pt = move |v: f64| v * scale;
-    let label_style = TextStyle::from((FONT, pt(15.0)).into_font());
-    let desc_style = TextStyle::from((FONT, pt(19.0)).into_font());
-    let legend_style = TextStyle::from((FONT, pt(16.0)).into_font());
+// ---------------------------------------------------------------------------
+// The figure.
+
+fn render(
+    fig: &Figure,
+    root: &Area,
+    m: &Metrics,
+    xr: Range<f64>,
+    yr: Range<f64>,
+    scale: f64,
+) -> DrawResult {
+    let sz = move |v: f64| v * scale;
+    let px = move |v: f64| (v * scale).round().max(1.0) as i32;
+    let (title_size, tick_size, desc_size, legend_size) = (sz(26.0), sz(15.0), sz(19.0), sz(16.0));
+    let text_color = RGBColor(0, 0, 0);
+    let label = |text, size, along, across, upward| Label {
+        text,
+        size,
+        color: text_color,
+        along,
+        across,
+        upward,
+    };
 
     root.fill(&WHITE)?;
     let (w, h) = root.dim_in_pixel();
-    let n_x = (f64::from(w) / (110.0 * scale)).clamp(3.0, 10.0) as usize;
-    let n_y = (f64::from(h) / (80.0 * scale)).clamp(3.0, 10.0) as usize;
+    let (w, h) = (w as i32, h as i32);
+    let n_x = (f64::from(w) / sz(110.0)).clamp(3.0, 10.0) as usize;
+    let n_y = (f64::from(h) / sz(80.0)).clamp(3.0, 10.0) as usize;
     let xa = Axis::new(xr, fig.log_x, n_x);
     let ya = Axis::new(yr, fig.log_y, n_y);
 
-    // Room on the left for the widest y tick label and the rotated y label.
-    let mut label_w = 0;
-    for (_, s) in &ya.major {
-        label_w = label_w.max(root.estimate_text_size(s, &label_style)?.0);
+    // Layout, from the outside in.
+    let margin = px(16.0);
+    let (major_len, minor_len, tick_gap) = (px(6.0), px(3.0), px(4.0));
+    let y_label_w = ya
+        .major
+        .iter()
+        .map(|(_, s)| m.width(s, tick_size))
+        .fold(0.0, f64::max)
+        .ceil() as i32;
+    let x_label_half = xa
+        .major
+        .iter()
+        .map(|(_, s)| m.width(s, tick_size))
+        .fold(0.0, f64::max)
+        .ceil() as i32
+        / 2;
+    let top = if fig.title.is_empty() {
+        margin + px(8.0)
+    } else {
+        margin + title_size.ceil() as i32 + px(14.0)
+    };
+    let x_desc_h = if fig.x_label.is_empty() {
+        0
+    } else {
+        desc_size.ceil() as i32 + px(8.0)
+    };
+    let y_desc_w = if fig.y_label.is_empty() {
+        0
+    } else {
+        desc_size.ceil() as i32 + px(12.0)
+    };
+    let bottom = h - margin - x_desc_h - tick_size.ceil() as i32 - major_len - tick_gap;
+    let left = margin + y_desc_w + y_label_w + major_len + tick_gap;
+    let right = w - margin.max(x_label_half + px(4.0));
+    if right - left < 20 || bottom - top < 20 {
+        // Too little room for a plot: leave the image blank.
+        return Ok(());
     }
-    let desc_h = if fig.y_label.is_empty() { 0 } else { px(26.0) };
-    let y_area = label_w + px(14.0) + desc_h + px(6.0);
-    let x_area = px(34.0) + if fig.x_label.is_empty() { 0 } else { px(28.0) };
+    let (pw, ph) = ((right - left) as u32, (bottom - top) as u32);
+    let plot_area = root.clone().shrink((left, top), (pw, ph));
+    let mut chart = ChartBuilder::on(&plot_area).build_cartesian_2d(xa.clone(), ya.clone())?;
+    let coord = chart.as_coord_spec().clone();
+    let to_px = |x: f64, y: f64| coord.translate(&(x, y));
+    let (x_lo, x_hi, y_lo, y_hi) = (xa.lo, xa.hi, ya.lo, ya.hi);
+    let (frame_l, frame_b) = to_px(x_lo, y_lo);
+    let (frame_r, frame_t) = to_px(x_hi, y_hi);
 
-    let mut builder = ChartBuilder::on(root);
-    builder
-        .margin(px(16.0))
-        .margin_right(px(30.0))
-        .x_label_area_size(x_area)
-        .y_label_area_size(y_area);
-    if !fig.title.is_empty() {
-        builder.caption(&fig.title, (FONT, pt(26.0)));
-    }
-    let mut chart = builder.build_cartesian_2d(xa.clone(), ya.clone())?;
-
-    // Grid: light minor lines, then major lines.
-    let (x0, x1, y0, y1) = (xa.lo, xa.hi, ya.lo, ya.hi);
+    // Grid: light minor lines, then major ones.
     let minor_style = RGBColor(236, 236, 236).stroke_width(1);
-    let major_style = RGBColor(208, 208, 208).stroke_width(1);
-    chart.draw_series(
-        xa.minor
-            .iter()
-            .map(|&t| PathElement::new(vec![(t, y0), (t, y1)], minor_style)),
-    )?;
-    chart.draw_series(
-        ya.minor
-            .iter()
-            .map(|&t| PathElement::new(vec![(x0, t), (x1, t)], minor_style)),
-    )?;
-    chart.draw_series(
-        xa.major
-            .iter()
-            .map(|&(t, _)| PathElement::new(vec![(t, y0), (t, y1)], major_style)),
-    )?;
-    chart.draw_series(
-        ya.major
-            .iter()
-            .map(|&(t, _)| PathElement::new(vec![(x0, t), (x1, t)], major_style)),
-    )?;
+    let major_style = RGBColor(210, 210, 210).stroke_width(1);
+    for (ticks, style) in [
+        (xa.minor.clone(), minor_style),
+        (xa.major.iter().map(|t| t.0).collect(), major_style),
+    ] {
+        chart.draw_series(
+            ticks
+                .into_iter()
+                .map(|t| PathElement::new(vec![(t, y_lo), (t, y_hi)], style)),
+        )?;
+    }
+    for (ticks, style) in [
+        (ya.minor.clone(), minor_style),
+        (ya.major.iter().map(|t| t.0).collect(), major_style),
+    ] {
+        chart.draw_series(
+            ticks
+                .into_iter()
+                .map(|t| PathElement::new(vec![(x_lo, t), (x_hi, t)], style)),
+        )?;
+    }
 
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(fig.x_label.as_str())
-        .y_desc(fig.y_label.as_str())
-        .axis_desc_style(desc_style)
-        .label_style(label_style)
-        .axis_style(BLACK.stroke_width(1))
-        .set_all_tick_mark_size(px(5.0))
-        .draw()?;
-
-    let mut legend_labels = Vec::new();
+    // Data.
+    let mut legend = Vec::new();
     let mut n_marked = 0usize;
     let r = px(3.0);
     for (i, s) in fig.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let line_style = color.stroke_width(if i == 0 { px(3.0) } else { px(2.0) });
+        let line_w = if i == 0 { px(3.0) } else { px(2.0) } as u32;
+        let line_style = color.stroke_width(line_w);
         let has_line = matches!(s.style, Style::Line | Style::LineMarkers);
         let has_markers = matches!(s.style, Style::Markers | Style::LineMarkers);
         let shape = SHAPES[n_marked % SHAPES.len()];
@@ -630,75 +941,141 @@ fn render(fig: &Figure, root: &Area, xr: Range<f64>, yr: Range<f64>, scale: f64)
             line_style,
             color,
             shape,
-            r: r as i32,
-            half: px(14.0) as i32,
-            marker_w: px(2.0),
+            r,
+            marker_w: px(2.0) as u32,
         };
-        // Only the first drawn part of a series carries its legend entry.
-        let mut pending = !s.label.is_empty();
         if has_line {
             for seg in segments(s, fig.log_x, fig.log_y) {
-                let anno = chart.draw_series(LineSeries::new(seg, line_style))?;
-                if pending {
-                    anno.label(s.label.as_str())
-                        .legend(move |(x, y)| legend_glyph(x, y, glyph));
-                    legend_labels.push(s.label.as_str());
-                    pending = false;
-                }
+                chart.draw_series(LineSeries::new(seg, line_style))?;
             }
         }
         if has_markers {
-            let pts = valid_points(s, fig.log_x, fig.log_y);
-            let fill = color.filled();
-            let thin = color.stroke_width(px(2.0));
-            let anno = match shape {
-                Shape::Circle => chart.draw_series(pts.map(|p| Circle::new(p, r, fill)))?,
-                Shape::Triangle => {
-                    chart.draw_series(pts.map(|p| TriangleMarker::new(p, r + 1, fill)))?
-                }
-                Shape::Cross => chart.draw_series(pts.map(|p| Cross::new(p, r + 1, thin)))?,
-                Shape::Square => chart.draw_series(pts.map(|p| {
-                    let h = r as i32;
-                    EmptyElement::at(p) + Rectangle::new([(-h, -h), (h, h)], fill)
-                }))?,
-            };
-            if pending {
-                anno.label(s.label.as_str())
-                    .legend(move |(x, y)| legend_glyph(x, y, glyph));
-                legend_labels.push(s.label.as_str());
+            for (x, y) in valid_points(s, fig.log_x, fig.log_y) {
+                draw_marker(root, &glyph, to_px(x, y))?;
             }
+        }
+        if !s.label.is_empty() {
+            legend.push((s.label.as_str(), glyph));
         }
     }
 
-    // Frame the plot on all four sides.
-    chart.draw_series(std::iter::once(PathElement::new(
-        vec![(x0, y1), (x1, y1), (x1, y0)],
-        BLACK.stroke_width(1),
-    )))?;
+    // Frame, tick marks and tick labels.
+    let axis_style = BLACK.stroke_width(1);
+    root.draw(&Rectangle::new(
+        [(frame_l, frame_t), (frame_r, frame_b)],
+        axis_style,
+    ))?;
+    for (t, major) in xa
+        .major
+        .iter()
+        .map(|t| (t.0, true))
+        .chain(xa.minor.iter().map(|&t| (t, false)))
+    {
+        let x = to_px(t, y_lo).0;
+        let len = if major { major_len } else { minor_len };
+        root.draw(&PathElement::new(
+            vec![(x, frame_b), (x, frame_b + len)],
+            axis_style,
+        ))?;
+    }
+    for (t, major) in ya
+        .major
+        .iter()
+        .map(|t| (t.0, true))
+        .chain(ya.minor.iter().map(|&t| (t, false)))
+    {
+        let y = to_px(x_lo, t).1;
+        let len = if major { major_len } else { minor_len };
+        root.draw(&PathElement::new(
+            vec![(frame_l - len, y), (frame_l, y)],
+            axis_style,
+        ))?;
+    }
+    for (t, s) in &xa.major {
+        let at = (to_px(*t, y_lo).0, frame_b + major_len + tick_gap);
+        draw_label(
+            root,
+            m,
+            &label(s, tick_size, Align::Middle, Align::Start, false),
+            at,
+        )?;
+    }
+    for (t, s) in &ya.major {
+        let at = (frame_l - major_len - tick_gap, to_px(x_lo, *t).1);
+        draw_label(
+            root,
+            m,
+            &label(s, tick_size, Align::End, Align::Middle, false),
+            at,
+        )?;
+    }
 
-    if !legend_labels.is_empty() {
-        let margin = px(10.0) as i32;
-        let glyph_area = px(40.0) as i32;
-        let mut text = MultiLineText::<_, &str>::new((0, 0), &legend_style);
-        for l in &legend_labels {
-            text.push_line(*l);
+    // Title and axis labels, centred on the plot.
+    let mid_x = (frame_l + frame_r) / 2;
+    let mid_y = (frame_t + frame_b) / 2;
+    if !fig.title.is_empty() {
+        // A title too wide for the image is shrunk, down to half size.
+        let room = f64::from(w - 2 * margin);
+        let natural = m.width(&fig.title, title_size);
+        let size = title_size * (room / natural).clamp(0.5, 1.0);
+        let l = label(&fig.title, size, Align::Middle, Align::Start, false);
+        // Centred on the plot, but kept inside the image if it can be.
+        let half = (natural * size / title_size / 2.0).ceil() as i32;
+        let x = if 2 * half >= w - 2 * margin {
+            w / 2
+        } else {
+            mid_x.clamp(margin + half, w - margin - half)
+        };
+        draw_label(root, m, &l, (x, margin))?;
+    }
+    if !fig.x_label.is_empty() {
+        let l = label(&fig.x_label, desc_size, Align::Middle, Align::End, false);
+        draw_label(root, m, &l, (mid_x, h - margin))?;
+    }
+    if !fig.y_label.is_empty() {
+        let l = label(&fig.y_label, desc_size, Align::Middle, Align::Start, true);
+        draw_label(root, m, &l, (margin, mid_y))?;
+    }
+
+    // Legend.
+    if !legend.is_empty() {
+        let pad = px(9.0);
+        let sample_w = px(30.0);
+        let gap = px(10.0);
+        let row_h = (legend_size * 1.4).round() as i32;
+        let text_w = legend
+            .iter()
+            .map(|(s, _)| m.width(s, legend_size))
+            .fold(0.0, f64::max)
+            .ceil() as i32;
+        let size = (
+            2 * pad + sample_w + gap + text_w,
+            2 * pad + row_h * legend.len() as i32 - (row_h - legend_size.round() as i32) / 2,
+        );
+        let area = (frame_r - frame_l, frame_b - frame_t);
+        let (cx, cy) = legend_corner(fig, &xa, &ya, area, size, px(10.0));
+        let (bx, by) = (frame_l + cx, frame_t + cy);
+        let box_corners = [(bx, by), (bx + size.0, by + size.1)];
+        root.draw(&Rectangle::new(box_corners, WHITE.mix(0.85).filled()))?;
+        root.draw(&Rectangle::new(
+            box_corners,
+            RGBColor(160, 160, 160).stroke_width(1),
+        ))?;
+        for (k, (text, g)) in legend.iter().enumerate() {
+            let y = by + pad + row_h * k as i32 + legend_size.round() as i32 / 2 + 1;
+            let x = bx + pad;
+            if g.has_line {
+                root.draw(&PathElement::new(
+                    vec![(x, y), (x + sample_w, y)],
+                    g.line_style,
+                ))?;
+            }
+            if g.has_markers {
+                draw_marker(root, g, (x + sample_w / 2, y))?;
+            }
+            let l = label(text, legend_size, Align::Start, Align::Middle, false);
+            draw_label(root, m, &l, (x + sample_w + gap, y))?;
         }
-        let (tw, th) = text.estimate_dimension().unwrap_or((
-            px(150.0) as i32,
-            (legend_labels.len() as u32 * px(20.0)) as i32,
-        ));
-        let size = (tw + glyph_area + 2 * margin, th + 2 * margin);
-        let area = chart.plotting_area().dim_in_pixel();
-        let (lx, ly) = legend_corner(fig, &xa, &ya, area, size, px(10.0) as i32);
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::Coordinate(lx, ly))
-            .margin(margin)
-            .legend_area_size(glyph_area)
-            .label_font(legend_style.clone())
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .draw()?;
     }
     Ok(())
 }
@@ -707,10 +1084,25 @@ fn render(fig: &Figure, root: &Area, xr: Range<f64>, yr: Range<f64>, scale: f64)
 mod tests {
     use super::*;
 
-    fn scratch_dir(name: &str) -> PathBuf {
+    /// A fresh directory under the system temp dir, removed when dropped.
+    struct TempDir(PathBuf);
+
+    impl TempDir {
+        fn join(&self, name: impl AsRef<Path>) -> PathBuf {
+            self.0.join(name)
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    fn scratch_dir(name: &str) -> TempDir {
         let d = std::env::temp_dir().join(format!("kfvs-plot-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&d).expect("create temp dir");
-        d
+        TempDir(d)
     }
 
     /// Width and height from the IHDR chunk, after checking the signature.
@@ -782,7 +1174,8 @@ mod tests {
     fn draws_three_series_png() {
         let d = data(100);
         let fig = shock_figure(&d);
-        let path = scratch_dir("three").join("shock.png");
+        let dir = scratch_dir("three");
+        let path = dir.join("shock.png");
         draw_png(&fig, &path, 1000, 700).expect("draw");
         assert_eq!(png_size(&path), (1000, 700));
         draw_png(&fig, &path, 640, 480).expect("draw smaller");
@@ -825,7 +1218,8 @@ mod tests {
         let (h, e1, mut e2) = convergence_data();
         e2[2] = 0.0; // skipped on a log axis
         let fig = convergence_figure(&h, &e1, &e2);
-        let path = scratch_dir("loglog").join("conv.png");
+        let dir = scratch_dir("loglog");
+        let path = dir.join("conv.png");
         draw_png(&fig, &path, 800, 600).expect("draw");
         assert_eq!(png_size(&path), (800, 600));
     }
@@ -890,7 +1284,8 @@ mod tests {
     fn bad_path_is_an_error() {
         let d = data(20);
         let fig = shock_figure(&d);
-        let path = scratch_dir("bad").join("no/such/dir/plot.png");
+        let dir = scratch_dir("bad");
+        let path = dir.join("no/such/dir/plot.png");
         match draw_png(&fig, &path, 400, 300) {
             Err(PlotError::Draw { path: p, msg }) => {
                 assert_eq!(p, path);
@@ -919,7 +1314,8 @@ mod tests {
             log_x: false,
             log_y: false,
         };
-        let path = scratch_dir("nan").join("nan.png");
+        let dir = scratch_dir("nan");
+        let path = dir.join("nan.png");
         match draw_png(&fig, &path, 400, 300) {
             Err(PlotError::NoData { title }) => assert_eq!(title, "empty"),
             other => panic!("expected NoData, got {other:?}"),
@@ -961,12 +1357,96 @@ mod tests {
         ));
     }
 
-    /// Renders example PNGs next to Cargo.toml for a visual check:
-    /// `cargo test -- --ignored render_example`.
+    #[test]
+    fn extreme_inputs_do_not_panic() {
+        let dir = scratch_dir("extreme");
+        let huge = [-1e308, 0.0, 1e308];
+        let tiny = [5e-324, 1e-300, 1e300];
+        let mismatched = [1.0, 2.0];
+        for (i, (x, y, log)) in [
+            (&huge[..], &huge[..], false),
+            (&tiny[..], &tiny[..], true),
+            (&huge[..], &mismatched[..], false),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let fig = Figure {
+                title: "a very long title ".repeat(20),
+                x_label: "x".into(),
+                y_label: "y".into(),
+                series: vec![Series {
+                    label: "l".repeat(300),
+                    x,
+                    y,
+                    style: Style::LineMarkers,
+                }],
+                log_x: log,
+                log_y: log,
+            };
+            for (w, h) in [(100, 100), (1000, 700)] {
+                let path = dir.join(format!("e{i}_{w}.png"));
+                draw_png(&fig, &path, w, h).expect("draw");
+                assert_eq!(png_size(&path), (w, h));
+            }
+        }
+    }
+
+    #[test]
+    fn bad_size_or_extension_is_an_error() {
+        let d = data(10);
+        let fig = shock_figure(&d);
+        let dir = scratch_dir("ext");
+        for (name, w, h) in [("a.jpg", 400, 300), ("noext", 400, 300), ("b.png", 0, 300)] {
+            let path = dir.join(name);
+            assert!(matches!(
+                draw_png(&fig, &path, w, h),
+                Err(PlotError::Draw { .. })
+            ));
+            assert!(!path.exists());
+        }
+        draw_png(&fig, &dir.join("c.PNG"), 400, 300).expect("upper-case extension");
+    }
+
+    #[test]
+    fn tick_labels() {
+        let t = linear_ticks(-1.05, 1.05, 8);
+        let labels: Vec<&str> = t.iter().map(|(_, s)| s.as_str()).collect();
+        assert_eq!(labels, ["\u{2212}1.0", "\u{2212}0.5", "0.0", "0.5", "1.0"]);
+        let t = linear_ticks(0.0, 2.1e6, 8);
+        assert_eq!(t[1].1, "0.5×10⁶");
+        let (major, minor) = log_ticks(2e-5, 0.2, 8);
+        let labels: Vec<&str> = major.iter().map(|(_, s)| s.as_str()).collect();
+        assert_eq!(labels, ["10⁻⁴", "10⁻³", "10⁻²", "10⁻¹"]);
+        assert_eq!(minor.len(), 8 * 4 + 1);
+        let (major, _) = log_ticks(0.003, 0.11, 8);
+        let labels: Vec<&str> = major.iter().map(|(_, s)| s.as_str()).collect();
+        assert_eq!(labels, ["0.005", "0.01", "0.02", "0.05", "0.1"]);
+    }
+
+    #[test]
+    fn text_layout_matches_plotters() {
+        let m = font().expect("embedded font");
+        for c in ['A', 'g', 'ρ', '×', '⁻', '⁴'] {
+            assert_ne!(m.glyph(c), 0, "glyph for {c:?}");
+        }
+        for s in ["Grid convergence", "KFVS, 1st order", "AV Te 10⁻⁴ 5×10³"] {
+            let ours = m.width(s, 100.0);
+            let theirs = (FONT, 100.0).into_font().box_size(s).expect("layout").0;
+            assert!(
+                (ours - f64::from(theirs)).abs() <= 2.0,
+                "{s}: {ours} vs {theirs}"
+            );
+        }
+    }
+
+    /// Renders example PNGs into `$TMPDIR/kfvs-plot-examples` for a visual
+    /// check: `cargo test -- --ignored render_example`.
     #[test]
     #[ignore]
     fn render_example() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let root = std::env::temp_dir().join("kfvs-plot-examples");
+        std::fs::create_dir_all(&root).expect("temp dir");
         let d = data(100);
         draw_png(&shock_figure(&d), &root.join("example.png"), 1000, 700).expect("draw");
         let (h, e1, e2) = convergence_data();
