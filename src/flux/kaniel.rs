@@ -50,12 +50,7 @@ impl Splitting for Kaniel {
         let m = upper(-l);
         HalfMoments {
             plus,
-            minus: Moments {
-                m0: m.m0,
-                m1: -m.m1,
-                m2: m.m2,
-                m3: -m.m3,
-            },
+            minus: m.mirrored(),
         }
     }
 }

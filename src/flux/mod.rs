@@ -44,6 +44,19 @@ pub struct Moments {
     pub m3: f64,
 }
 
+impl Moments {
+    /// `(-1)^k M_k`: the moments of the mirror-image half (`xi -> -xi`).
+    #[inline(always)]
+    pub fn mirrored(self) -> Self {
+        Self {
+            m0: self.m0,
+            m1: -self.m1,
+            m2: self.m2,
+            m3: -self.m3,
+        }
+    }
+}
+
 /// Moments of both halves, `xi > -s` (`plus`) and `xi < -s` (`minus`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HalfMoments {

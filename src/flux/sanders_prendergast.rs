@@ -62,12 +62,7 @@ impl Splitting for SandersPrendergast {
         let m = beams(step(-s + SQRT3), step(-s), step(-s - SQRT3));
         HalfMoments {
             plus,
-            minus: Moments {
-                m0: m.m0,
-                m1: -m.m1,
-                m2: m.m2,
-                m3: -m.m3,
-            },
+            minus: m.mirrored(),
         }
     }
 }
