@@ -11,20 +11,20 @@
 //!
 //! The smaller of `M0+`, `M0-` is taken from `erfc(|s|/sqrt2)/2` (accurate to a few
 //! ulp, also deep in the tail) and the larger as `1 -` it, so the two halves are
-//! exact mirror images and sum to 1 to round-off. `erfc` is [`crate::special::erfc`],
-//! a branch-light implementation tested against libm.
+//! exact mirror images and sum to 1 to round-off. `erfc` and `phi` are the
+//! branch-free [`crate::special::erfc_nonneg`] and
+//! [`crate::special::normal_density`] (within 1 ulp, tested against libm and
+//! mpmath), so the cell loop vectorizes.
 //!
 //! The support is unbounded, so the one-cell restriction of the three-point
 //! scheme can only hold for most molecules: the time step counts speeds up to
 //! `|u| + 3 sqrt(T)` (99.73% of the molecules; the usual EFM convention).
 
 use super::{HalfMoments, Moments, Splitting};
-use crate::special::erfc;
+use crate::special::{erfc_nonneg, normal_density};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Maxwell;
-
-const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
 
 impl Splitting for Maxwell {
     const NAME: &'static str = "maxwell";
@@ -33,8 +33,8 @@ impl Splitting for Maxwell {
 
     #[inline(always)]
     fn half_moments(s: f64) -> HalfMoments {
-        let phi = FRAC_1_SQRT_2PI * (-0.5 * s * s).exp();
-        let small = 0.5 * erfc(s.abs() * std::f64::consts::FRAC_1_SQRT_2);
+        let phi = normal_density(s);
+        let small = 0.5 * erfc_nonneg(s.abs() * std::f64::consts::FRAC_1_SQRT_2);
         let big = 1.0 - small;
         let (m0_plus, m0_minus) = if s >= 0.0 { (big, small) } else { (small, big) };
         let s_phi = s * phi;
