@@ -12,11 +12,14 @@ use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::grid::Grid;
+use crate::scheme::{LimiterName, Order};
 use crate::solver::{self, RunParams};
 
 #[derive(Debug, Clone, Copy)]
 pub struct BenchParams {
     pub flux: FluxName,
+    pub order: Order,
+    pub limiter: LimiterName,
     pub n: usize,
     pub steps: usize,
     pub threads: usize,
@@ -46,12 +49,16 @@ pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize)> {
     let grid = Grid::new(p.n, problem.domain[0], problem.domain[1]);
     let initial = problem.initial_cells(&grid);
     let params = RunParams {
-        flux: p.flux,
-        cfl: 0.8,
-        t_end: f64::INFINITY,
-        boundaries: Boundaries::both(Boundary::Transmissive),
+        order: p.order,
+        limiter: p.limiter,
         threads: p.threads,
         max_steps: Some(p.steps),
+        ..RunParams::new(
+            p.flux,
+            0.8,
+            f64::INFINITY,
+            Boundaries::both(Boundary::Transmissive),
+        )
     };
     let mut rates = Vec::with_capacity(p.repeats);
     let mut steps = 0;
@@ -75,8 +82,9 @@ pub fn run(p: &BenchParams) -> Result<String> {
         0.5 * (rates[rates.len() / 2 - 1] + rates[rates.len() / 2])
     };
     Ok(format!(
-        "flux={} n={} steps={} threads={} repeats={} cells_per_s={:.4e} min={:.4e} max={:.4e} ns_per_cell={:.2}",
+        "flux={} order={} n={} steps={} threads={} repeats={} cells_per_s={:.4e} min={:.4e} max={:.4e} ns_per_cell={:.2}",
         p.flux,
+        p.order.number(),
         p.n,
         steps,
         p.threads,

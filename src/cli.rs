@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::bench::{self, BenchParams};
-use crate::config::{self, FluxList, Layer};
+use crate::config::{self, FluxList, Layer, OrderList};
 use crate::driver;
 use crate::error::KfvsError;
 use crate::flux::FluxName;
+use crate::scheme::{LimiterName, Order};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -70,6 +71,12 @@ pub struct ProblemArgs {
     /// Flux or comma-separated fluxes: kaniel, maxwell, sanders-prendergast, godunov, or all.
     #[arg(long, value_name = "NAME[,NAME...]|all")]
     pub flux: Option<String>,
+    /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
+    #[arg(long, value_name = "1|2|1,2")]
+    pub order: Option<String>,
+    /// Slope limiter at second order: minmod, van-leer, mc, superbee.
+    #[arg(long)]
+    pub limiter: Option<String>,
     /// Boundary: transmissive, reflective, periodic, or LEFT,RIGHT.
     #[arg(long)]
     pub boundary: Option<String>,
@@ -98,6 +105,8 @@ impl ProblemArgs {
             n: self.n,
             cfl: self.cfl,
             flux: self.flux.clone().map(FluxList::One),
+            order: self.order.clone().map(OrderList::Text),
+            limiter: self.limiter.clone(),
             boundary: self.boundary.clone(),
             threads: self.threads,
             out: self.out.clone(),
@@ -120,6 +129,12 @@ pub struct BenchArgs {
     /// Threads (K > 1 uses rayon).
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
+    /// Spatial order, 1 or 2.
+    #[arg(long, default_value_t = 1)]
+    pub order: u8,
+    /// Slope limiter at second order.
+    #[arg(long, default_value = "van-leer")]
+    pub limiter: String,
     /// Timed repeats; the median is reported.
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
@@ -180,8 +195,16 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
                     KfvsError::invalid("--flux", &args.flux, format!("one of {}", FluxName::VALID))
                 })
                 .map_err(no_output)?;
+            let order = Order::from_number(args.order)
+                .ok_or_else(|| KfvsError::invalid("--order", args.order, "1 or 2"))
+                .map_err(no_output)?;
+            let limiter = LimiterName::parse(&args.limiter)
+                .ok_or_else(|| KfvsError::invalid("--limiter", &args.limiter, LimiterName::VALID))
+                .map_err(no_output)?;
             let params = BenchParams {
                 flux,
+                order,
+                limiter,
                 n: args.n,
                 steps: args.steps,
                 threads: args.threads,

@@ -18,6 +18,7 @@ use crate::cases::{self, RiemannProblem};
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Primitive;
+use crate::scheme::{LimiterName, Order};
 
 /// Largest number of cells a 1D run accepts: the state and its double buffer
 /// take 48 bytes a cell, so this is about 4.8 GB.
@@ -48,6 +49,55 @@ impl FluxList {
     }
 }
 
+/// Orders in a file: `2` or `[1, 2]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum OrderList {
+    One(i64),
+    Many(Vec<i64>),
+    /// From the command line: `"1,2"`.
+    Text(String),
+}
+
+impl OrderList {
+    fn text(&self) -> String {
+        match self {
+            OrderList::One(o) => o.to_string(),
+            OrderList::Many(v) => format!("{v:?}"),
+            OrderList::Text(s) => format!("{s:?}"),
+        }
+    }
+
+    fn parse(&self) -> std::result::Result<Vec<Order>, String> {
+        let numbers: Vec<i64> = match self {
+            OrderList::One(o) => vec![*o],
+            OrderList::Many(v) => v.clone(),
+            OrderList::Text(s) => s
+                .split(',')
+                .map(|p| {
+                    p.trim()
+                        .parse::<i64>()
+                        .map_err(|_| format!("{:?} is not 1 or 2", p.trim()))
+                })
+                .collect::<std::result::Result<_, _>>()?,
+        };
+        let mut out = Vec::new();
+        for n in numbers {
+            let o = u8::try_from(n)
+                .ok()
+                .and_then(Order::from_number)
+                .ok_or_else(|| format!("order {n}: valid orders are 1 and 2 (or a list, 1,2)"))?;
+            if !out.contains(&o) {
+                out.push(o);
+            }
+        }
+        if out.is_empty() {
+            return Err("empty order list: valid orders are 1 and 2".into());
+        }
+        Ok(out)
+    }
+}
+
 /// One layer of configuration: every key optional. The keys of a scene file.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -68,6 +118,10 @@ pub struct Layer {
     pub n: Option<usize>,
     pub cfl: Option<f64>,
     pub flux: Option<FluxList>,
+    /// Spatial order(s): 1, 2 or both.
+    pub order: Option<OrderList>,
+    /// Slope limiter of second order.
+    pub limiter: Option<String>,
     pub boundary: Option<String>,
     pub threads: Option<usize>,
     /// Output folder (relative to the working directory).
@@ -81,6 +135,8 @@ pub struct SchemeFile {
     pub description: Option<String>,
     pub flux: Option<FluxList>,
     pub cfl: Option<f64>,
+    pub order: Option<OrderList>,
+    pub limiter: Option<String>,
 }
 
 /// The effective configuration of a run, after all layers.
@@ -97,6 +153,8 @@ pub struct RunConfig {
     pub n: usize,
     pub cfl: f64,
     pub flux: Vec<FluxName>,
+    pub order: Vec<u8>,
+    pub limiter: LimiterName,
     pub boundary: String,
     pub threads: usize,
     pub out: PathBuf,
@@ -105,6 +163,13 @@ pub struct RunConfig {
 }
 
 impl RunConfig {
+    pub fn orders(&self) -> Vec<Order> {
+        self.order
+            .iter()
+            .filter_map(|&o| Order::from_number(o))
+            .collect()
+    }
+
     pub fn problem(&self) -> RiemannProblem {
         RiemannProblem {
             gamma: self.gamma,
@@ -198,6 +263,8 @@ impl Origin {
 pub struct SourcedLayer {
     layer: Layer,
     fluxes: Option<Vec<FluxName>>,
+    orders: Option<Vec<Order>>,
+    limiter: Option<LimiterName>,
     origin: Origin,
 }
 
@@ -226,6 +293,8 @@ impl SourcedLayer {
             description: scheme.description,
             flux: scheme.flux,
             cfl: scheme.cfl,
+            order: scheme.order,
+            limiter: scheme.limiter,
             ..Layer::default()
         };
         Self::checked(
@@ -349,6 +418,23 @@ impl SourcedLayer {
         if let Some(b) = &layer.boundary {
             Boundaries::parse(b).map_err(|msg| KfvsError::invalid(name("boundary"), b, msg))?;
         }
+        let orders = match &layer.order {
+            Some(list) => Some(
+                list.parse()
+                    .map_err(|msg| KfvsError::invalid(name("order"), list.text(), msg))?,
+            ),
+            None => None,
+        };
+        let limiter = match &layer.limiter {
+            Some(l) => Some(LimiterName::parse(l).ok_or_else(|| {
+                KfvsError::invalid(
+                    name("limiter"),
+                    format!("{l:?}"),
+                    format!("valid limiters are {}", LimiterName::VALID),
+                )
+            })?),
+            None => None,
+        };
         let fluxes = match &layer.flux {
             Some(list) => Some(
                 list.parse()
@@ -359,6 +445,8 @@ impl SourcedLayer {
         Ok(Self {
             layer,
             fluxes,
+            orders,
+            limiter,
             origin,
         })
     }
@@ -386,6 +474,8 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
         n: DEFAULT_N,
         cfl: DEFAULT_CFL,
         flux: FluxName::ALL.to_vec(),
+        order: vec![1],
+        limiter: LimiterName::VanLeer,
         boundary: "transmissive".into(),
         threads: DEFAULT_THREADS,
         out: PathBuf::new(),
@@ -405,6 +495,12 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
         }
         if let Some(f) = &l.fluxes {
             cfg.flux = f.clone();
+        }
+        if let Some(o) = &l.orders {
+            cfg.order = o.iter().map(|o| o.number()).collect();
+        }
+        if let Some(lim) = l.limiter {
+            cfg.limiter = lim;
         }
         cfg.sources.push(l.origin.label());
     }

@@ -6,11 +6,22 @@ use crate::analysis::{l1_errors, L1Errors};
 use crate::boundary::Boundary;
 use crate::config::RunConfig;
 use crate::error::{KfvsError, Result};
+use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
 use crate::output::{self, FluxSummary, Profile, Summary};
 use crate::riemann::ExactRiemann;
+use crate::scheme::Order;
 use crate::solver::{run, RunParams, RunResult};
+
+/// The name of a method in file names, tables and CSV: the flux at first
+/// order, `<flux>-o2` at second order.
+pub fn method_label(flux: FluxName, order: Order) -> String {
+    match order {
+        Order::First => flux.to_string(),
+        Order::Second => format!("{flux}-o2"),
+    }
+}
 
 /// What a run did, for printing.
 #[derive(Debug, Clone)]
@@ -32,8 +43,8 @@ impl Report {
             self.config.gamma
         );
         s += &format!(
-            "{:<20} {:>7} {:>10} {:>12} {:>12} {:>12} {:>12}  status\n",
-            "flux", "steps", "wall_ms", "L1_rho", "L1_u", "L1_p", "L1_T"
+            "{:<22} {:>7} {:>10} {:>12} {:>12} {:>12} {:>12}  status\n",
+            "method", "steps", "wall_ms", "L1_rho", "L1_u", "L1_p", "L1_T"
         );
         for r in &self.runs {
             let e = |f: fn(&L1Errors) -> f64| {
@@ -42,8 +53,8 @@ impl Report {
                     .unwrap_or(format!("{:>12}", "-"))
             };
             s += &format!(
-                "{:<20} {:>7} {:>10.2} {} {} {} {}  {}\n",
-                r.flux,
+                "{:<22} {:>7} {:>10.2} {} {} {} {}  {}\n",
+                r.method,
                 r.steps,
                 r.wall_seconds * 1e3,
                 e(|l| l.rho),
@@ -62,7 +73,7 @@ impl Report {
     pub fn failures(&self) -> Vec<String> {
         self.runs
             .iter()
-            .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", r.flux)))
+            .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", r.method)))
             .collect()
     }
 }
@@ -93,22 +104,29 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
     let mut results: Vec<RunResult> = Vec::new();
     let mut runs = Vec::new();
     let start_totals = crate::grid::State::from_primitive(gas, &initial).totals(grid.dx);
-    for &flux in &cfg.flux {
+    let methods = cfg
+        .orders()
+        .into_iter()
+        .flat_map(|o| cfg.flux.iter().map(move |&f| (f, o)));
+    for (flux, order) in methods {
         let params = RunParams {
-            flux,
-            cfl: cfg.cfl,
-            t_end: problem.t_end,
-            boundaries,
+            order,
+            limiter: cfg.limiter,
             threads: cfg.threads,
-            max_steps: None,
+            ..RunParams::new(flux, cfg.cfl, problem.t_end, boundaries)
         };
+        let method = method_label(flux, order);
         let result = run(gas, grid, &initial, &params);
         let cells = result.primitives();
-        output::write_profile(&cfg.out.join(format!("{flux}.csv")), gas, &x, &cells)?;
+        output::write_profile(&cfg.out.join(format!("{method}.csv")), gas, &x, &cells)?;
         let end = result.state.totals(grid.dx);
         let change = end - start_totals;
         runs.push(FluxSummary {
+            method,
             flux: flux.to_string(),
+            order: order.number(),
+            limiter: (order == Order::Second).then(|| cfg.limiter.to_string()),
+            fallbacks: result.fallbacks,
             status: if result.failure.is_some() {
                 "failed"
             } else {
@@ -159,9 +177,15 @@ fn write_figures(
     let cells: Vec<Vec<Primitive>> = results.iter().map(RunResult::primitives).collect();
     let labels: Vec<String> = results
         .iter()
-        .map(|r| match r.failure {
-            None => r.flux.to_string(),
-            Some(_) => format!("{} (failed at t = {:.4})", r.flux, r.t),
+        .map(|r| {
+            let name = match r.order {
+                Order::First => r.flux.to_string(),
+                Order::Second => format!("{} (2nd order, {})", r.flux, cfg.limiter),
+            };
+            match r.failure {
+                None => name,
+                Some(_) => format!("{name} (failed at t = {:.4})", r.t),
+            }
         })
         .collect();
     let profiles: Vec<Profile<'_>> = labels

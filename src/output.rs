@@ -52,7 +52,14 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
 /// The record of one flux's run in `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct FluxSummary {
+    /// `<flux>` at first order, `<flux>-o2` at second order (the CSV's name).
+    pub method: String,
     pub flux: String,
+    pub order: u8,
+    /// The limiter, at second order.
+    pub limiter: Option<String>,
+    /// Cell-stages whose reconstruction fell back to first order.
+    pub fallbacks: u64,
     /// `ok` or `failed`.
     pub status: String,
     pub steps: usize,

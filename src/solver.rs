@@ -6,20 +6,30 @@
 //! molecular speed (`sqrt3` for kaniel and sanders-prendergast, `3` for maxwell),
 //! or `sqrt(gamma)` for godunov, where it is the usual `|u| + c` (Toro eq. 6.17).
 //! CFL = 1 is then the one-cell limit of each method. The last step is cut so
-//! that the run lands exactly on `t_end`.
+//! that the run lands exactly on `t_end`. Second order takes the same time step
+//! (SSP-RK2 has SSP coefficient 1) and two forward-Euler stages per step.
 
 use std::time::Instant;
 
 use crate::boundary::Boundaries;
+use crate::flux::Splitting;
 use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast};
 use crate::gas::{Gas, Primitive};
 use crate::grid::{Grid, State};
-use crate::scheme::{advance, FaceKernel, GodunovKernel, Measure, SplitKernel};
+use crate::scheme::limiter::{Limiter, Minmod, MonotonizedCentral, Superbee, VanLeer};
+use crate::scheme::{
+    advance, FaceKernel, GodunovKernel, LimiterName, Measure, MusclGodunovKernel, MusclSplitKernel,
+    Order, SplitKernel,
+};
 
 /// Numerical parameters of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunParams {
     pub flux: FluxName,
+    /// First order (three-point) or second order (MUSCL + SSP-RK2).
+    pub order: Order,
+    /// Slope limiter of the second-order reconstruction.
+    pub limiter: LimiterName,
     pub cfl: f64,
     pub t_end: f64,
     pub boundaries: Boundaries,
@@ -27,6 +37,30 @@ pub struct RunParams {
     pub threads: usize,
     /// Stop after this many steps even before `t_end` (benchmarks).
     pub max_steps: Option<usize>,
+}
+
+impl RunParams {
+    /// First order, transmissive, one thread, no step limit.
+    pub fn new(flux: FluxName, cfl: f64, t_end: f64, boundaries: Boundaries) -> Self {
+        Self {
+            flux,
+            order: Order::First,
+            limiter: LimiterName::VanLeer,
+            cfl,
+            t_end,
+            boundaries,
+            threads: 1,
+            max_steps: None,
+        }
+    }
+
+    pub fn second_order(self, limiter: LimiterName) -> Self {
+        Self {
+            order: Order::Second,
+            limiter,
+            ..self
+        }
+    }
 }
 
 /// Where and how a run stopped on a non-physical state.
@@ -58,6 +92,7 @@ impl std::fmt::Display for Failure {
 #[derive(Debug, Clone)]
 pub struct RunResult {
     pub flux: FluxName,
+    pub order: Order,
     pub grid: Grid,
     pub gas: Gas,
     /// Last good state (ghosts included).
@@ -67,6 +102,8 @@ pub struct RunResult {
     /// Completed steps.
     pub steps: usize,
     pub wall_seconds: f64,
+    /// Cell-stages whose reconstruction fell back to first order.
+    pub fallbacks: u64,
     pub failure: Option<Failure>,
 }
 
@@ -100,19 +137,80 @@ pub fn run(gas: Gas, grid: Grid, initial: &[Primitive], params: &RunParams) -> R
     run_state(gas, grid, start, params)
 }
 
-/// Pick the monomorphized loop once per run.
+/// Pick the monomorphized loop once per run: flux x order x limiter.
 fn run_state(gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult {
     match params.flux {
-        FluxName::Kaniel => time_loop(&SplitKernel::<Kaniel>::new(gas), gas, grid, start, params),
-        FluxName::Maxwell => time_loop(&SplitKernel::<Maxwell>::new(gas), gas, grid, start, params),
-        FluxName::SandersPrendergast => time_loop(
-            &SplitKernel::<SandersPrendergast>::new(gas),
+        FluxName::Kaniel => run_splitting::<Kaniel>(gas, grid, start, params),
+        FluxName::Maxwell => run_splitting::<Maxwell>(gas, grid, start, params),
+        FluxName::SandersPrendergast => {
+            run_splitting::<SandersPrendergast>(gas, grid, start, params)
+        }
+        FluxName::Godunov => match params.order {
+            Order::First => time_loop(&GodunovKernel::new(gas), gas, grid, start, params),
+            Order::Second => by_limiter(params.limiter, GodunovFactory, gas, grid, start, params),
+        },
+    }
+}
+
+fn run_splitting<S: Splitting>(
+    gas: Gas,
+    grid: Grid,
+    start: State,
+    params: &RunParams,
+) -> RunResult {
+    match params.order {
+        Order::First => time_loop(&SplitKernel::<S>::new(gas), gas, grid, start, params),
+        Order::Second => by_limiter(
+            params.limiter,
+            SplitFactory::<S>(std::marker::PhantomData),
             gas,
             grid,
             start,
             params,
         ),
-        FluxName::Godunov => time_loop(&GodunovKernel::new(gas), gas, grid, start, params),
+    }
+}
+
+/// Makes the second-order kernel of one flux for a limiter type.
+trait KernelFactory {
+    fn run<L: Limiter>(&self, gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult;
+}
+
+struct SplitFactory<S>(std::marker::PhantomData<S>);
+
+impl<S: Splitting> KernelFactory for SplitFactory<S> {
+    fn run<L: Limiter>(&self, gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult {
+        time_loop(
+            &MusclSplitKernel::<S, L>::new(gas),
+            gas,
+            grid,
+            start,
+            params,
+        )
+    }
+}
+
+struct GodunovFactory;
+
+impl KernelFactory for GodunovFactory {
+    fn run<L: Limiter>(&self, gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult {
+        time_loop(&MusclGodunovKernel::<L>::new(gas), gas, grid, start, params)
+    }
+}
+
+fn by_limiter<F: KernelFactory>(
+    limiter: LimiterName,
+    factory: F,
+    gas: Gas,
+    grid: Grid,
+    start: State,
+    params: &RunParams,
+) -> RunResult {
+    match limiter {
+        LimiterName::Minmod => factory.run::<Minmod>(gas, grid, start, params),
+        LimiterName::VanLeer => factory.run::<VanLeer>(gas, grid, start, params),
+        LimiterName::Mc => factory.run::<MonotonizedCentral>(gas, grid, start, params),
+        LimiterName::Superbee => factory.run::<Superbee>(gas, grid, start, params),
     }
 }
 
@@ -123,15 +221,21 @@ fn time_loop<K: FaceKernel>(
     start: State,
     params: &RunParams,
 ) -> RunResult {
-    let clock = Instant::now();
     let measure = Measure {
         gamma_minus_1: gas.gamma - 1.0,
         speed_coefficient: params.flux.speed_coefficient(gas),
     };
     let mut old = start;
     let mut new = old.clone();
+    // The first stage of SSP-RK2; not allocated at first order.
+    let mut stage = match params.order {
+        Order::First => None,
+        Order::Second => Some(old.clone()),
+    };
+    let clock = Instant::now();
     let mut t = 0.0;
     let mut steps = 0;
+    let mut fallbacks = 0;
     let max_steps = params.max_steps.unwrap_or(usize::MAX);
     let mut stats = measure.state(&old);
     let mut failure = None;
@@ -144,16 +248,42 @@ fn time_loop<K: FaceKernel>(
         if last {
             dt = params.t_end - t;
         }
-        params.boundaries.fill(&mut old);
-        stats = advance(
-            kernel,
-            &measure,
-            &old,
-            &mut new,
-            dt / grid.dx,
-            params.threads,
-        );
+        let dt_dx = dt / grid.dx;
         let t_new = if last { params.t_end } else { t + dt };
+        params.boundaries.fill(&mut old);
+        stats = match stage.as_mut() {
+            None => advance(
+                kernel,
+                &measure,
+                &old,
+                None,
+                &mut new,
+                dt_dx,
+                params.threads,
+            ),
+            Some(stage) => {
+                let first = advance(kernel, &measure, &old, None, stage, dt_dx, params.threads);
+                if !first.admissible {
+                    failure = Some(first_bad_cell(stage, gas, grid, steps + 1, t_new));
+                    break;
+                }
+                params.boundaries.fill(stage);
+                let second = advance(
+                    kernel,
+                    &measure,
+                    stage,
+                    Some(&old),
+                    &mut new,
+                    dt_dx,
+                    params.threads,
+                );
+                crate::scheme::StepStats {
+                    fallbacks: first.fallbacks + second.fallbacks,
+                    ..second
+                }
+            }
+        };
+        fallbacks += stats.fallbacks;
         if !(stats.admissible && stats.max_speed > 0.0) {
             failure = Some(first_bad_cell(&new, gas, grid, steps + 1, t_new));
             break;
@@ -164,12 +294,14 @@ fn time_loop<K: FaceKernel>(
     }
     RunResult {
         flux: params.flux,
+        order: params.order,
         grid,
         gas,
         state: old,
         t,
         steps,
         wall_seconds: clock.elapsed().as_secs_f64(),
+        fallbacks,
         failure,
     }
 }

@@ -62,17 +62,23 @@ fn conservation_to_round_off_on_a_periodic_domain() {
 
 #[test]
 fn a_uniform_state_stays_uniform() {
-    for flux in FluxName::ALL {
+    for (flux, order) in methods() {
         for (gamma, w) in [(1.4, prim(1.3, 0.7, 2.1)), (3.0, prim(0.2, -3.0, 0.05))] {
             let gas = Gas::new(gamma);
             for b in [Boundary::Transmissive, Boundary::Periodic] {
                 let grid = Grid::new(64, 0.0, 1.0);
-                let r = run(gas, grid, &vec![w; 64], &params(flux, 0.9, 0.2, b));
+                let r = run(
+                    gas,
+                    grid,
+                    &vec![w; 64],
+                    &method_params(flux, order, 0.9, 0.2, b),
+                );
                 let u0 = gas.conserved(&w);
                 for i in 0..64 {
-                    // Every face carries the same flux, so the difference is an
-                    // exact zero; only F+ + F- of one cell is rounded, identically.
-                    assert_eq!(r.state.get(i), u0, "{flux} {b:?} cell {i}");
+                    // Every face carries the same flux (slopes are zero), so the
+                    // difference is an exact zero; at second order the average
+                    // (U + U)/2 is exact too.
+                    assert_eq!(r.state.get(i), u0, "{flux} {order:?} {b:?} cell {i}");
                 }
             }
         }
@@ -94,19 +100,20 @@ fn mirror_image_problems_give_mirror_image_solutions() {
     ] {
         let p = problem(case);
         let m = mirrored(&p);
-        for flux in FluxName::ALL {
-            let (a, _) = solve(&p, flux, 100, 0.8);
-            let (b, _) = solve(&m, flux, 100, 0.8);
-            assert_eq!(a.steps, b.steps, "{case} {flux}");
+        for (flux, order) in methods() {
+            let (a, _) = solve_order(&p, flux, order, 100, 0.8);
+            let (b, _) = solve_order(&m, flux, order, 100, 0.8);
+            assert_eq!(a.steps, b.steps, "{case} {flux} {order:?}");
             let n = 100;
             for i in 0..n {
                 let (ua, ub) = (a.state.get(i), b.state.get(n - 1 - i));
                 if flux.is_kinetic() {
-                    // The splittings' halves are mirror images bit for bit and the
-                    // update is symmetric in its operations: exact.
-                    assert_eq!(ua.rho, ub.rho, "{case} {flux} cell {i}");
-                    assert_eq!(ua.mom, -ub.mom, "{case} {flux} cell {i}");
-                    assert_eq!(ua.e_total, ub.e_total, "{case} {flux} cell {i}");
+                    // The splittings' halves are mirror images bit for bit, the
+                    // limiters are symmetric and odd, and the update is symmetric
+                    // in its operations: exact.
+                    assert_eq!(ua.rho, ub.rho, "{case} {flux} {order:?} cell {i}");
+                    assert_eq!(ua.mom, -ub.mom, "{case} {flux} {order:?} cell {i}");
+                    assert_eq!(ua.e_total, ub.e_total, "{case} {flux} {order:?} cell {i}");
                 } else {
                     // The exact solver's Newton iteration is not bitwise symmetric
                     // in its two sides: round-off of the iteration, 1e-12 relative.
@@ -130,14 +137,18 @@ fn mirror_image_problems_give_mirror_image_solutions() {
 }
 
 #[test]
-fn positivity_on_toro_tests_at_the_default_cfl() {
+fn positivity_on_toro_tests_at_the_default_cfl_at_both_orders() {
     let cfl = kfvs::config::DEFAULT_CFL;
     for case in ["toro1", "toro2", "toro3", "toro4", "toro5", "toro1-sonic"] {
         let p = problem(case);
-        for flux in FluxName::ALL {
+        for (flux, order) in methods() {
             for n in [100, 400] {
-                let (r, _) = solve(&p, flux, n, cfl);
-                assert!(r.failure.is_none(), "{case} {flux} n {n}: {:?}", r.failure);
+                let (r, _) = solve_order(&p, flux, order, n, cfl);
+                assert!(
+                    r.failure.is_none(),
+                    "{case} {flux} {order:?} n {n}: {:?}",
+                    r.failure
+                );
                 let min_rho = r
                     .primitives()
                     .iter()
@@ -160,8 +171,8 @@ fn thread_count_does_not_change_a_bit() {
     let gas = Gas::new(p.gamma);
     let grid = Grid::new(5000, 0.0, 1.0);
     let cells = p.initial_cells(&grid);
-    for flux in FluxName::ALL {
-        let mut one = params(flux, 0.8, 0.02, Boundary::Transmissive);
+    for (flux, order) in methods() {
+        let mut one = method_params(flux, order, 0.8, 0.02, Boundary::Transmissive);
         let a = run(gas, grid, &cells, &one);
         one.threads = 2;
         let b = run(gas, grid, &cells, &one);

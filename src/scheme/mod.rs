@@ -1,97 +1,40 @@
-//! The first-order three-point conservative update (one lane kernel).
+//! The conservative update of a lane of cells: the three-point scheme at
+//! first order, MUSCL + SSP-RK2 at second order.
 //!
-//! `U_j^{n+1} = U_j^n - dt/dx (G_{j+1/2} - G_{j-1/2})` with the interface flux
-//! `G_{j+1/2} = F+(U_j) + F-(U_{j+1})` for a kinetic splitting (KINETIC.md,
-//! "three-point update"; Deshpande 1986) or the Godunov flux of the exact Riemann
-//! problem between `U_j` and `U_{j+1}` (Toro eq. 6.9 with 6.11).
+//! `U_j^{n+1} = U_j^n - dt/dx (G_{j+1/2} - G_{j-1/2})` with the interface flux `G`
+//! of a [`FaceKernel`] (`kernels.rs`). Second order applies this forward-Euler
+//! step twice, `U* = E(U^n)`, `U^{n+1} = (U^n + E(U*)) / 2`: the SSP-RK2 (Heun)
+//! method of Shu & Osher (J. Comput. Phys. 77, 1988, eq. 2.15). We chose it over
+//! MUSCL–Hancock because it uses the flux as a black box (the kinetic `F+`/`F-`
+//! unchanged, no primitive-variable predictor), and because as a convex
+//! combination of forward-Euler steps it keeps their positivity and TVD property
+//! under the same CFL number.
 //!
-//! The kernel walks the lane in blocks of [`BLOCK`] cells: it computes the
-//! per-cell data (split fluxes, or primitives) of the block and its two
-//! neighbours into a stack buffer, then the block's face fluxes, then the new
-//! states. Split fluxes are computed once per cell and serve both of its faces.
-//! The same pass measures the new state: the largest signal speed (for the next
-//! time step) and whether every cell is admissible, so admissibility is checked
-//! once per step and never inside a flux. The old and new states are separate
-//! buffers, so a failed step leaves the last good state intact and the lane can
-//! be cut into chunks that run in parallel with bitwise the same result.
+//! The kernel walks the lane in blocks of [`BLOCK`] cells: primitives of the
+//! block and two neighbours each side into stack buffers, then the per-cell data
+//! (split fluxes of the cell or of its face values, computed once and used at
+//! both faces), then the face fluxes, then the new states. The same pass measures
+//! the new state: the largest signal speed (for the next time step) and whether
+//! every cell is admissible, so admissibility is checked once per step and never
+//! inside a flux. Input and output are separate buffers, so a failed step leaves
+//! the last good state intact and the lane can be cut into chunks that run in
+//! parallel with bitwise the same result.
 
-use std::marker::PhantomData;
+pub mod kernels;
+pub mod limiter;
 
 use rayon::prelude::*;
 
-use crate::flux::{split_flux, Godunov, SplitConstants, SplitFlux, Splitting};
-use crate::gas::{Conserved, Gas, Primitive};
+pub use kernels::{
+    FaceKernel, GodunovKernel, MusclGodunovKernel, MusclSplitKernel, SplitKernel, Stencil,
+};
+pub use limiter::{LimiterName, Order};
+
 use crate::grid::{State, GHOSTS};
+use kernels::Cell;
 
 /// Cells per block of the lane kernel (the buffers stay in L1).
 pub const BLOCK: usize = 256;
-
-/// An interface flux in two parts: what is computed once per cell, and how two
-/// neighbouring cells' data make the flux through their common face.
-pub trait FaceKernel: Sync {
-    type Cell: Copy + Default + Send;
-    fn cell(&self, rho: f64, mom: f64, e_total: f64) -> Self::Cell;
-    fn face(&self, left: &Self::Cell, right: &Self::Cell) -> Conserved;
-}
-
-/// `G = F+(left) + F-(right)` for a kinetic splitting `S`.
-pub struct SplitKernel<S> {
-    constants: SplitConstants,
-    gamma_minus_1: f64,
-    _splitting: PhantomData<S>,
-}
-
-impl<S: Splitting> SplitKernel<S> {
-    pub fn new(gas: Gas) -> Self {
-        Self {
-            constants: SplitConstants::new(gas),
-            gamma_minus_1: gas.gamma - 1.0,
-            _splitting: PhantomData,
-        }
-    }
-}
-
-impl<S: Splitting> FaceKernel for SplitKernel<S> {
-    type Cell = SplitFlux;
-
-    #[inline(always)]
-    fn cell(&self, rho: f64, mom: f64, e_total: f64) -> SplitFlux {
-        let inv_rho = 1.0 / rho;
-        let u = mom * inv_rho;
-        let p = self.gamma_minus_1 * (e_total - 0.5 * mom * u);
-        split_flux::<S>(&self.constants, rho, u, p * inv_rho)
-    }
-
-    #[inline(always)]
-    fn face(&self, left: &SplitFlux, right: &SplitFlux) -> Conserved {
-        left.plus + right.minus
-    }
-}
-
-/// The Godunov flux from the exact Riemann solver.
-pub struct GodunovKernel {
-    gas: Gas,
-}
-
-impl GodunovKernel {
-    pub fn new(gas: Gas) -> Self {
-        Self { gas }
-    }
-}
-
-impl FaceKernel for GodunovKernel {
-    type Cell = Primitive;
-
-    #[inline(always)]
-    fn cell(&self, rho: f64, mom: f64, e_total: f64) -> Primitive {
-        self.gas.primitive(&Conserved::new(rho, mom, e_total))
-    }
-
-    #[inline(always)]
-    fn face(&self, left: &Primitive, right: &Primitive) -> Conserved {
-        Godunov::face_flux(self.gas, left, right)
-    }
-}
 
 /// What a step learnt about the new state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,6 +44,8 @@ pub struct StepStats {
     pub max_speed: f64,
     /// Every new cell is finite with `rho > 0` and `p > 0`.
     pub admissible: bool,
+    /// Cells whose reconstruction fell back to first order.
+    pub fallbacks: u64,
 }
 
 impl StepStats {
@@ -108,18 +53,21 @@ impl StepStats {
         Self {
             max_speed: self.max_speed.max(o.max_speed),
             admissible: self.admissible && o.admissible,
+            fallbacks: self.fallbacks + o.fallbacks,
         }
     }
 
     const EMPTY: Self = Self {
         max_speed: 0.0,
         admissible: true,
+        fallbacks: 0,
     };
 
-    fn from_max(max_speed: f64) -> Self {
+    fn from_max(max_speed: f64, fallbacks: u64) -> Self {
         Self {
             max_speed,
             admissible: max_speed.is_finite(),
+            fallbacks,
         }
     }
 }
@@ -156,7 +104,7 @@ impl Measure {
         for k in GHOSTS..GHOSTS + n {
             max_speed = max_speed.max(self.speed(s.rho[k], s.mom[k], s.e_total[k]));
         }
-        StepStats::from_max(max_speed)
+        StepStats::from_max(max_speed, 0)
     }
 }
 
@@ -197,38 +145,72 @@ fn max_of(values: &[f64]) -> f64 {
     m
 }
 
-/// Advance the cells `first .. first + new.rho.len()` of the lane by one step.
+/// Advance the cells `first .. first + new.rho.len()` of the lane by one
+/// forward-Euler step from `input`; with `BLEND`, store `(base + E(input)) / 2`
+/// instead (the second stage of SSP-RK2).
 #[inline(always)]
-fn advance_chunk_body<K: FaceKernel>(
+fn advance_chunk_body<K: FaceKernel, const BLEND: bool>(
     kernel: &K,
     measure: &Measure,
-    old: OldLane<'_>,
+    input: OldLane<'_>,
+    base: OldLane<'_>,
     first: usize,
     dt_dx: f64,
     new: NewLane<'_>,
 ) -> StepStats {
-    let mut cells = [K::Cell::default(); BLOCK + 2];
+    let mut prim_rho = [0.0f64; BLOCK + 4];
+    let mut prim_u = [0.0f64; BLOCK + 4];
+    let mut prim_p = [0.0f64; BLOCK + 4];
+    let mut prim_t = [0.0f64; BLOCK + 4];
+    let mut data = [K::Data::default(); BLOCK + 2];
     let mut face_rho = [0.0f64; BLOCK + 1];
     let mut face_mom = [0.0f64; BLOCK + 1];
     let mut face_e = [0.0f64; BLOCK + 1];
     let mut speeds = [0.0f64; BLOCK];
     let mut max_speed = 0.0f64;
+    let mut fallbacks = 0u64;
+    let gamma_minus_1 = measure.gamma_minus_1;
     let len = new.rho.len();
     let mut start = 0;
     while start < len {
         let m = BLOCK.min(len - start);
-        // Stored index of the block's left neighbour cell.
-        let base = first + start + GHOSTS - 1;
+        // Stored index of the cell two to the left of the block.
+        let lo = first + start + GHOSTS - 2;
         let (rho, mom, e_total) = (
-            &old.rho[base..base + m + 2],
-            &old.mom[base..base + m + 2],
-            &old.e_total[base..base + m + 2],
+            &input.rho[lo..lo + m + 4],
+            &input.mom[lo..lo + m + 4],
+            &input.e_total[lo..lo + m + 4],
         );
-        for i in 0..m + 2 {
-            cells[i] = kernel.cell(rho[i], mom[i], e_total[i]);
+        for i in 0..m + 4 {
+            let inv_rho = 1.0 / rho[i];
+            let u = mom[i] * inv_rho;
+            let p = gamma_minus_1 * (e_total[i] - 0.5 * mom[i] * u);
+            prim_rho[i] = rho[i];
+            prim_u[i] = u;
+            prim_p[i] = p;
+            prim_t[i] = p * inv_rho;
         }
+        let cell = |i: usize| Cell {
+            rho: prim_rho[i],
+            u: prim_u[i],
+            p: prim_p[i],
+            t: prim_t[i],
+        };
+        let mut fell_back = 0u64;
+        for i in 0..m + 2 {
+            let stencil = Stencil {
+                left: cell(i),
+                centre: cell(i + 1),
+                right: cell(i + 2),
+            };
+            let (d, f) = kernel.cell(&stencil);
+            data[i] = d;
+            fell_back += f as u64;
+        }
+        // The two neighbour cells are counted by their own blocks.
+        fallbacks += fell_back;
         for i in 0..m + 1 {
-            let f = kernel.face(&cells[i], &cells[i + 1]);
+            let f = kernel.face(&data[i], &data[i + 1]);
             face_rho[i] = f.rho;
             face_mom[i] = f.mom;
             face_e[i] = f.e_total;
@@ -236,10 +218,26 @@ fn advance_chunk_body<K: FaceKernel>(
         let rho_out = &mut new.rho[start..start + m];
         let mom_out = &mut new.mom[start..start + m];
         let e_out = &mut new.e_total[start..start + m];
+        let (rho_in, mom_in, e_in) = (&rho[2..m + 2], &mom[2..m + 2], &e_total[2..m + 2]);
+        let (rho_base, mom_base, e_base) = if BLEND {
+            let b = lo + 2;
+            (
+                &base.rho[b..b + m],
+                &base.mom[b..b + m],
+                &base.e_total[b..b + m],
+            )
+        } else {
+            (rho_in, mom_in, e_in)
+        };
         for i in 0..m {
-            let r = rho[i + 1] - dt_dx * (face_rho[i + 1] - face_rho[i]);
-            let q = mom[i + 1] - dt_dx * (face_mom[i + 1] - face_mom[i]);
-            let e = e_total[i + 1] - dt_dx * (face_e[i + 1] - face_e[i]);
+            let mut r = rho_in[i] - dt_dx * (face_rho[i + 1] - face_rho[i]);
+            let mut q = mom_in[i] - dt_dx * (face_mom[i + 1] - face_mom[i]);
+            let mut e = e_in[i] - dt_dx * (face_e[i + 1] - face_e[i]);
+            if BLEND {
+                r = 0.5 * (rho_base[i] + r);
+                q = 0.5 * (mom_base[i] + q);
+                e = 0.5 * (e_base[i] + e);
+            }
             rho_out[i] = r;
             mom_out[i] = q;
             e_out[i] = e;
@@ -248,7 +246,7 @@ fn advance_chunk_body<K: FaceKernel>(
         max_speed = max_speed.max(max_of(&speeds[..m]));
         start += m;
     }
-    StepStats::from_max(max_speed)
+    StepStats::from_max(max_speed, fallbacks)
 }
 
 /// The kernel compiled for wider vector units, chosen at run time. No
@@ -259,15 +257,16 @@ macro_rules! simd_variant {
         /// The CPU must support the enabled target features.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<K: FaceKernel>(
+        unsafe fn $name<K: FaceKernel, const BLEND: bool>(
             kernel: &K,
             measure: &Measure,
-            old: OldLane<'_>,
+            input: OldLane<'_>,
+            base: OldLane<'_>,
             first: usize,
             dt_dx: f64,
             new: NewLane<'_>,
         ) -> StepStats {
-            advance_chunk_body(kernel, measure, old, first, dt_dx, new)
+            advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
         }
     };
 }
@@ -275,10 +274,11 @@ macro_rules! simd_variant {
 simd_variant!(advance_chunk_avx512, "avx512f,avx2,fma");
 simd_variant!(advance_chunk_avx2, "avx2,fma");
 
-fn advance_chunk<K: FaceKernel>(
+fn advance_chunk<K: FaceKernel, const BLEND: bool>(
     kernel: &K,
     measure: &Measure,
-    old: OldLane<'_>,
+    input: OldLane<'_>,
+    base: OldLane<'_>,
     first: usize,
     dt_dx: f64,
     new: NewLane<'_>,
@@ -288,43 +288,68 @@ fn advance_chunk<K: FaceKernel>(
         use std::arch::is_x86_feature_detected as has;
         if has!("avx512f") && has!("avx2") && has!("fma") {
             // SAFETY: the features were detected on this CPU.
-            return unsafe { advance_chunk_avx512(kernel, measure, old, first, dt_dx, new) };
+            return unsafe {
+                advance_chunk_avx512::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+            };
         }
         if has!("avx2") && has!("fma") {
             // SAFETY: the features were detected on this CPU.
-            return unsafe { advance_chunk_avx2(kernel, measure, old, first, dt_dx, new) };
+            return unsafe {
+                advance_chunk_avx2::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+            };
         }
     }
-    advance_chunk_body(kernel, measure, old, first, dt_dx, new)
+    advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
 }
 
-/// One step of the three-point scheme from `old` (ghosts filled) into `new`.
+fn lane(s: &State) -> OldLane<'_> {
+    OldLane {
+        rho: s.rho.as_slice().expect("state arrays are contiguous"),
+        mom: s.mom.as_slice().expect("state arrays are contiguous"),
+        e_total: s.e_total.as_slice().expect("state arrays are contiguous"),
+    }
+}
+
+/// One forward-Euler step `out = E(input)` (ghosts of `input` filled), or with
+/// `base`, the SSP-RK2 completion `out = (base + E(input)) / 2`.
 /// `threads > 1` cuts the lane into that many chunks run by rayon (in the
 /// current pool); the result is bitwise the same for any thread count.
 pub fn advance<K: FaceKernel>(
     kernel: &K,
     measure: &Measure,
-    old: &State,
-    new: &mut State,
+    input: &State,
+    base: Option<&State>,
+    out: &mut State,
     dt_dx: f64,
     threads: usize,
 ) -> StepStats {
-    let n = old.n();
-    let lane = OldLane {
-        rho: old.rho.as_slice().expect("state arrays are contiguous"),
-        mom: old.mom.as_slice().expect("state arrays are contiguous"),
-        e_total: old.e_total.as_slice().expect("state arrays are contiguous"),
-    };
-    let rho_new = &mut new.rho.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
-    let mom_new = &mut new.mom.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
-    let e_new = &mut new.e_total.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
+    match base {
+        None => advance_lane::<K, false>(kernel, measure, input, input, out, dt_dx, threads),
+        Some(b) => advance_lane::<K, true>(kernel, measure, input, b, out, dt_dx, threads),
+    }
+}
+
+fn advance_lane<K: FaceKernel, const BLEND: bool>(
+    kernel: &K,
+    measure: &Measure,
+    input: &State,
+    base: &State,
+    out: &mut State,
+    dt_dx: f64,
+    threads: usize,
+) -> StepStats {
+    let n = input.n();
+    let (input, base) = (lane(input), lane(base));
+    let rho_new = &mut out.rho.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
+    let mom_new = &mut out.mom.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
+    let e_new = &mut out.e_total.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
     if threads <= 1 || n < 4 * BLOCK {
         let new = NewLane {
             rho: rho_new,
             mom: mom_new,
             e_total: e_new,
         };
-        return advance_chunk(kernel, measure, lane, 0, dt_dx, new);
+        return advance_chunk::<K, BLEND>(kernel, measure, input, base, 0, dt_dx, new);
     }
     let chunk = n.div_ceil(threads).div_ceil(BLOCK) * BLOCK;
     rho_new
@@ -334,7 +359,7 @@ pub fn advance<K: FaceKernel>(
         .enumerate()
         .map(|(c, ((rho, mom), e_total))| {
             let new = NewLane { rho, mom, e_total };
-            advance_chunk(kernel, measure, lane, c * chunk, dt_dx, new)
+            advance_chunk::<K, BLEND>(kernel, measure, input, base, c * chunk, dt_dx, new)
         })
         .reduce(|| StepStats::EMPTY, StepStats::merge)
 }
@@ -343,6 +368,8 @@ pub fn advance<K: FaceKernel>(
 mod tests {
     use super::*;
     use crate::flux::{Kaniel, Maxwell, SandersPrendergast};
+    use crate::gas::{Gas, Primitive};
+    use limiter::{Superbee, VanLeer};
 
     /// Every compiled variant of the kernel gives the same bits (no FMA
     /// contraction, same operations per cell), on a lane with a shock tube.
@@ -364,11 +391,7 @@ mod tests {
             gamma_minus_1: gas.gamma - 1.0,
             speed_coefficient: 3.0,
         };
-        let lane = OldLane {
-            rho: old.rho.as_slice().unwrap(),
-            mom: old.mom.as_slice().unwrap(),
-            e_total: old.e_total.as_slice().unwrap(),
-        };
+        let lane = lane(&old);
         let run = |variant: usize| {
             let mut new = State::zeros(n);
             let nl = NewLane {
@@ -377,11 +400,15 @@ mod tests {
                 e_total: &mut new.e_total.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
             };
             let stats = match variant {
-                0 => advance_chunk_body(kernel, &measure, lane, 0, 0.1, nl),
+                0 => advance_chunk_body::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl),
                 #[cfg(target_arch = "x86_64")]
-                1 => unsafe { advance_chunk_avx2(kernel, &measure, lane, 0, 0.1, nl) },
+                1 => unsafe {
+                    advance_chunk_avx2::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
+                },
                 #[cfg(target_arch = "x86_64")]
-                _ => unsafe { advance_chunk_avx512(kernel, &measure, lane, 0, 0.1, nl) },
+                _ => unsafe {
+                    advance_chunk_avx512::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
+                },
                 #[cfg(not(target_arch = "x86_64"))]
                 _ => unreachable!(),
             };
@@ -407,5 +434,8 @@ mod tests {
         same_bits(&SplitKernel::<Maxwell>::new(gas), gas);
         same_bits(&SplitKernel::<SandersPrendergast>::new(gas), gas);
         same_bits(&GodunovKernel::new(gas), gas);
+        same_bits(&MusclSplitKernel::<Maxwell, VanLeer>::new(gas), gas);
+        same_bits(&MusclSplitKernel::<Kaniel, Superbee>::new(gas), gas);
+        same_bits(&MusclGodunovKernel::<VanLeer>::new(gas), gas);
     }
 }

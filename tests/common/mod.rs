@@ -8,6 +8,7 @@ use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::grid::Grid;
 use kfvs::riemann::ExactRiemann;
+use kfvs::scheme::Order;
 use kfvs::solver::{run, RunParams, RunResult};
 
 pub fn problem(case: &str) -> RiemannProblem {
@@ -15,27 +16,43 @@ pub fn problem(case: &str) -> RiemannProblem {
 }
 
 pub fn params(flux: FluxName, cfl: f64, t_end: f64, b: Boundary) -> RunParams {
+    RunParams::new(flux, cfl, t_end, Boundaries::both(b))
+}
+
+/// Every method: each flux at first order and at second order with van Leer.
+pub fn methods() -> Vec<(FluxName, Order)> {
+    [Order::First, Order::Second]
+        .into_iter()
+        .flat_map(|o| FluxName::ALL.into_iter().map(move |f| (f, o)))
+        .collect()
+}
+
+/// The run parameters of a method.
+pub fn method_params(flux: FluxName, order: Order, cfl: f64, t_end: f64, b: Boundary) -> RunParams {
     RunParams {
-        flux,
-        cfl,
-        t_end,
-        boundaries: Boundaries::both(b),
-        threads: 1,
-        max_steps: None,
+        order,
+        ..params(flux, cfl, t_end, b)
     }
 }
 
 /// Run a Riemann problem with transmissive boundaries; return the result and
 /// its L1 errors against the exact solution at the cell centres.
 pub fn solve(p: &RiemannProblem, flux: FluxName, n: usize, cfl: f64) -> (RunResult, L1Errors) {
+    solve_order(p, flux, Order::First, n, cfl)
+}
+
+/// `solve` at a given order (second order with van Leer).
+pub fn solve_order(
+    p: &RiemannProblem,
+    flux: FluxName,
+    order: Order,
+    n: usize,
+    cfl: f64,
+) -> (RunResult, L1Errors) {
     let gas = Gas::new(p.gamma);
     let grid = Grid::new(n, p.domain[0], p.domain[1]);
-    let r = run(
-        gas,
-        grid,
-        &p.initial_cells(&grid),
-        &params(flux, cfl, p.t_end, Boundary::Transmissive),
-    );
+    let params = method_params(flux, order, cfl, p.t_end, Boundary::Transmissive);
+    let r = run(gas, grid, &p.initial_cells(&grid), &params);
     let exact =
         ExactRiemann::new(gas, p.left, p.right)
             .unwrap()
