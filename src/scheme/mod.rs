@@ -197,14 +197,14 @@ fn advance_chunk_body<K: FaceKernel, const BLEND: bool>(
             t: prim_t[i],
         };
         let mut fell_back = 0u64;
-        for i in 0..m + 2 {
+        for (i, d) in data[..m + 2].iter_mut().enumerate() {
             let stencil = Stencil {
                 left: cell(i),
                 centre: cell(i + 1),
                 right: cell(i + 2),
             };
-            let (d, f) = kernel.cell(&stencil);
-            data[i] = d;
+            let (value, f) = kernel.cell(&stencil);
+            *d = value;
             fell_back += f as u64;
         }
         // The two neighbour cells are counted by their own blocks.
