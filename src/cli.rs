@@ -11,6 +11,8 @@ use crate::driver;
 use crate::error::KfvsError;
 use crate::flux::FluxName;
 use crate::scheme::{LimiterName, Order};
+use crate::study::command::{self, Common};
+use crate::study::scenario::STABILITY_CASES;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -36,6 +38,118 @@ pub enum Command {
     },
     /// Time fixed steps of the seed case and print cells_per_s (cell updates per second).
     Bench(BenchArgs),
+    /// Studies: convergence orders, work-precision chart, stability map.
+    Study {
+        #[command(subcommand)]
+        study: StudyCommand,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum StudyCommand {
+    /// Observed convergence orders on a smooth periodic case.
+    Order {
+        #[command(flatten)]
+        common: StudyArgs,
+        /// density-wave or acoustic-wave (or any case with an exact solution).
+        #[arg(long, default_value = "density-wave")]
+        case: String,
+        /// Grids, comma-separated.
+        #[arg(long, default_value = "50,100,200,400,800", value_delimiter = ',', value_parser = parse_ladder)]
+        ladder: Vec<usize>,
+        #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
+        cfl: f64,
+    },
+    /// Error against wall time for every method on a ladder of grids.
+    Precision {
+        #[command(flatten)]
+        common: StudyArgs,
+        #[arg(long, default_value = "seed")]
+        case: String,
+        #[arg(long, default_value = "25,50,100,200,400,800,1600,3200", value_delimiter = ',', value_parser = parse_ladder)]
+        ladder: Vec<usize>,
+        #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
+        cfl: f64,
+        /// Timed repeats per point (fewer for long runs); the median is used.
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+    },
+    /// Sweep the CFL number over hard cases and classify where each method fails.
+    Stability {
+        #[command(flatten)]
+        common: StudyArgs,
+        /// Cases, comma-separated (default: the twelve hard cases).
+        #[arg(long, value_delimiter = ',')]
+        cases: Option<Vec<String>>,
+        #[arg(long, default_value_t = 200)]
+        n: usize,
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+        cfl_min: f64,
+        #[arg(long, default_value_t = 1.5, allow_hyphen_values = true)]
+        cfl_max: f64,
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+        cfl_step: f64,
+    },
+}
+
+/// Flags every study takes.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// Fluxes (comma list or all).
+    #[arg(long, default_value = "all")]
+    pub flux: String,
+    /// Orders: 1, 2 or 1,2.
+    #[arg(long, default_value = "1,2")]
+    pub order: String,
+    /// Limiter at second order.
+    #[arg(long, default_value = "van-leer")]
+    pub limiter: String,
+    /// Output folder (default out/study-<name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+impl StudyArgs {
+    fn common(&self, study: &str) -> crate::error::Result<Common> {
+        let fluxes = FluxName::parse_list(&self.flux)
+            .map_err(|msg| KfvsError::invalid("--flux", &self.flux, msg))?;
+        let mut orders = Vec::new();
+        for part in self.order.split(',') {
+            let o = part
+                .trim()
+                .parse::<u8>()
+                .ok()
+                .and_then(Order::from_number)
+                .ok_or_else(|| {
+                    KfvsError::invalid("--order", &self.order, "valid orders are 1 and 2 (or 1,2)")
+                })?;
+            if !orders.contains(&o) {
+                orders.push(o);
+            }
+        }
+        let limiter = LimiterName::parse(&self.limiter).ok_or_else(|| {
+            KfvsError::invalid(
+                "--limiter",
+                &self.limiter,
+                format!("valid limiters are {}", LimiterName::VALID),
+            )
+        })?;
+        Ok(Common {
+            fluxes,
+            orders,
+            limiter,
+            out: self
+                .out
+                .clone()
+                .unwrap_or_else(|| command::default_out(study)),
+        })
+    }
+}
+
+fn parse_ladder(text: &str) -> std::result::Result<usize, String> {
+    text.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("{text:?} is not a number of cells"))
 }
 
 /// Flags shared by `riemann` and `run`; each overrides the key of the same name.
@@ -189,6 +303,14 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             let default_out = PathBuf::from("out").join(stem);
             solve(config::resolve(&layers, Some(&default_out)).map_err(no_output)?)
         }
+        Command::Study { study } => {
+            let progress = progress_reporter();
+            let text = run_study(study, &progress).map_err(no_output)?;
+            Ok(Outcome {
+                stdout: text,
+                warnings: vec![],
+            })
+        }
         Command::Bench(args) => {
             let flux = FluxName::parse(&args.flux)
                 .ok_or_else(|| {
@@ -266,4 +388,81 @@ where
     T: Into<std::ffi::OsString> + Clone,
 {
     Cli::try_parse_from(args)
+}
+
+fn run_study(
+    study: StudyCommand,
+    progress: crate::study::Progress<'_>,
+) -> crate::error::Result<String> {
+    match study {
+        StudyCommand::Order {
+            common,
+            case,
+            ladder,
+            cfl,
+        } => command::order_study(&common.common("order")?, &case, &ladder, cfl, progress),
+        StudyCommand::Precision {
+            common,
+            case,
+            ladder,
+            cfl,
+            repeats,
+        } => command::precision_study(
+            &common.common("precision")?,
+            &case,
+            &ladder,
+            cfl,
+            repeats,
+            progress,
+        ),
+        StudyCommand::Stability {
+            common,
+            cases,
+            n,
+            cfl_min,
+            cfl_max,
+            cfl_step,
+        } => {
+            let cases =
+                cases.unwrap_or_else(|| STABILITY_CASES.iter().map(|c| c.to_string()).collect());
+            command::stability_study(
+                &common.common("stability")?,
+                &cases,
+                n,
+                (cfl_min, cfl_max, cfl_step),
+                progress,
+            )
+        }
+    }
+}
+
+/// A progress bar on a terminal; on a pipe or log, a line at every tenth.
+fn progress_reporter() -> impl Fn(usize, usize, &str) + Sync {
+    use std::io::IsTerminal;
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let terminal = std::io::stderr().is_terminal();
+    let last_tenth = std::sync::atomic::AtomicUsize::new(usize::MAX);
+    let start = std::time::Instant::now();
+    move |done: usize, total: usize, what: &str| {
+        if terminal {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            bar.set_message(what.to_string());
+            if done == total {
+                bar.finish_and_clear();
+            }
+        } else if total > 0 {
+            let tenth = done * 10 / total;
+            if last_tenth.swap(tenth, std::sync::atomic::Ordering::Relaxed) != tenth {
+                eprintln!(
+                    "[{:>6.1} s] {done}/{total} {what}",
+                    start.elapsed().as_secs_f64()
+                );
+            }
+        }
+    }
 }

@@ -11,6 +11,7 @@
 //! - [`cases`] (built-in problems), [`analysis`] (errors, orders);
 //! - [`config`] (layered TOML/CLI configuration), [`output`] and [`plot`]
 //!   (CSV, JSON, PNG), [`driver`] (a configured run end to end);
+//! - [`study`]: convergence orders, work-precision, stability maps;
 //! - [`cli`], [`bench`]: the command line.
 
 pub mod analysis;
@@ -30,3 +31,4 @@ pub mod riemann;
 pub mod scheme;
 pub mod solver;
 pub mod special;
+pub mod study;

@@ -8,6 +8,10 @@
 //! put in the corner of the plot that hides the least data (upper right when
 //! there is a tie).
 //!
+//! [`draw_heatmap_png`] renders a [`Heatmap`]: a grid of cells coloured on
+//! the viridis scale, with a text in each, row and column labels and a
+//! colour bar.
+//!
 //! No system fonts are used: the text font (DejaVu Sans) is embedded in the
 //! binary and registered with `plotters` on first use. Its licence is in
 //! `assets/fonts/DejaVu-LICENSE.txt`. Text is laid out here from the font's
@@ -23,6 +27,7 @@ use std::sync::OnceLock;
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,6 +68,10 @@ pub enum PlotError {
     Draw { path: PathBuf, msg: String },
     #[error("figure {title:?} has no finite data")]
     NoData { title: String },
+    /// The inputs of a heatmap are inconsistent: a table whose shape does
+    /// not match the labels, or an unusable colour range.
+    #[error("heatmap {title:?}: {what}")]
+    Shape { title: String, what: String },
 }
 
 static FONT_BYTES: &[u8] = include_bytes!(concat!(
@@ -101,19 +110,7 @@ const SHAPES: [Shape; 4] = [Shape::Circle, Shape::Triangle, Shape::Cross, Shape:
 /// `path` must end in `.png`; sizes below 100 x 100 are refused. On error no
 /// partial file is left behind.
 pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-    let err = |msg: String| PlotError::Draw {
-        path: path.to_path_buf(),
-        msg,
-    };
-    if width < 100 || height < 100 {
-        return Err(err(format!("image size {width}x{height} is too small")));
-    }
-    if !path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
-        return Err(err("the file name must end in .png".into()));
-    }
+    check_target(path, width, height)?;
     let (Some(xr), Some(yr)) = (
         axis_range(fig, fig.log_x, fig.log_y, true),
         axis_range(fig, fig.log_x, fig.log_y, false),
@@ -122,19 +119,60 @@ pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()
             title: fig.title.clone(),
         });
     };
+    paint(path, width, height, |root, m, scale| {
+        render(fig, root, m, xr, yr, scale)
+    })
+}
+
+fn draw_error(path: &Path, msg: String) -> PlotError {
+    PlotError::Draw {
+        path: path.to_path_buf(),
+        msg,
+    }
+}
+
+/// The checks every figure's target passes: a `.png` name, at least 100 x 100.
+fn check_target(path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
+    if width < 100 || height < 100 {
+        return Err(draw_error(
+            path,
+            format!("image size {width}x{height} is too small"),
+        ));
+    }
+    if !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        return Err(draw_error(path, "the file name must end in .png".into()));
+    }
+    Ok(())
+}
+
+/// Runs `draw(root, metrics, scale)` on a fresh bitmap and saves it to
+/// `path`; on error no partial file is left behind. `scale` is 1 for a
+/// 1000 x 700 image.
+fn paint(
+    path: &Path,
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&Area, &Metrics, f64) -> DrawResult,
+) -> Result<(), PlotError> {
     let Some(metrics) = font() else {
-        return Err(err("the embedded font could not be loaded".into()));
+        return Err(draw_error(
+            path,
+            "the embedded font could not be loaded".into(),
+        ));
     };
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     let scale = (f64::from(width) / 1000.0)
         .min(f64::from(height) / 700.0)
         .clamp(0.4, 4.0);
-    let result = render(fig, &root, metrics, xr, yr, scale).and_then(|()| root.present());
+    let result = draw(&root, metrics, scale).and_then(|()| root.present());
     if let Err(e) = result {
         // The backend saves what it has when dropped; leave no partial file.
         drop(root);
         let _ = std::fs::remove_file(path);
-        return Err(err(e.to_string()));
+        return Err(draw_error(path, e.to_string()));
     }
     Ok(())
 }
@@ -1080,6 +1118,375 @@ fn render(
     Ok(())
 }
 
+// ---------------------------------------------------------------------------
+// Heatmap.
+
+/// A grid of coloured cells, `rows x columns`, each with a value and a text
+/// drawn inside it, with a colour bar at the right.
+///
+/// Rows are labelled on the left (top to bottom in order), columns under the
+/// grid (left to right), turned to read upwards when they do not fit across.
+/// A `None` value (or a non-finite one) means no data: the cell is grey and
+/// shows its text, or "–" when the text is empty.
+pub struct Heatmap {
+    pub title: String,
+    /// One per row, e.g. method names.
+    pub row_labels: Vec<String>,
+    /// One per column, e.g. case names.
+    pub column_labels: Vec<String>,
+    /// `values[row][column]`.
+    pub values: Vec<Vec<Option<f64>>>,
+    /// Text inside each cell, e.g. "0.8"; same shape as `values`.
+    pub cell_text: Vec<Vec<String>>,
+    /// Colour scale from `.0` (worst, dark) to `.1` (best, bright); values
+    /// outside are clamped. `.0 > .1` is allowed (lower is better).
+    pub value_range: (f64, f64),
+    /// Label of the colour bar, e.g. "largest CFL that stays ok".
+    pub colour_label: String,
+    /// An optional line of small text under the figure.
+    pub note: Option<String>,
+}
+
+/// Draw the heatmap as a PNG of width x height pixels (default use: 1000 x 700).
+///
+/// Same conventions as [`draw_png`]. Tables whose shape does not match the
+/// labels, or a non-finite or empty `value_range`, give [`PlotError::Shape`];
+/// a grid without rows or columns gives [`PlotError::NoData`].
+pub fn draw_heatmap_png(
+    h: &Heatmap,
+    path: &Path,
+    width: u32,
+    height: u32,
+) -> Result<(), PlotError> {
+    check_target(path, width, height)?;
+    let shape = |what: String| PlotError::Shape {
+        title: h.title.clone(),
+        what,
+    };
+    let (rows, cols) = (h.row_labels.len(), h.column_labels.len());
+    for (name, lens) in [
+        ("values", h.values.iter().map(Vec::len).collect::<Vec<_>>()),
+        ("cell_text", h.cell_text.iter().map(Vec::len).collect()),
+    ] {
+        if lens.len() != rows {
+            return Err(shape(format!(
+                "{name} has {} rows for {rows} row labels",
+                lens.len()
+            )));
+        }
+        if let Some((r, n)) = lens.iter().enumerate().find(|(_, &n)| n != cols) {
+            return Err(shape(format!(
+                "{name} row {r} has {n} cells for {cols} column labels"
+            )));
+        }
+    }
+    if rows == 0 || cols == 0 {
+        return Err(PlotError::NoData {
+            title: h.title.clone(),
+        });
+    }
+    let (v0, v1) = h.value_range;
+    if !(v0.is_finite() && v1.is_finite() && (v1 / 2.0 - v0 / 2.0) != 0.0) {
+        return Err(shape(format!(
+            "value_range {v0}..{v1} is not a finite, non-empty range"
+        )));
+    }
+    paint(path, width, height, |root, m, scale| {
+        render_heatmap(h, root, m, scale)
+    })
+}
+
+/// Colour of a value: viridis from `range.0` (0) to `range.1` (1), clamped.
+fn heat_colour(v: f64, range: (f64, f64)) -> RGBColor {
+    let t = (v / 2.0 - range.0 / 2.0) / (range.1 / 2.0 - range.0 / 2.0);
+    ViridisRGB::get_color(if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) })
+}
+
+/// Black or white, whichever contrasts more with `bg` (WCAG luminance).
+fn text_colour_on(bg: RGBColor) -> RGBColor {
+    let lin = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let l = 0.2126 * lin(bg.0) + 0.7152 * lin(bg.1) + 0.0722 * lin(bg.2);
+    // Contrast with black (l + 0.05) / 0.05 against white 1.05 / (l + 0.05).
+    if (l + 0.05) * (l + 0.05) > 0.0525 {
+        BLACK
+    } else {
+        WHITE
+    }
+}
+
+/// The largest size up to `size` at which every text is at most `room` wide.
+fn fit_size(m: &Metrics, texts: &[&str], size: f64, room: f64) -> f64 {
+    let widest = texts.iter().map(|t| m.width(t, 1.0)).fold(0.0, f64::max);
+    if widest > 0.0 {
+        size.min(room / widest)
+    } else {
+        size
+    }
+}
+
+fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawResult {
+    let sz = move |v: f64| v * scale;
+    let px = move |v: f64| (v * scale).round().max(1.0) as i32;
+    let label = |text, size, color, along, across, upward| Label {
+        text,
+        size,
+        color,
+        along,
+        across,
+        upward,
+    };
+    let (rows, cols) = (hm.row_labels.len(), hm.column_labels.len());
+    root.fill(&WHITE)?;
+    let (w, h) = root.dim_in_pixel();
+    let (w, h) = (w as i32, h as i32);
+    let (fw, fh) = (f64::from(w), f64::from(h));
+    let margin = px(16.0);
+    let gap = px(8.0);
+    let title_size = sz(24.0);
+    let (note_size, desc_size) = (sz(13.0), sz(16.0));
+
+    // Vertical bands outside the grid: title, column labels, note.
+    let top = if hm.title.is_empty() {
+        margin
+    } else {
+        margin + title_size.ceil() as i32 + px(14.0)
+    };
+    let note = hm.note.as_deref().filter(|s| !s.is_empty());
+    let note_h = if note.is_some() {
+        note_size.ceil() as i32 + gap
+    } else {
+        0
+    };
+
+    // Row labels, shrunk to at most a third of the width.
+    let row_texts: Vec<&str> = hm.row_labels.iter().map(String::as_str).collect();
+    let col_texts: Vec<&str> = hm.column_labels.iter().map(String::as_str).collect();
+    let row_size = fit_size(m, &row_texts, sz(15.0), fw / 3.0);
+    let row_w = row_texts
+        .iter()
+        .map(|t| m.width(t, row_size))
+        .fold(0.0, f64::max)
+        .ceil() as i32;
+
+    // Colour bar and its tick labels on the right.
+    let bar_w = px(22.0);
+    let tick_size = sz(14.0);
+    let (tick_len, tick_gap) = (px(5.0), px(4.0));
+    let (lo, hi) = (
+        hm.value_range.0.min(hm.value_range.1),
+        hm.value_range.0.max(hm.value_range.1),
+    );
+    let provisional = linear_ticks(lo, hi, 6);
+    let tick_w = provisional
+        .iter()
+        .map(|(_, s)| m.width(s, tick_size))
+        .fold(0.0, f64::max)
+        .ceil() as i32;
+    let desc_w = if hm.colour_label.is_empty() {
+        0
+    } else {
+        desc_size.ceil() as i32 + gap
+    };
+    let bar_block = px(20.0) + bar_w + tick_len + tick_gap + tick_w + desc_w;
+
+    // Cell size from the width; column labels turned if they do not fit.
+    let grid_w_max = w - 2 * margin - row_w - gap - bar_block;
+    let mut cw = f64::from(grid_w_max) / cols as f64;
+    let col_size0 = sz(14.0);
+    let col_widest = col_texts
+        .iter()
+        .map(|t| m.width(t, col_size0))
+        .fold(0.0, f64::max);
+    let upright = col_widest + sz(6.0) > cw;
+    let (col_size, col_h) = if upright {
+        // Read upwards, ending just under the grid; at most 40% of the height.
+        let size = fit_size(m, &col_texts, col_size0, 0.4 * fh);
+        let ext = col_texts
+            .iter()
+            .map(|t| m.width(t, size))
+            .fold(0.0, f64::max);
+        (size, ext.ceil() as i32 + gap)
+    } else {
+        (col_size0, col_size0.ceil() as i32 + gap)
+    };
+    let grid_h_max = h - top - col_h - note_h - margin;
+    let mut ch = f64::from(grid_h_max) / rows as f64;
+    if cw < 4.0 || ch < 4.0 {
+        // Too little room for a grid: leave the image blank.
+        return Ok(());
+    }
+    // Keep the cells from getting absurdly tall or wide.
+    ch = ch.min(cw.max(sz(30.0)) * 1.5);
+    cw = cw.min(ch.max(sz(30.0)) * 4.0);
+    let grid_w = (cw * cols as f64).round() as i32;
+    // Centre the whole block horizontally.
+    let block_w = row_w + gap + grid_w + bar_block;
+    let x0 = margin + ((w - 2 * margin - block_w) / 2).max(0);
+    let gx = x0 + row_w + gap;
+    let gy = top;
+    let xs: Vec<i32> = (0..=cols)
+        .map(|j| gx + (j as f64 * cw).round() as i32)
+        .collect();
+    let ys: Vec<i32> = (0..=rows)
+        .map(|i| gy + (i as f64 * ch).round() as i32)
+        .collect();
+
+    // Cells and their text, at one size for all.
+    let sep = i32::from(cw >= 12.0 && ch >= 12.0);
+    let none_bg = RGBColor(214, 214, 214);
+    let cell_texts: Vec<&str> = hm
+        .cell_text
+        .iter()
+        .flatten()
+        .map(String::as_str)
+        .chain(std::iter::once("–"))
+        .collect();
+    let text_size = fit_size(m, &cell_texts, sz(15.0), cw - sz(6.0)).min(0.6 * ch);
+    let mut any_none = false;
+    for i in 0..rows {
+        for j in 0..cols {
+            let v = hm.values[i][j].filter(|v| v.is_finite());
+            any_none |= v.is_none();
+            let bg = v.map_or(none_bg, |v| heat_colour(v, hm.value_range));
+            root.draw(&Rectangle::new(
+                [(xs[j], ys[i]), (xs[j + 1] - 1 - sep, ys[i + 1] - 1 - sep)],
+                bg.filled(),
+            ))?;
+            let text = match hm.cell_text[i][j].as_str() {
+                "" if v.is_none() => "–",
+                t => t,
+            };
+            if text_size >= 6.0 && !text.is_empty() {
+                let fg = if v.is_none() {
+                    RGBColor(90, 90, 90)
+                } else {
+                    text_colour_on(bg)
+                };
+                let at = ((xs[j] + xs[j + 1] - sep) / 2, (ys[i] + ys[i + 1] - sep) / 2);
+                let l = label(text, text_size, fg, Align::Middle, Align::Middle, false);
+                draw_label(root, m, &l, at)?;
+            }
+        }
+    }
+
+    // Row and column labels.
+    let black = RGBColor(0, 0, 0);
+    for (i, t) in row_texts.iter().enumerate() {
+        let at = (gx - gap, (ys[i] + ys[i + 1] - sep) / 2);
+        let l = label(t, row_size, black, Align::End, Align::Middle, false);
+        draw_label(root, m, &l, at)?;
+    }
+    let grid_b = ys[rows] - sep;
+    for (j, t) in col_texts.iter().enumerate() {
+        let x = (xs[j] + xs[j + 1] - sep) / 2;
+        let l = if upright {
+            label(t, col_size, black, Align::End, Align::Middle, true)
+        } else {
+            label(t, col_size, black, Align::Middle, Align::Start, false)
+        };
+        draw_label(root, m, &l, (x, grid_b + gap))?;
+    }
+
+    // Colour bar: value_range.0 at the bottom, .1 at the top.
+    let bx = xs[cols] - sep + px(20.0);
+    let (bt, bb) = (gy, grid_b);
+    let bar_h = (bb - bt).max(1);
+    let (v0, v1) = hm.value_range;
+    for y in bt..bb {
+        let t = f64::from(bb - 1 - y) / f64::from((bar_h - 1).max(1));
+        let c = heat_colour(v0 + t * (v1 - v0), (v0, v1));
+        root.draw(&PathElement::new(vec![(bx, y), (bx + bar_w - 1, y)], c))?;
+    }
+    let frame = BLACK.stroke_width(1);
+    root.draw(&Rectangle::new([(bx, bt), (bx + bar_w - 1, bb - 1)], frame))?;
+    let n_ticks = (f64::from(bar_h) / sz(50.0)).clamp(2.0, 8.0) as usize;
+    let ticks = linear_ticks(lo, hi, n_ticks);
+    let tx = bx + bar_w - 1;
+    for (v, s) in &ticks {
+        let t = (v / 2.0 - v0 / 2.0) / (v1 / 2.0 - v0 / 2.0);
+        let y = bb - 1 - (t * f64::from(bar_h - 1)).round() as i32;
+        root.draw(&PathElement::new(vec![(tx, y), (tx + tick_len, y)], frame))?;
+        let l = label(s, tick_size, black, Align::Start, Align::Middle, false);
+        draw_label(root, m, &l, (tx + tick_len + tick_gap, y))?;
+    }
+    if !hm.colour_label.is_empty() {
+        // Read upwards beside the tick labels, shrunk to the bar's height.
+        let size = fit_size(m, &[&hm.colour_label], desc_size, f64::from(bar_h));
+        let l = label(
+            &hm.colour_label,
+            size,
+            black,
+            Align::Middle,
+            Align::Start,
+            true,
+        );
+        let x = tx + tick_len + tick_gap + tick_w + gap;
+        draw_label(root, m, &l, (x, (bt + bb) / 2))?;
+    }
+    if any_none {
+        // A "no data" swatch under the bar.
+        let sy = grid_b + gap;
+        let side = bar_w.min(px(16.0));
+        if sy + side < h - margin - note_h {
+            root.draw(&Rectangle::new(
+                [(bx, sy), (bx + side - 1, sy + side - 1)],
+                none_bg.filled(),
+            ))?;
+            let l = label(
+                "no data",
+                tick_size,
+                black,
+                Align::Start,
+                Align::Middle,
+                false,
+            );
+            draw_label(root, m, &l, (bx + side + tick_gap, sy + side / 2))?;
+        }
+    }
+
+    // Title and note.
+    let mid_x = (gx + xs[cols]) / 2;
+    if !hm.title.is_empty() {
+        let room = f64::from(w - 2 * margin);
+        let natural = m.width(&hm.title, title_size);
+        let size = title_size * (room / natural).clamp(0.5, 1.0);
+        let half = (natural * size / title_size / 2.0).ceil() as i32;
+        let x = if 2 * half >= w - 2 * margin {
+            w / 2
+        } else {
+            mid_x.clamp(margin + half, w - margin - half)
+        };
+        let l = label(&hm.title, size, black, Align::Middle, Align::Start, false);
+        draw_label(root, m, &l, (x, margin))?;
+    }
+    if let Some(note) = note {
+        let size = fit_size(m, &[note], note_size, f64::from(w - 2 * margin));
+        let l = label(
+            note,
+            size,
+            RGBColor(70, 70, 70),
+            Align::Start,
+            Align::End,
+            false,
+        );
+        // Aligned with the row labels when it fits there.
+        let x = if m.width(note, size) <= f64::from(w - margin - x0) {
+            x0
+        } else {
+            margin
+        };
+        draw_label(root, m, &l, (x, h - margin))?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1452,5 +1859,195 @@ mod tests {
         let (h, e1, e2) = convergence_data();
         let fig = convergence_figure(&h, &e1, &e2);
         draw_png(&fig, &root.join("example_loglog.png"), 1000, 700).expect("draw");
+    }
+
+    const METHODS: [&str; 8] = [
+        "kaniel",
+        "maxwell",
+        "sanders-prendergast",
+        "godunov",
+        "kaniel-o2",
+        "maxwell-o2",
+        "sanders-prendergast-o2",
+        "godunov-o2",
+    ];
+    const CASES: [&str; 12] = [
+        "toro1",
+        "toro2",
+        "toro3",
+        "toro4",
+        "toro5",
+        "seed",
+        "toro1-sonic",
+        "leblanc",
+        "vacuum",
+        "blast-waves",
+        "mach10",
+        "slow-shock",
+    ];
+
+    /// 8 x 12 largest-stable-CFL table, values 0.1..1.5, a few without data.
+    fn cfl_heatmap() -> Heatmap {
+        let values: Vec<Vec<Option<f64>>> = (0..METHODS.len())
+            .map(|i| {
+                (0..CASES.len())
+                    .map(|j| {
+                        if (i * 7 + j * 5) % 17 == 3 {
+                            None
+                        } else {
+                            let k = (i * 5 + j * 3 + i * j) % 15;
+                            Some(0.1 * (k + 1) as f64)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let cell_text = values
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .map(|v| v.map_or(String::new(), |v| format!("{v:.1}")))
+                    .collect()
+            })
+            .collect();
+        Heatmap {
+            title: "Largest stable CFL number per scheme and test case".into(),
+            row_labels: METHODS.iter().map(|s| s.to_string()).collect(),
+            column_labels: CASES.iter().map(|s| s.to_string()).collect(),
+            values,
+            cell_text,
+            value_range: (0.1, 1.5),
+            colour_label: "largest CFL that stays ok".into(),
+            note: Some("CFL scanned in steps of 0.1 from 0.1 to 1.5; – : run not available".into()),
+        }
+    }
+
+    #[test]
+    fn draws_heatmap_png() {
+        let hm = cfl_heatmap();
+        assert!(hm.values.iter().flatten().any(Option::is_none));
+        let dir = scratch_dir("heatmap");
+        let path = dir.join("cfl.png");
+        draw_heatmap_png(&hm, &path, 1000, 700).expect("draw");
+        assert_eq!(png_size(&path), (1000, 700));
+        // Small, and with labels that fit across without turning.
+        draw_heatmap_png(&hm, &path, 300, 200).expect("draw small");
+        assert_eq!(png_size(&path), (300, 200));
+        let hm = Heatmap {
+            column_labels: (0..12).map(|j| format!("{j}")).collect(),
+            value_range: (1.5, 0.1),
+            note: None,
+            ..cfl_heatmap()
+        };
+        draw_heatmap_png(&hm, &path, 1200, 500).expect("draw reversed");
+        assert_eq!(png_size(&path), (1200, 500));
+    }
+
+    #[test]
+    fn heatmap_bad_input_is_an_error() {
+        let dir = scratch_dir("heatmap-bad");
+        let path = dir.join("bad.png");
+        let mut hm = cfl_heatmap();
+        hm.values[3].pop();
+        assert!(matches!(
+            draw_heatmap_png(&hm, &path, 400, 300),
+            Err(PlotError::Shape { .. })
+        ));
+        let mut hm = cfl_heatmap();
+        hm.cell_text.pop();
+        assert!(matches!(
+            draw_heatmap_png(&hm, &path, 400, 300),
+            Err(PlotError::Shape { .. })
+        ));
+        let mut hm = cfl_heatmap();
+        hm.column_labels.push("extra".into());
+        assert!(matches!(
+            draw_heatmap_png(&hm, &path, 400, 300),
+            Err(PlotError::Shape { .. })
+        ));
+        for range in [(1.0, 1.0), (f64::NAN, 1.0), (0.0, f64::INFINITY)] {
+            let hm = Heatmap {
+                value_range: range,
+                ..cfl_heatmap()
+            };
+            assert!(matches!(
+                draw_heatmap_png(&hm, &path, 400, 300),
+                Err(PlotError::Shape { .. })
+            ));
+        }
+        let empty = Heatmap {
+            title: "empty".into(),
+            row_labels: vec![],
+            column_labels: vec![],
+            values: vec![],
+            cell_text: vec![],
+            value_range: (0.0, 1.0),
+            colour_label: String::new(),
+            note: None,
+        };
+        match draw_heatmap_png(&empty, &path, 400, 300) {
+            Err(PlotError::NoData { title }) => assert_eq!(title, "empty"),
+            other => panic!("expected NoData, got {other:?}"),
+        }
+        let no_columns = Heatmap {
+            row_labels: vec!["a".into()],
+            values: vec![vec![]],
+            cell_text: vec![vec![]],
+            ..empty
+        };
+        assert!(matches!(
+            draw_heatmap_png(&no_columns, &path, 400, 300),
+            Err(PlotError::NoData { .. })
+        ));
+        assert!(matches!(
+            draw_heatmap_png(&cfl_heatmap(), &dir.join("a.jpg"), 400, 300),
+            Err(PlotError::Draw { .. })
+        ));
+        let missing = dir.join("no/such/dir/h.png");
+        match draw_heatmap_png(&cfl_heatmap(), &missing, 400, 300) {
+            Err(PlotError::Draw { path: p, .. }) => assert_eq!(p, missing),
+            other => panic!("expected Draw error, got {other:?}"),
+        }
+        assert!(!path.exists() && !missing.exists());
+    }
+
+    #[test]
+    fn heatmap_extreme_inputs_do_not_panic() {
+        let dir = scratch_dir("heatmap-extreme");
+        let one = Heatmap {
+            title: "t ".repeat(200),
+            row_labels: vec!["r".repeat(300)],
+            column_labels: vec!["c".repeat(300)],
+            values: vec![vec![Some(f64::NAN)]],
+            cell_text: vec![vec!["x".repeat(100)]],
+            value_range: (-f64::MAX, f64::MAX),
+            colour_label: "l".repeat(300),
+            note: Some("n".repeat(500)),
+        };
+        let wide = Heatmap {
+            row_labels: vec!["r".into()],
+            column_labels: (0..300).map(|j| format!("c{j}")).collect(),
+            values: vec![(0..300).map(|j| Some(f64::from(j))).collect()],
+            cell_text: vec![vec![String::new(); 300]],
+            value_range: (0.0, 1e-300),
+            ..cfl_heatmap()
+        };
+        for (i, hm) in [one, wide].iter().enumerate() {
+            for (w, h) in [(100, 100), (1000, 700)] {
+                let path = dir.join(format!("h{i}_{w}.png"));
+                draw_heatmap_png(hm, &path, w, h).expect("draw");
+                assert_eq!(png_size(&path), (w, h));
+            }
+        }
+    }
+
+    /// Renders the example heatmap to `/tmp/kfvs-heatmap-example.png`:
+    /// `cargo test -- --ignored render_heatmap_example`.
+    #[test]
+    #[ignore]
+    fn render_heatmap_example() {
+        let path = Path::new("/tmp/kfvs-heatmap-example.png");
+        draw_heatmap_png(&cfl_heatmap(), path, 1000, 700).expect("draw");
+        assert_eq!(png_size(path), (1000, 700));
     }
 }

@@ -1,0 +1,168 @@
+//! `kfvs study stability`: where each method fails. A sweep of the CFL number
+//! over hard cases, every run classified:
+//!
+//! - `non-finite`: the run stopped on a NaN or infinite state;
+//! - `negative`: it stopped on `rho <= 0` or `p <= 0`;
+//! - `oscillatory`: it finished, but its density or pressure leaves the range of
+//!   the true solution (`[lo, hi]`, from the exact solution sampled on 4000 cells,
+//!   or a fine reference run where none is known) by more than 5% of the range
+//!   `hi - lo`: `max((lo - min q)/(hi - lo), (max q - hi)/(hi - lo)) > 0.05` for
+//!   `q = rho, p`. This counts new extrema, not smearing;
+//! - `ok`.
+
+use super::{run_once, Method, Progress, Scenario};
+
+/// Overshoot beyond the true range, as a fraction of the range, that makes a
+/// run `oscillatory`.
+pub const OSCILLATION_TOLERANCE: f64 = 0.05;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    Ok,
+    Oscillatory,
+    Negative,
+    NonFinite,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Oscillatory => "oscillatory",
+            Status::Negative => "negative",
+            Status::NonFinite => "non-finite",
+        }
+    }
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StabilityRow {
+    pub method: String,
+    pub case: String,
+    pub cfl: f64,
+    pub status: Status,
+    /// Steps completed.
+    pub steps: usize,
+    /// Failure: the step and time that produced the bad state, and its cell.
+    pub fail_step: Option<usize>,
+    pub fail_t: Option<f64>,
+    pub fail_cell: Option<usize>,
+    /// Largest overshoot beyond the true range (fraction of the range), and where.
+    pub overshoot: Option<f64>,
+    pub overshoot_cell: Option<usize>,
+}
+
+/// The CFL numbers of a sweep from `min` to `max` (inclusive) in `step`s.
+pub fn sweep(min: f64, max: f64, step: f64) -> Vec<f64> {
+    let count = ((max - min) / step + 1e-9).floor() as usize;
+    (0..=count)
+        .map(|k| ((min + k as f64 * step) * 1e6).round() / 1e6)
+        .collect()
+}
+
+/// Largest overshoot of `values` beyond `[lo, hi]`, relative to `hi - lo`, and its index.
+fn overshoot(values: impl Iterator<Item = f64>, lo: f64, hi: f64) -> (f64, usize) {
+    let range = if hi > lo {
+        hi - lo
+    } else {
+        hi.abs().max(1e-300)
+    };
+    values
+        .enumerate()
+        .map(|(i, v)| (((lo - v).max(v - hi)) / range, i))
+        .fold((f64::MIN, 0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+pub fn run(
+    cases: &[Scenario],
+    methods: &[Method],
+    cfls: &[f64],
+    n: usize,
+    progress: Progress<'_>,
+) -> Vec<StabilityRow> {
+    let total = cases.len() * methods.len() * cfls.len();
+    let mut rows = Vec::new();
+    let mut done = 0;
+    for s in cases {
+        progress(done, total, &format!("{}: reference range", s.name));
+        let (rho_lo, rho_hi, p_lo, p_hi) = s.reference_range();
+        for m in methods {
+            progress(done, total, &format!("{} {}", s.name, m.label()));
+            for &cfl in cfls {
+                let (r, _) = run_once(s, m, n, cfl);
+                done += 1;
+                let mut row = StabilityRow {
+                    method: m.label(),
+                    case: s.name.clone(),
+                    cfl,
+                    status: Status::Ok,
+                    steps: r.steps,
+                    fail_step: None,
+                    fail_t: None,
+                    fail_cell: None,
+                    overshoot: None,
+                    overshoot_cell: None,
+                };
+                if let Some(f) = r.failure {
+                    let finite = f.rho.is_finite() && f.u.is_finite() && f.p.is_finite();
+                    row.status = if finite {
+                        Status::Negative
+                    } else {
+                        Status::NonFinite
+                    };
+                    row.fail_step = Some(f.step);
+                    row.fail_t = Some(f.t);
+                    row.fail_cell = Some(f.cell);
+                } else {
+                    let cells = r.primitives();
+                    let (o_rho, c_rho) = overshoot(cells.iter().map(|w| w.rho), rho_lo, rho_hi);
+                    let (o_p, c_p) = overshoot(cells.iter().map(|w| w.p), p_lo, p_hi);
+                    let (o, c) = if o_rho >= o_p {
+                        (o_rho, c_rho)
+                    } else {
+                        (o_p, c_p)
+                    };
+                    row.overshoot = Some(o.max(0.0));
+                    row.overshoot_cell = (o > 0.0).then_some(c);
+                    if o > OSCILLATION_TOLERANCE {
+                        row.status = Status::Oscillatory;
+                    }
+                }
+                rows.push(row);
+            }
+        }
+    }
+    progress(total, total, "done");
+    rows
+}
+
+/// The largest CFL of the sweep up to which every run of `method` on `case`
+/// is `ok` (None if the smallest already fails).
+pub fn largest_ok(rows: &[StabilityRow], method: &str, case: &str) -> Option<f64> {
+    let mut mine: Vec<&StabilityRow> = rows
+        .iter()
+        .filter(|r| r.method == method && r.case == case)
+        .collect();
+    mine.sort_by(|a, b| a.cfl.total_cmp(&b.cfl));
+    let mut best = None;
+    for r in mine {
+        if r.status != Status::Ok {
+            break;
+        }
+        best = Some(r.cfl);
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sweeps_and_overshoots() {
+        assert_eq!(sweep(0.1, 0.5, 0.1), vec![0.1, 0.2, 0.3, 0.4, 0.5]);
+        let (o, i) = overshoot([1.0, 2.2, 0.5].into_iter(), 1.0, 2.0);
+        assert!((o - 0.5).abs() < 1e-12 && i == 2);
+    }
+}

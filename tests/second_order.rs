@@ -1,0 +1,79 @@
+//! Second order: convergence orders on smooth waves, the seed case against
+//! first order.
+
+mod common;
+
+use common::*;
+use kfvs::flux::FluxName;
+use kfvs::scheme::{LimiterName, Order};
+use kfvs::study::{methods, order, scenario};
+
+/// Observed L1(rho) orders on the density wave (n = 50 ... 800, CFL 0.8):
+/// measured 0.94-0.96 at first order and 1.99-2.02 at second order with van
+/// Leer, for every flux. The bounds are the issue's: >= 0.9 and >= 1.8.
+#[test]
+fn observed_orders_on_the_density_wave() {
+    let s = scenario::find("density-wave").unwrap();
+    let ms = methods(
+        &FluxName::ALL,
+        &[Order::First, Order::Second],
+        LimiterName::VanLeer,
+    );
+    let ladder = [50, 100, 200, 400, 800];
+    let (_, rates) = order::run(&s, &ms, &ladder, 0.8, &|_, _, _| {});
+    for (m, (label, rate)) in ms.iter().zip(rates) {
+        let rate = rate.unwrap_or_else(|| panic!("{label} failed"));
+        let bound = match m.order {
+            Order::First => 0.9,
+            Order::Second => 1.8,
+        };
+        assert!(rate >= bound, "{label}: observed order {rate} < {bound}");
+        // And no better than the formal order allows (a sign of a wrong reference).
+        assert!(
+            rate < m.order.number() as f64 + 0.3,
+            "{label}: order {rate}"
+        );
+    }
+}
+
+/// The acoustic wave (amplitude 1e-6) at second order with every limiter
+/// (kaniel, n = 50 ... 400). Limiters clip the slope at smooth extrema; the
+/// compressive superbee also squares the wave off, and both cost order.
+/// Measured fitted rates: van Leer 1.95, mc 1.89, minmod 1.62, superbee 1.39;
+/// bounds 0.1-0.15 below.
+#[test]
+fn acoustic_wave_at_second_order_with_every_limiter() {
+    let s = scenario::find("acoustic-wave").unwrap();
+    for (limiter, bound) in [
+        (LimiterName::VanLeer, 1.8),
+        (LimiterName::Mc, 1.75),
+        (LimiterName::Minmod, 1.5),
+        (LimiterName::Superbee, 1.25),
+    ] {
+        let ms = methods(&[FluxName::Kaniel], &[Order::Second], limiter);
+        let (_, rates) = order::run(&s, &ms, &[50, 100, 200, 400], 0.8, &|_, _, _| {});
+        let rate = rates[0].1.expect("runs");
+        assert!(rate > bound, "{limiter}: order {rate} <= {bound}");
+    }
+}
+
+/// Seed case at n = 100: second order with van Leer has at most 0.6 of the
+/// first-order L1(rho) of the same flux (measured 0.35-0.54).
+#[test]
+fn second_order_improves_the_seed_case() {
+    let p = problem("seed");
+    for flux in FluxName::ALL {
+        let (_, first) = solve_order(&p, flux, Order::First, 100, 0.8);
+        let (r, second) = solve_order(&p, flux, Order::Second, 100, 0.8);
+        assert!(
+            second.rho <= 0.6 * first.rho,
+            "{flux}: {} vs {}",
+            second.rho,
+            first.rho
+        );
+        assert_eq!(
+            r.fallbacks, 0,
+            "{flux}: limited face values of positive cells are positive"
+        );
+    }
+}
