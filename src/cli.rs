@@ -455,8 +455,7 @@ fn progress_reporter() -> impl Fn(usize, usize, &str) + Sync {
             if done == total {
                 bar.finish_and_clear();
             }
-        } else if total > 0 {
-            let tenth = done * 10 / total;
+        } else if let Some(tenth) = (done * 10).checked_div(total) {
             if last_tenth.swap(tenth, std::sync::atomic::Ordering::Relaxed) != tenth {
                 eprintln!(
                     "[{:>6.1} s] {done}/{total} {what}",

@@ -33,7 +33,9 @@ fn method_names<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
 /// one line per method, log-log; failed points are left out.
 pub fn precision_figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
     let methods = method_names(rows.iter().map(|r| r.method.as_str()));
-    let data: Vec<(String, Vec<f64>, Vec<f64>, Vec<f64>)> = methods
+    // Per method: its name, seconds, n and L1(rho) of the successful points.
+    type Line = (String, Vec<f64>, Vec<f64>, Vec<f64>);
+    let data: Vec<Line> = methods
         .iter()
         .map(|m| {
             let mine: Vec<&PrecisionRow> = rows
