@@ -59,8 +59,12 @@ fn every_scene_runs() {
                 l1.rho
             );
         }
-        for f in &cfg.flux {
-            assert!(out.path().join(format!("{f}.csv")).is_file());
+        for r in &report.runs {
+            assert!(
+                out.path().join(format!("{}.csv", r.method)).is_file(),
+                "{}",
+                r.method
+            );
         }
         for f in [
             "exact.csv",

@@ -1,0 +1,146 @@
+//! The README's conclusions, checked against the committed CSVs of plots/
+//! (made by `kfvs study precision --out plots/precision` and
+//! `kfvs study stability --out plots/stability`). If a regeneration changes
+//! what the data say, this test fails and the README must be rewritten.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+fn table(path: &str) -> Vec<HashMap<String, String>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    let mut r = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    r.records()
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
+
+fn f(row: &HashMap<String, String>, key: &str) -> f64 {
+    row[key].parse().unwrap_or(f64::NAN)
+}
+
+#[test]
+fn work_precision_conclusions() {
+    let rows = table("plots/precision/precision.csv");
+    let at = |m: &str, n: usize| {
+        rows.iter()
+            .find(|r| r["method"] == m && r["n"] == n.to_string())
+            .unwrap_or_else(|| panic!("{m} n={n}"))
+    };
+    // The cheapest method to any error below 1e-2 is a second-order kinetic one.
+    for target in [1e-2, 5e-3, 3e-3, 1e-3, 6e-4] {
+        let best = rows
+            .iter()
+            .filter(|r| f(r, "l1_rho") <= target)
+            .min_by(|a, b| f(a, "seconds").total_cmp(&f(b, "seconds")))
+            .unwrap();
+        assert!(
+            ["kaniel-o2", "sanders-prendergast-o2"].contains(&best["method"].as_str()),
+            "cheapest to {target}: {}",
+            best["method"]
+        );
+    }
+    // kaniel needs n = 3200 for 2.5e-3, kaniel-o2 only n = 400, at least 10x cheaper.
+    assert!(f(at("kaniel", 3200), "l1_rho") < 2.6e-3);
+    assert!(f(at("kaniel-o2", 400), "l1_rho") < 3.4e-3);
+    assert!(f(at("kaniel", 3200), "seconds") > 10.0 * f(at("kaniel-o2", 400), "seconds"));
+    for n in [100, 200, 400, 800, 1600, 3200] {
+        // Godunov costs several times kaniel, Maxwell in between.
+        let ratio = f(at("godunov", n), "seconds") / f(at("kaniel", n), "seconds");
+        assert!(ratio > 4.0, "godunov/kaniel time at n={n}: {ratio}");
+        let ratio = f(at("maxwell", n), "seconds") / f(at("kaniel", n), "seconds");
+        assert!(ratio > 1.2, "maxwell/kaniel time at n={n}: {ratio}");
+        // First-order Godunov is the most accurate first-order method at a given n.
+        for m in ["kaniel", "maxwell", "sanders-prendergast"] {
+            assert!(
+                f(at("godunov", n), "l1_rho") < f(at(m, n), "l1_rho"),
+                "{m} n={n}"
+            );
+        }
+        // Second-order fluxes agree within 30%.
+        let e: Vec<f64> = [
+            "kaniel-o2",
+            "maxwell-o2",
+            "sanders-prendergast-o2",
+            "godunov-o2",
+        ]
+        .iter()
+        .map(|m| f(at(m, n), "l1_rho"))
+        .collect();
+        let (lo, hi) = e
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+        assert!(hi < 1.3 * lo, "second-order spread at n={n}: {e:?}");
+    }
+}
+
+#[test]
+fn stability_conclusions() {
+    let rows = table("plots/stability/stability.csv");
+    let largest_ok = |m: &str, case: &str| {
+        let mut mine: Vec<_> = rows
+            .iter()
+            .filter(|r| r["method"] == m && r["case"] == case)
+            .collect();
+        mine.sort_by(|a, b| f(a, "cfl").total_cmp(&f(b, "cfl")));
+        mine.iter()
+            .take_while(|r| r["status"] == "ok")
+            .last()
+            .map(|r| f(r, "cfl"))
+    };
+    let cases: Vec<String> = {
+        let mut c: Vec<String> = rows.iter().map(|r| r["case"].clone()).collect();
+        c.dedup();
+        c.sort();
+        c.dedup();
+        c
+    };
+    assert_eq!(cases.len(), 12);
+    // Godunov at first order: last ok CFL 1.0-1.2 on at least ten cases.
+    let near_courant = cases
+        .iter()
+        .filter(|c| largest_ok("godunov", c).is_some_and(|v| (1.0..=1.2 + 1e-9).contains(&v)))
+        .count();
+    assert!(near_courant >= 10, "{near_courant}");
+    // Maxwell ok on every case up to 1.3.
+    for c in &cases {
+        assert!(
+            largest_ok("maxwell", c).is_some_and(|v| v >= 1.3 - 1e-9),
+            "maxwell {c}"
+        );
+    }
+    // Second order: past 1/2 everywhere but godunov-o2 on vacuum; minimum 0.9.
+    for m in [
+        "kaniel-o2",
+        "maxwell-o2",
+        "sanders-prendergast-o2",
+        "godunov-o2",
+    ] {
+        for c in &cases {
+            if m == "godunov-o2" && c == "vacuum" {
+                continue;
+            }
+            assert!(largest_ok(m, c).is_some_and(|v| v >= 0.9 - 1e-9), "{m} {c}");
+        }
+    }
+    // The two failures at small CFL.
+    assert!(rows
+        .iter()
+        .filter(|r| r["method"] == "sanders-prendergast" && r["case"] == "toro5")
+        .all(|r| r["status"] == "oscillatory"));
+    let g = rows
+        .iter()
+        .find(|r| r["method"] == "godunov-o2" && r["case"] == "vacuum" && f(r, "cfl") == 0.1)
+        .unwrap();
+    assert_eq!(g["status"], "negative");
+    assert!(rows
+        .iter()
+        .filter(|r| r["case"] == "vacuum" && r["method"] != "godunov-o2")
+        .all(|r| r["status"] != "negative" || f(r, "cfl") > 1.0));
+}

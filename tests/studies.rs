@@ -1,0 +1,141 @@
+//! The study commands on reduced ladders: files, headers, failures recorded,
+//! bad input.
+
+use std::process::{Command, Output};
+
+fn kfvs(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kfvs"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn rows(path: &std::path::Path) -> Vec<csv::StringRecord> {
+    csv::Reader::from_path(path)
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap())
+        .collect()
+}
+
+#[test]
+fn precision_study_writes_its_csv_and_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = kfvs(&[
+        "study",
+        "precision",
+        "--ladder",
+        "25,50",
+        "--repeats",
+        "1",
+        "--flux",
+        "kaniel,godunov",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let header = csv::Reader::from_path(dir.path().join("precision.csv"))
+        .unwrap()
+        .headers()
+        .unwrap()
+        .clone();
+    for col in [
+        "method", "n", "ppc", "seconds", "l1_rho", "l1_u", "l1_p", "l1_T",
+    ] {
+        assert!(header.iter().any(|h| h == col), "precision.csv lacks {col}");
+    }
+    assert_eq!(
+        rows(&dir.path().join("precision.csv")).len(),
+        2 * 2 * 2,
+        "2 fluxes x 2 orders x 2 grids"
+    );
+    for f in ["precision.png", "precision-n.png"] {
+        assert_eq!(&std::fs::read(dir.path().join(f)).unwrap()[..4], b"\x89PNG");
+    }
+    assert!(String::from_utf8_lossy(&o.stdout).contains("cheapest to L1(rho)"));
+}
+
+#[test]
+fn stability_study_records_failures_and_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    // CFL up to 3: the three-point scheme must fail somewhere.
+    let o = kfvs(&[
+        "study",
+        "stability",
+        "--cases",
+        "toro3,seed",
+        "--n",
+        "50",
+        "--cfl-min",
+        "0.5",
+        "--cfl-max",
+        "3",
+        "--cfl-step",
+        "0.5",
+        "--flux",
+        "kaniel,godunov",
+        "--order",
+        "1",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let all = rows(&dir.path().join("stability.csv"));
+    assert_eq!(all.len(), 2 * 2 * 6, "every run is a row, failed or not");
+    assert!(
+        all.iter().any(|r| &r[3] != "ok"),
+        "something fails at CFL 3"
+    );
+    assert!(all.iter().any(|r| &r[3] == "ok"));
+    assert_eq!(
+        &std::fs::read(dir.path().join("stability.png")).unwrap()[..4],
+        b"\x89PNG"
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("theory") && text.contains("kaniel"), "{text}");
+}
+
+#[test]
+fn order_study_prints_orders() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = kfvs(&[
+        "study", "order", "--ladder", "50,100", "--flux", "sp", "--out", out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("fitted order"));
+    assert_eq!(rows(&dir.path().join("order.csv")).len(), 4);
+}
+
+#[test]
+fn study_bad_input_exits_2() {
+    let cases: [(&[&str], &str); 8] = [
+        (&["study", "precision", "--ladder", ""], "ladder"),
+        (&["study", "precision", "--limiter", "smooth"], "van-leer"),
+        (&["study", "order", "--order", "3"], "order"),
+        (
+            &["study", "stability", "--cfl-min", "1", "--cfl-max", "0.5"],
+            "cfl-min",
+        ),
+        (&["study", "stability", "--cases", "nowhere"], "valid cases"),
+        (
+            &["study", "order", "--case", "blast-waves"],
+            "exact solution",
+        ),
+        (&["riemann", "--order", "3"], "valid orders are 1 and 2"),
+        (
+            &["riemann", "--order", "2", "--limiter", "smooth"],
+            "valid limiters",
+        ),
+    ];
+    for (args, word) in cases {
+        let o = kfvs(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "kfvs {args:?}: {err}");
+        assert!(err.contains(word), "kfvs {args:?}: {err}");
+        assert!(!err.contains("panicked"));
+    }
+}
