@@ -25,6 +25,7 @@ pub mod flux;
 pub mod gas;
 pub mod grid;
 pub mod output;
+pub mod particles;
 pub mod plot;
 pub mod riemann;
 pub mod scheme;

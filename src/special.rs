@@ -153,7 +153,10 @@ mod tests {
             let allowed = 8.0 * f64::EPSILON + 4.0 * f64::EPSILON * x.abs() * phi / tail;
             let rel = (back_tail - tail).abs() / tail;
             worst = worst.max(rel / allowed);
-            assert!(rel <= allowed, "q = {q:e}: x = {x}, rel {rel:e} > {allowed:e}");
+            assert!(
+                rel <= allowed,
+                "q = {q:e}: x = {x}, rel {rel:e} > {allowed:e}"
+            );
         };
         for k in 1..20_000 {
             check(k as f64 / 20_000.0);
@@ -163,7 +166,14 @@ mod tests {
             check(0.5 * 10f64.powf(-(e as f64) / 10.0));
         }
         // Around the region boundaries (0.075, 0.925; r = 5 at q ~ 1.4e-11).
-        for q in [0.075, 0.925, 0.0749999, 0.0750001, 1.388794386e-11, 1.3888e-11] {
+        for q in [
+            0.075,
+            0.925,
+            0.0749999,
+            0.0750001,
+            1.388794386e-11,
+            1.3888e-11,
+        ] {
             check(q);
         }
         assert!(worst <= 1.0, "worst ratio {worst}");

@@ -53,4 +53,10 @@ impl Splitting for Kaniel {
             minus: m.mirrored(),
         }
     }
+
+    /// `xi = sqrt3 (2q - 1)`: the uniform density's inverse distribution function.
+    #[inline(always)]
+    fn inverse_cdf(q: f64) -> f64 {
+        SQRT3 * (2.0 * q - 1.0)
+    }
 }

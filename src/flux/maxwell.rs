@@ -54,4 +54,14 @@ impl Splitting for Maxwell {
             },
         }
     }
+
+    /// `xi = Phi^-1(q) = sqrt2 erfinv(2q - 1)` (Wichura's AS 241,
+    /// [`crate::special::inverse_normal_cdf`]).
+    #[inline(always)]
+    fn inverse_cdf(q: f64) -> f64 {
+        crate::special::inverse_normal_cdf(q)
+    }
+
+    /// `Phi^-1(2^-54) = -8.29`: the samplers never use a `q` closer to 0 or 1.
+    const XI_SAMPLE_MAX: f64 = 8.3;
 }

@@ -79,6 +79,23 @@ pub trait Splitting: Copy + Send + Sync + 'static {
     const XI_MAX: f64;
     /// Half-range moments at `s = u / sqrt(T)`.
     fn half_moments(s: f64) -> HalfMoments;
+
+    /// The particle sampler beside the moments: the inverse distribution
+    /// function of `f*`, the `xi` below which a fraction `q` of the molecules
+    /// lie, for `0 < q < 1`. Uniform or low-discrepancy points in `q` mapped
+    /// through it are samples of `f*` (inverse transform sampling).
+    fn inverse_cdf(q: f64) -> f64;
+
+    /// A discrete `f*` lists its beams `(xi, weight)` here (weights summing to
+    /// 1), and particle sampling then gives every beam its exact weight instead
+    /// of drawing beam velocities at random; empty for a density.
+    const BEAMS: &'static [(f64, f64)] = &[];
+
+    /// Largest `|xi|` the particle samplers produce in practice: the support for
+    /// bounded densities, the quantile of the smallest `q` used (`2^-54`) for
+    /// Maxwell. It sizes how far a particle can fly in one step (the step grows
+    /// the reach if a moment-matched sample goes further).
+    const XI_SAMPLE_MAX: f64 = Self::XI_MAX;
 }
 
 /// The split fluxes of one cell.

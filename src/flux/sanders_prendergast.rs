@@ -65,4 +65,21 @@ impl Splitting for SandersPrendergast {
             minus: m.mirrored(),
         }
     }
+
+    /// The step function of the three beams: `-sqrt3` below `q = 1/6`, `0` up to
+    /// `5/6`, `+sqrt3` above. Particle sampling does not draw from it: it uses
+    /// [`Splitting::BEAMS`] with exact per-beam weights.
+    #[inline(always)]
+    fn inverse_cdf(q: f64) -> f64 {
+        if q < 1.0 / 6.0 {
+            -SQRT3
+        } else if q < 5.0 / 6.0 {
+            0.0
+        } else {
+            SQRT3
+        }
+    }
+
+    const BEAMS: &'static [(f64, f64)] =
+        &[(-SQRT3, 1.0 / 6.0), (0.0, 2.0 / 3.0), (SQRT3, 1.0 / 6.0)];
 }

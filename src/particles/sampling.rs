@@ -1,0 +1,295 @@
+//! Point sets for particle sampling, and the seeded per-cell random streams.
+//!
+//! A particle is a point `(p, q)` of the unit square: `p` its position as a
+//! fraction of its cell, `q` its velocity quantile (`xi = F*^-1(q)`). Three sets:
+//!
+//! - `random`: `p, q` pseudo-random (xoshiro256++), error `~ N^-1/2`;
+//! - `halton`: the 2D Halton set (van der Corput in base 2 for `q`, base 3 for
+//!   `p`), points `i = 1..N`, with a random Cranley–Patterson shift of both
+//!   coordinates per cell and step (mod 1) so that errors do not lock in
+//!   (Niederreiter, *Random Number Generation and Quasi-Monte Carlo Methods*,
+//!   1992, ch. 3; the seed's chapter 1);
+//! - `optimal`: velocity quantiles `q_i = (2i - 1)/(2N)`, the best 1D set for
+//!   the star discrepancy (the seed's Corollary 1), mapped through the inverse
+//!   distribution function (Theorem 10), paired with exactly stratified
+//!   positions: the rank-1 lattice `p_i = frac(i K / N + U)`, `K` coprime to `N`
+//!   near `N / phi` (golden ratio), shifted by one uniform `U` per cell and step.
+//!   Each stratum `[k/N, (k+1)/N)` holds one position, and every particle's
+//!   position is uniform in the cell, so the expectation is the exact scheme.
+//!
+//! Quantiles are kept on the grid `(k + 1/2) 2^-53`, so `q` is never 0 or 1 and
+//! `|xi| <= 8.3` for Maxwell.
+//!
+//! **Streams.** The stream of cell `j` in step `s` is xoshiro256++ seeded from a
+//! hash of `(seed, s, j)` (SplitMix64's finalizer, Steele, Lea & Flood 2014), so
+//! a cell's particles do not depend on the thread that draws them: same seed,
+//! same bits, for any thread count.
+
+use rand_xoshiro::rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::Serialize;
+
+/// How particles are placed in `(position, velocity)`.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum, Default,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sampling {
+    #[default]
+    Random,
+    Halton,
+    Optimal,
+}
+
+impl Sampling {
+    pub const VALID: &'static str = "random, halton, optimal";
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Sampling::Random => "random",
+            Sampling::Halton => "halton",
+            Sampling::Optimal => "optimal",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Self> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "random" => Some(Sampling::Random),
+            "halton" => Some(Sampling::Halton),
+            "optimal" => Some(Sampling::Optimal),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Sampling {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// SplitMix64's output function (a bijective 64-bit mixer).
+#[inline]
+fn mix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The random stream of source cell `cell` (ghosts negative) in step `step`.
+pub fn cell_stream(seed: u64, step: u64, cell: i64) -> CellRng {
+    let key = mix64(mix64(mix64(seed) ^ step) ^ (cell as u64));
+    CellRng(Xoshiro256PlusPlus::seed_from_u64(key))
+}
+
+/// A per-cell stream of quantiles.
+pub struct CellRng(Xoshiro256PlusPlus);
+
+const TWO_POW_M53: f64 = 1.0 / 9_007_199_254_740_992.0;
+
+impl CellRng {
+    /// Uniform on `[0, 1)`, 53 bits.
+    #[inline(always)]
+    pub fn unit(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 * TWO_POW_M53
+    }
+
+    /// Uniform on the open grid `(k + 1/2) 2^-53`, never 0 or 1 (for quantiles).
+    #[inline(always)]
+    pub fn quantile(&mut self) -> f64 {
+        ((self.0.next_u64() >> 11) as f64 + 0.5) * TWO_POW_M53
+    }
+}
+
+/// `frac(a + b)` for `a, b` in `[0, 1)`.
+#[inline(always)]
+pub fn shifted(a: f64, b: f64) -> f64 {
+    let s = a + b;
+    if s >= 1.0 {
+        s - 1.0
+    } else {
+        s
+    }
+}
+
+/// A quantile moved onto the open grid `(k + 1/2) 2^-53` (never 0 or 1).
+#[inline(always)]
+pub fn open_quantile(q: f64) -> f64 {
+    ((q * 9_007_199_254_740_992.0).floor() + 0.5) * TWO_POW_M53
+}
+
+/// Van der Corput's radical inverse of `i` in base `b`.
+pub fn radical_inverse(mut i: u64, base: u64) -> f64 {
+    let inv = 1.0 / base as f64;
+    let (mut f, mut r) = (inv, 0.0);
+    while i > 0 {
+        r += f * (i % base) as f64;
+        i /= base;
+        f *= inv;
+    }
+    r
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+/// The lattice multiplier: the integer coprime to `n` nearest to `n / phi`.
+pub fn lattice_multiplier(n: usize) -> usize {
+    if n <= 2 {
+        return 1;
+    }
+    let target = (n as f64 / 1.618_033_988_749_895).round() as usize;
+    (0..n)
+        .flat_map(|d| [target.saturating_sub(d), target + d])
+        .find(|&k| k >= 1 && k < n && gcd(k, n) == 1)
+        .unwrap_or(1)
+}
+
+/// Point tables shared by every cell of a run (read-only in the step).
+#[derive(Debug, Clone)]
+pub struct PointTables {
+    /// `halton`: base-2 radical inverses (velocity quantiles), `optimal`: the
+    /// velocities `xi_i` themselves (moment-matched once when conserving).
+    pub velocity: Vec<f64>,
+    /// `halton`: base-3 radical inverses, `optimal`: lattice positions `iK/N mod 1`.
+    pub position: Vec<f64>,
+    /// `optimal` with `--conserve`: the table already has mean 0 and variance 1.
+    pub velocity_exact: bool,
+}
+
+impl PointTables {
+    /// Tables for `n` points per cell; `inverse_cdf` maps quantiles to `xi`.
+    pub fn new(
+        sampling: Sampling,
+        n: usize,
+        conserve: bool,
+        inverse_cdf: impl Fn(f64) -> f64,
+    ) -> Self {
+        match sampling {
+            Sampling::Random => Self {
+                velocity: Vec::new(),
+                position: Vec::new(),
+                velocity_exact: false,
+            },
+            Sampling::Halton => Self {
+                velocity: (1..=n as u64).map(|i| radical_inverse(i, 2)).collect(),
+                position: (1..=n as u64).map(|i| radical_inverse(i, 3)).collect(),
+                velocity_exact: false,
+            },
+            Sampling::Optimal => {
+                let mut xi: Vec<f64> = (0..n)
+                    .map(|i| inverse_cdf((2 * i + 1) as f64 / (2 * n) as f64))
+                    .collect();
+                let mut exact = false;
+                if conserve {
+                    exact = moment_match(&mut xi);
+                }
+                let k = lattice_multiplier(n);
+                let position = (0..n).map(|i| ((i * k) % n) as f64 / n as f64).collect();
+                Self {
+                    velocity: xi,
+                    position,
+                    velocity_exact: exact,
+                }
+            }
+        }
+    }
+}
+
+/// Shift and scale `xi` to mean 0 and (population) variance 1. Returns false
+/// (and sets every `xi` to 0) when the sample has no spread (`N = 1`).
+pub fn moment_match(xi: &mut [f64]) -> bool {
+    let (mean, scale) = match_coefficients(xi);
+    for x in xi.iter_mut() {
+        *x = (*x - mean) * scale;
+    }
+    scale != 0.0
+}
+
+/// Mean and the scale `1/std` of a sample (scale 0 when it has no spread).
+#[inline]
+pub fn match_coefficients(xi: &[f64]) -> (f64, f64) {
+    let n = xi.len() as f64;
+    let mean = xi.iter().sum::<f64>() / n;
+    let var = xi.iter().map(|&x| (x - mean) * (x - mean)).sum::<f64>() / n;
+    let scale = if var > 0.0 { 1.0 / var.sqrt() } else { 0.0 };
+    (mean, scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn streams_depend_on_seed_step_and_cell_only() {
+        let a: Vec<f64> = {
+            let mut r = cell_stream(7, 3, -1);
+            (0..5).map(|_| r.unit()).collect()
+        };
+        let b: Vec<f64> = {
+            let mut r = cell_stream(7, 3, -1);
+            (0..5).map(|_| r.unit()).collect()
+        };
+        assert_eq!(a, b);
+        for (s, t, c) in [(8, 3, -1), (7, 4, -1), (7, 3, 0)] {
+            let mut r = cell_stream(s, t, c);
+            assert_ne!(r.unit(), a[0]);
+        }
+    }
+
+    #[test]
+    fn quantiles_are_open_and_mean_half() {
+        let mut r = cell_stream(1, 0, 0);
+        let n = 100_000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let q = r.quantile();
+            assert!(q > 0.0 && q < 1.0);
+            sum += q;
+        }
+        // Standard error of the mean of n uniforms: 1/sqrt(12 n) = 9e-4; 5 sigma.
+        assert!((sum / n as f64 - 0.5).abs() < 5e-3);
+        assert!(open_quantile(0.0) > 0.0 && open_quantile(1.0 - 1e-17) < 1.0);
+    }
+
+    #[test]
+    fn lattice_positions_are_stratified() {
+        for n in [1, 2, 3, 10, 100, 1000, 1024] {
+            let t = PointTables::new(Sampling::Optimal, n, false, |q| q);
+            let mut strata: Vec<usize> = t
+                .position
+                .iter()
+                .map(|p| (p * n as f64).round() as usize)
+                .collect();
+            strata.sort();
+            assert_eq!(strata, (0..n).collect::<Vec<_>>(), "n = {n}");
+        }
+        assert_eq!(radical_inverse(1, 2), 0.5);
+        assert_eq!(radical_inverse(3, 2), 0.75);
+        assert!((radical_inverse(5, 3) - (2.0 / 3.0 + 1.0 / 9.0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn moment_matching_gives_exact_mean_and_variance() {
+        let mut r = cell_stream(3, 1, 2);
+        let mut xi: Vec<f64> = (0..1000).map(|_| r.unit() - 0.3).collect();
+        assert!(moment_match(&mut xi));
+        let n = xi.len() as f64;
+        let mean = xi.iter().sum::<f64>() / n;
+        let var = xi.iter().map(|x| x * x).sum::<f64>() / n;
+        // Round-off of sums of 1000 O(1) terms.
+        assert!(
+            mean.abs() < 1e-15 && (var - 1.0).abs() < 1e-14,
+            "{mean} {var}"
+        );
+        let mut one = vec![0.7];
+        assert!(!moment_match(&mut one));
+        assert_eq!(one, vec![0.0]);
+    }
+}
