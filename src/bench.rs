@@ -21,10 +21,13 @@ pub struct BenchParams {
     pub steps: usize,
     pub threads: usize,
     pub repeats: usize,
+    /// Particle mode (every cell), or the finite-volume scheme when `None`.
+    pub particles: Option<crate::particles::ParticleParams>,
 }
 
-/// Run the benchmark; returns the line to print.
-pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize)> {
+/// Run the benchmark: cell-update rates (sorted), steps, and particle-update
+/// rates (sorted; empty for the finite-volume scheme).
+pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize, Vec<f64>)> {
     if p.n < 2 || p.n > MAX_CELLS {
         return Err(KfvsError::invalid(
             "--n",
@@ -54,9 +57,19 @@ pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize)> {
         max_steps: Some(p.steps),
     };
     let mut rates = Vec::with_capacity(p.repeats);
+    let mut particle_rates = Vec::new();
     let mut steps = 0;
     for _ in 0..p.repeats {
-        let r = solver::run(gas, grid, &initial, &params);
+        let r = match &p.particles {
+            None => solver::run(gas, grid, &initial, &params),
+            Some(pp) => {
+                let kinds = crate::particles::CellKinds::all(p.n, true);
+                let run =
+                    crate::particles::run_particles(gas, grid, &initial, &params, pp, &kinds)?;
+                particle_rates.push(run.stats.particles_moved as f64 / run.result.wall_seconds);
+                run.result
+            }
+        };
         if let Some(f) = r.failure {
             return Err(KfvsError::RunFailed(format!("benchmark run failed: {f}")));
         }
@@ -64,15 +77,32 @@ pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize)> {
         rates.push((p.n * r.steps) as f64 / r.wall_seconds);
     }
     rates.sort_by(f64::total_cmp);
-    Ok((rates, steps))
+    particle_rates.sort_by(f64::total_cmp);
+    Ok((rates, steps, particle_rates))
+}
+
+fn median_of(sorted: &[f64]) -> f64 {
+    if sorted.len() % 2 == 1 {
+        sorted[sorted.len() / 2]
+    } else {
+        0.5 * (sorted[sorted.len() / 2 - 1] + sorted[sorted.len() / 2])
+    }
 }
 
 pub fn run(p: &BenchParams) -> Result<String> {
-    let (rates, steps) = run_bench(p)?;
-    let median = if rates.len() % 2 == 1 {
-        rates[rates.len() / 2]
-    } else {
-        0.5 * (rates[rates.len() / 2 - 1] + rates[rates.len() / 2])
+    let (rates, steps, particle_rates) = run_bench(p)?;
+    let median = median_of(&rates);
+    let particles = match &p.particles {
+        None => String::new(),
+        Some(pp) => format!(
+            " mode=particles ppc={} sampling={} conserve={} shape={} particles_per_s={:.4e} ns_per_particle={:.2}",
+            pp.ppc,
+            pp.sampling,
+            pp.conserve,
+            pp.shape,
+            median_of(&particle_rates),
+            1e9 / median_of(&particle_rates)
+        ),
     };
     Ok(format!(
         "flux={} n={} steps={} threads={} repeats={} cells_per_s={:.4e} min={:.4e} max={:.4e} ns_per_cell={:.2}",
@@ -85,5 +115,5 @@ pub fn run(p: &BenchParams) -> Result<String> {
         rates[0],
         rates[rates.len() - 1],
         1e9 / median
-    ))
+    ) + &particles)
 }

@@ -82,6 +82,39 @@ pub struct ProblemArgs {
     /// Output folder (default: out/<case>, git-ignored).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// fv (finite volume; with --particle-regions the hybrid) or particles (every cell).
+    #[arg(long)]
+    pub mode: Option<String>,
+    /// Particles per cell and step (particle cells).
+    #[arg(long)]
+    pub ppc: Option<usize>,
+    /// Particle sampling: random, halton, optimal.
+    #[arg(long)]
+    pub sampling: Option<String>,
+    /// Seed of the particle streams.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Moment matching of each cell's sample: true (default) or false.
+    #[arg(long, value_name = "true|false")]
+    pub conserve: Option<bool>,
+    /// Particle shape at deposit: point (default) or cell (spread over the cell width).
+    #[arg(long)]
+    pub shape: Option<String>,
+    /// Intervals that run as particles in an fv run: A,B[;A,B...].
+    #[arg(long, value_name = "A,B[;A,B...]", allow_hyphen_values = true, value_parser = parse_regions)]
+    pub particle_regions: Option<Regions>,
+}
+
+/// A list of intervals, `A,B;C,D`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Regions(pub Vec<[f64; 2]>);
+
+fn parse_regions(text: &str) -> std::result::Result<Regions, String> {
+    text.split(';')
+        .filter(|t| !t.trim().is_empty())
+        .map(parse_pair)
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map(Regions)
 }
 
 impl ProblemArgs {
@@ -102,6 +135,13 @@ impl ProblemArgs {
             threads: self.threads,
             out: self.out.clone(),
             description: None,
+            mode: self.mode.clone(),
+            ppc: self.ppc,
+            sampling: self.sampling.clone(),
+            seed: self.seed,
+            conserve: self.conserve,
+            shape: self.shape.clone(),
+            particle_regions: self.particle_regions.clone().map(|r| r.0),
         }
     }
 }
@@ -123,6 +163,21 @@ pub struct BenchArgs {
     /// Timed repeats; the median is reported.
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
+    /// fv or particles (then particles_per_s is printed too).
+    #[arg(long, default_value = "fv")]
+    pub mode: String,
+    /// Particles per cell (particle mode).
+    #[arg(long, default_value_t = crate::particles::DEFAULT_PPC)]
+    pub ppc: usize,
+    /// Particle sampling: random, halton, optimal.
+    #[arg(long, default_value = "random")]
+    pub sampling: String,
+    /// Moment matching: true or false.
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set, value_name = "true|false")]
+    pub conserve: bool,
+    /// Particle shape: point or cell.
+    #[arg(long, default_value = "point")]
+    pub shape: String,
 }
 
 fn parse_numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
@@ -180,12 +235,14 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
                     KfvsError::invalid("--flux", &args.flux, format!("one of {}", FluxName::VALID))
                 })
                 .map_err(no_output)?;
+            let particles = bench_particles(&args).map_err(no_output)?;
             let params = BenchParams {
                 flux,
                 n: args.n,
                 steps: args.steps,
                 threads: args.threads,
                 repeats: args.repeats,
+                particles,
             };
             let line = bench::run(&params).map_err(no_output)?;
             Ok(Outcome {
@@ -194,6 +251,35 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             })
         }
     }
+}
+
+/// The particle parameters of `kfvs bench --mode particles`, checked.
+fn bench_particles(
+    args: &BenchArgs,
+) -> std::result::Result<Option<crate::particles::ParticleParams>, KfvsError> {
+    use crate::particles::{self, Mode, Sampling, Shape};
+    let mode = Mode::parse(&args.mode)
+        .ok_or_else(|| KfvsError::invalid("--mode", &args.mode, Mode::VALID))?;
+    if mode == Mode::Fv {
+        return Ok(None);
+    }
+    let sampling = Sampling::parse(&args.sampling).ok_or_else(|| {
+        KfvsError::invalid(
+            "--sampling",
+            &args.sampling,
+            format!("valid are {}", Sampling::VALID),
+        )
+    })?;
+    let shape = Shape::parse(&args.shape)
+        .ok_or_else(|| KfvsError::invalid("--shape", &args.shape, Shape::VALID))?;
+    particles::check_ppc("--ppc", args.ppc, args.n, args.threads)?;
+    Ok(Some(particles::ParticleParams {
+        ppc: args.ppc,
+        sampling,
+        seed: particles::DEFAULT_SEED,
+        conserve: args.conserve,
+        shape,
+    }))
 }
 
 fn no_output(e: KfvsError) -> (KfvsError, Outcome) {

@@ -18,6 +18,7 @@ use crate::cases::{self, RiemannProblem};
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Primitive;
+use crate::particles::{self, Mode, Sampling, Shape};
 
 /// Largest number of cells a 1D run accepts: the state and its double buffer
 /// take 48 bytes a cell, so this is about 4.8 GB.
@@ -72,6 +73,20 @@ pub struct Layer {
     pub threads: Option<usize>,
     /// Output folder (relative to the working directory).
     pub out: Option<PathBuf>,
+    /// `fv` or `particles` (the whole domain as particles).
+    pub mode: Option<String>,
+    /// Particles per cell and step.
+    pub ppc: Option<usize>,
+    /// `random`, `halton` or `optimal`.
+    pub sampling: Option<String>,
+    /// Seed of the particle streams.
+    pub seed: Option<u64>,
+    /// Moment matching of each cell's sample (mass, momentum, energy exact).
+    pub conserve: Option<bool>,
+    /// `point` or `cell` (particles spread over their cell's width).
+    pub shape: Option<String>,
+    /// x-intervals `[[a, b], ...]` that run as particles in an `fv` run (the hybrid).
+    pub particle_regions: Option<Vec<[f64; 2]>>,
 }
 
 /// A scheme preset: only numerical-method keys.
@@ -100,6 +115,13 @@ pub struct RunConfig {
     pub boundary: String,
     pub threads: usize,
     pub out: PathBuf,
+    pub mode: Mode,
+    pub ppc: usize,
+    pub sampling: Sampling,
+    pub seed: u64,
+    pub conserve: bool,
+    pub shape: Shape,
+    pub particle_regions: Vec<[f64; 2]>,
     /// Layers applied, lowest precedence first.
     pub sources: Vec<String>,
 }
@@ -118,6 +140,21 @@ impl RunConfig {
 
     pub fn boundaries(&self) -> Boundaries {
         Boundaries::parse(&self.boundary).expect("validated in resolve")
+    }
+
+    /// Whether any cell runs as particles.
+    pub fn has_particles(&self) -> bool {
+        self.mode == Mode::Particles || !self.particle_regions.is_empty()
+    }
+
+    pub fn particle_params(&self) -> particles::ParticleParams {
+        particles::ParticleParams {
+            ppc: self.ppc,
+            sampling: self.sampling,
+            seed: self.seed,
+            conserve: self.conserve,
+            shape: self.shape,
+        }
     }
 
     pub fn to_toml(&self) -> String {
@@ -349,6 +386,37 @@ impl SourcedLayer {
         if let Some(b) = &layer.boundary {
             Boundaries::parse(b).map_err(|msg| KfvsError::invalid(name("boundary"), b, msg))?;
         }
+        if let Some(m) = &layer.mode {
+            Mode::parse(m).ok_or_else(|| {
+                KfvsError::invalid(name("mode"), m, format!("valid are {}", Mode::VALID))
+            })?;
+        }
+        if let Some(m) = &layer.sampling {
+            Sampling::parse(m).ok_or_else(|| {
+                KfvsError::invalid(
+                    format!("{} (unknown sampling)", name("sampling")),
+                    m,
+                    format!("valid are {}", Sampling::VALID),
+                )
+            })?;
+        }
+        if let Some(m) = &layer.shape {
+            Shape::parse(m).ok_or_else(|| {
+                KfvsError::invalid(name("shape"), m, format!("valid are {}", Shape::VALID))
+            })?;
+        }
+        if let Some(ppc) = layer.ppc {
+            if ppc < 1 {
+                return Err(KfvsError::invalid(
+                    name("ppc"),
+                    ppc,
+                    "ppc (particles per cell) must be >= 1",
+                ));
+            }
+        }
+        if let Some(r) = &layer.particle_regions {
+            particles::check_regions(&name("particle_regions"), r, [f64::MIN, f64::MAX])?;
+        }
         let fluxes = match &layer.flux {
             Some(list) => Some(
                 list.parse()
@@ -389,6 +457,13 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
         boundary: "transmissive".into(),
         threads: DEFAULT_THREADS,
         out: PathBuf::new(),
+        mode: Mode::Fv,
+        ppc: particles::DEFAULT_PPC,
+        sampling: Sampling::Random,
+        seed: particles::DEFAULT_SEED,
+        conserve: true,
+        shape: Shape::Point,
+        particle_regions: Vec::new(),
         sources: vec![format!("case {}", case.name)],
     };
     let mut custom = false;
@@ -400,6 +475,17 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
             ($($field:ident),*) => { $( if let Some(v) = y.$field.clone() { cfg.$field = v; } )* };
         }
         take!(gamma, left, right, x0, domain, t_end, n, cfl, boundary, threads);
+        take!(ppc, seed, conserve, particle_regions);
+        // Names were checked per layer.
+        if let Some(m) = y.mode.as_deref().and_then(Mode::parse) {
+            cfg.mode = m;
+        }
+        if let Some(m) = y.sampling.as_deref().and_then(Sampling::parse) {
+            cfg.sampling = m;
+        }
+        if let Some(m) = y.shape.as_deref().and_then(Shape::parse) {
+            cfg.shape = m;
+        }
         if let Some(o) = &y.out {
             out = Some(o.clone());
         }
@@ -431,6 +517,32 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
             cfg.x0,
             format!("x0 must lie inside the domain ({a}, {b})"),
         ));
+    }
+    if cfg.has_particles() {
+        particles::check_ppc(
+            &origin_of("ppc", &|l| l.ppc.is_some()),
+            cfg.ppc,
+            cfg.n,
+            cfg.threads,
+        )?;
+        if !cfg.flux.iter().any(|f| f.is_kinetic()) {
+            return Err(KfvsError::invalid(
+                origin_of("flux", &|l| l.flux.is_some()),
+                cfg.flux.iter().map(|f| f.as_str()).collect::<Vec<_>>().join(","),
+                "particle cells need a kinetic splitting (kaniel, maxwell, sanders-prendergast): godunov has no molecules",
+            ));
+        }
+    }
+    if !cfg.particle_regions.is_empty() {
+        let what = origin_of("particle_regions", &|l| l.particle_regions.is_some());
+        particles::check_regions(&what, &cfg.particle_regions, cfg.domain)?;
+        if cfg.mode == Mode::Particles {
+            return Err(KfvsError::invalid(
+                what,
+                format!("{:?}", cfg.particle_regions),
+                "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
+            ));
+        }
     }
     if cfg.gamma > 3.0 {
         if let Some(f) = cfg.flux.iter().find(|f| f.is_kinetic()) {

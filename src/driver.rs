@@ -9,8 +9,9 @@ use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
 use crate::output::{self, FluxSummary, Profile, Summary};
+use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
-use crate::solver::{run, RunParams, RunResult};
+use crate::solver::{run, RunParams};
 
 /// What a run did, for printing.
 #[derive(Debug, Clone)]
@@ -90,8 +91,18 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         || (boundaries.left == Boundary::Transmissive
             && boundaries.right == Boundary::Transmissive);
 
-    let mut results: Vec<RunResult> = Vec::new();
+    let mut results: Vec<Drawn> = Vec::new();
     let mut runs = Vec::new();
+    // Particle cells only when the scene asks for them (no allocation otherwise).
+    let kinds = match cfg.mode {
+        Mode::Particles => CellKinds::all(grid.n, true),
+        Mode::Fv => CellKinds::from_regions(&grid, &cfg.particle_regions),
+    };
+    let particle_label = if cfg.mode == Mode::Particles {
+        "particles"
+    } else {
+        "hybrid"
+    };
     let start_totals = crate::grid::State::from_primitive(gas, &initial).totals(grid.dx);
     for &flux in &cfg.flux {
         let params = RunParams {
@@ -105,26 +116,59 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         let result = run(gas, grid, &initial, &params);
         let cells = result.primitives();
         output::write_profile(&cfg.out.join(format!("{flux}.csv")), gas, &x, &cells)?;
-        let end = result.state.totals(grid.dx);
-        let change = end - start_totals;
-        runs.push(FluxSummary {
-            flux: flux.to_string(),
-            status: if result.failure.is_some() {
-                "failed"
-            } else {
-                "ok"
-            }
-            .into(),
-            steps: result.steps,
-            t: result.t,
-            wall_seconds: result.wall_seconds,
-            cells_per_second: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
-            l1: (exact_is_reference && result.failure.is_none())
-                .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
-            conservation_change: [change.rho, change.mom, change.e_total],
-            failure: result.failure.map(|f| f.to_string()),
-        });
-        results.push(result);
+        let mut variants = vec![(flux.to_string(), result, cells, None)];
+        if cfg.has_particles() && flux.is_kinetic() && kinds.count() > 0 {
+            let p = particles::run_particles(
+                gas,
+                grid,
+                &initial,
+                &params,
+                &cfg.particle_params(),
+                &kinds,
+            )?;
+            let cells = p.primitives();
+            output::write_profile(
+                &cfg.out.join(format!("{flux}-{particle_label}.csv")),
+                gas,
+                &x,
+                &cells,
+            )?;
+            variants.push((
+                format!("{flux} ({particle_label})"),
+                p.result,
+                cells,
+                Some(p.stats),
+            ));
+        }
+        for (label, result, cells, particle_stats) in variants {
+            let end = result.state.totals(grid.dx);
+            let change = end - start_totals;
+            runs.push(FluxSummary {
+                flux: label.clone(),
+                status: if result.failure.is_some() {
+                    "failed"
+                } else {
+                    "ok"
+                }
+                .into(),
+                steps: result.steps,
+                t: result.t,
+                wall_seconds: result.wall_seconds,
+                cells_per_second: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
+                l1: (exact_is_reference && result.failure.is_none())
+                    .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
+                conservation_change: [change.rho, change.mom, change.e_total],
+                failure: result.failure.map(|f| f.to_string()),
+                particles: particle_stats,
+            });
+            results.push(Drawn {
+                label: match result.failure {
+                    None => label,
+                    Some(_) => format!("{label} (failed at t = {:.4})", result.t),
+                },
+                cells,
+            });
+        }
     }
 
     output::write_profile(&cfg.out.join("exact.csv"), gas, &x, &exact_cells)?;
@@ -143,11 +187,17 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
     })
 }
 
+/// One profile of the figures.
+struct Drawn {
+    label: String,
+    cells: Vec<Primitive>,
+}
+
 fn write_figures(
     cfg: &RunConfig,
     grid: &Grid,
     x: &[f64],
-    results: &[RunResult],
+    results: &[Drawn],
     exact: &ExactRiemann,
     exact_is_reference: bool,
 ) -> Result<()> {
@@ -156,18 +206,12 @@ fn write_figures(
     let fine = Grid::new(2000.max(2 * grid.n).min(20_000), grid.x_min, grid.x_max);
     let exact_x = fine.centres();
     let exact_fine: Vec<Primitive> = exact.sample_at(&exact_x, problem.x0, problem.t_end);
-    let cells: Vec<Vec<Primitive>> = results.iter().map(RunResult::primitives).collect();
-    let labels: Vec<String> = results
+    let profiles: Vec<Profile<'_>> = results
         .iter()
-        .map(|r| match r.failure {
-            None => r.flux.to_string(),
-            Some(_) => format!("{} (failed at t = {:.4})", r.flux, r.t),
+        .map(|r| Profile {
+            label: &r.label,
+            cells: &r.cells,
         })
-        .collect();
-    let profiles: Vec<Profile<'_>> = labels
-        .iter()
-        .zip(&cells)
-        .map(|(label, cells)| Profile { label, cells })
         .collect();
     let title = format!(
         "{}, n = {}, t = {}",

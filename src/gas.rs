@@ -70,10 +70,15 @@ impl Primitive {
         Self { rho, u, p }
     }
 
-    /// Temperature in units of the gas constant, `T = p / rho`.
+    /// Temperature in units of the gas constant, `T = p / rho` (0 for exact
+    /// vacuum, `rho = p = 0`, which particle cells can reach).
     #[inline]
     pub fn temperature(&self) -> f64 {
-        self.p / self.rho
+        if self.rho == 0.0 && self.p == 0.0 {
+            0.0
+        } else {
+            self.p / self.rho
+        }
     }
 
     /// The same state seen in a mirror (`x -> -x`): the velocity flips.

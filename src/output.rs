@@ -66,6 +66,9 @@ pub struct FluxSummary {
     /// Total mass, momentum and energy change over the run (`sum U dx`).
     pub conservation_change: [f64; 3],
     pub failure: Option<String>,
+    /// Particle runs: particle cells, particles moved, empty (vacuum) cells.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub particles: Option<crate::particles::ParticleStats>,
 }
 
 #[derive(Debug, Clone, Serialize)]

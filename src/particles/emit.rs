@@ -25,7 +25,7 @@ use crate::flux::{split_flux, SplitConstants, Splitting};
 use crate::particles::sampling::{
     cell_stream, match_coefficients, open_quantile, shifted, PointTables, Sampling,
 };
-use crate::particles::ParticleParams;
+use crate::particles::{ParticleParams, Shape};
 
 /// Constants of one step, shared by every source cell.
 #[derive(Clone, Copy)]
@@ -130,6 +130,22 @@ fn bin_of(y: f64, reach: usize, far: &mut usize) -> usize {
     (o + reach as i64).clamp(0, 2 * reach as i64) as usize
 }
 
+/// A particle spread over its cell width, shifted by `shift` cells, covers
+/// `[shift, shift + 1)`: it gives `1 - frac(shift)` to bin `floor(shift) + R`
+/// and `frac(shift)` to the next. Returns the first bin and the fraction in the
+/// next; `far` records the farthest offset touched.
+#[inline(always)]
+fn slab_bins(shift: f64, reach: usize, far: &mut usize) -> (usize, f64) {
+    let o = shift.floor();
+    let right = shift - o;
+    let o = o as i64;
+    *far = (*far)
+        .max(o.unsigned_abs() as usize)
+        .max((o + 1).unsigned_abs() as usize);
+    let b = (o + reach as i64).clamp(0, 2 * reach as i64 - 1) as usize;
+    (b, right)
+}
+
 /// A particle source cell `cell` (ghosts negative or `>= n`) with content
 /// `(rho, mom, e)` per unit length. A cell with `rho <= 0` is vacuum and
 /// emits nothing.
@@ -168,16 +184,24 @@ pub fn emit_particles<S: Splitting>(
             let shift = v * dt_dx;
             scratch.reset_bins(width);
             let count = &mut scratch.count;
+            let mut land = |pos: f64| match p.shape {
+                Shape::Point => count[bin_of(pos + shift, r, &mut far)] += 1.0,
+                Shape::Cell => {
+                    let (b, right) = slab_bins(shift, r, &mut far);
+                    count[b] += 1.0 - right;
+                    count[b + 1] += right;
+                }
+            };
             match p.sampling {
                 Sampling::Random => {
                     for _ in 0..nb {
-                        count[bin_of(rng.unit() + shift, r, &mut far)] += 1.0;
+                        land(rng.unit());
                     }
                 }
                 Sampling::Halton => {
                     let s = rng.unit();
                     for &h in &ctx.tables.position[..nb] {
-                        count[bin_of(shifted(h, s) + shift, r, &mut far)] += 1.0;
+                        land(shifted(h, s));
                     }
                 }
                 Sampling::Optimal => {
@@ -185,7 +209,7 @@ pub fn emit_particles<S: Splitting>(
                     let s = rng.unit();
                     let inv = 1.0 / nb as f64;
                     for i in 0..nb {
-                        count[bin_of((i as f64 + s) * inv + shift, r, &mut far)] += 1.0;
+                        land((i as f64 + s) * inv);
                     }
                 }
             }
@@ -250,12 +274,27 @@ pub fn emit_particles<S: Splitting>(
     };
     let base = u * dt_dx;
     let spread = a * dt_dx;
+    let shape = p.shape;
     let mut deposit = |pos: f64, x: f64| {
         let x = (x - mean) * scale;
-        let b = bin_of(pos + base + spread * x, r, &mut far);
-        count[b] += 1.0;
-        sum_xi[b] += x;
-        sum_xi2[b] += x * x;
+        match shape {
+            Shape::Point => {
+                let b = bin_of(pos + base + spread * x, r, &mut far);
+                count[b] += 1.0;
+                sum_xi[b] += x;
+                sum_xi2[b] += x * x;
+            }
+            Shape::Cell => {
+                let (b, right) = slab_bins(base + spread * x, r, &mut far);
+                let left = 1.0 - right;
+                count[b] += left;
+                sum_xi[b] += left * x;
+                sum_xi2[b] += left * x * x;
+                count[b + 1] += right;
+                sum_xi[b + 1] += right * x;
+                sum_xi2[b + 1] += right * x * x;
+            }
+        }
     };
     match p.sampling {
         Sampling::Random => {

@@ -38,6 +38,7 @@
 pub mod emit;
 pub mod sampling;
 pub mod step;
+pub mod study;
 
 pub use sampling::Sampling;
 pub use step::{run_particles, ParticleRun};
@@ -92,6 +93,50 @@ pub struct ParticleParams {
     /// Moment matching: each cell's sample is shifted and scaled so that its mass,
     /// momentum and energy are the cell's exactly.
     pub conserve: bool,
+    /// Point particles (the textbook method) or particles spread over their
+    /// cell's width.
+    pub shape: Shape,
+}
+
+/// How a particle is deposited where it lands.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum, Default,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Shape {
+    /// A point: all of it goes to the cell its position lands in.
+    #[default]
+    Point,
+    /// A slab as wide as its cell (KINETIC.md's "position spread over its cell
+    /// width"): its cell moved by `v dt` overlaps two cells, and each gets the
+    /// overlapping fraction. Position noise disappears; only the velocity
+    /// sample is left, and the expectation is still the kinetic scheme.
+    Cell,
+}
+
+impl Shape {
+    pub const VALID: &'static str = "point, cell";
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Shape::Point => "point",
+            Shape::Cell => "cell",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Self> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "point" => Some(Shape::Point),
+            "cell" | "slab" | "cloud" => Some(Shape::Cell),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Shape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 pub const DEFAULT_PPC: usize = 1000;

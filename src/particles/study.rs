@@ -1,0 +1,198 @@
+//! The particle-noise study: how far the particle result lies from the
+//! finite-volume result of the same flux on the seed case, as a function of
+//! `ppc`, sampling and `--conserve`, with fitted rates.
+//!
+//! Distance: `L1(rho) = sum_j dx |rho_j^particles - rho_j^fv|` at `t_end` on the
+//! seed case (gamma 3, (2,0,4)|(1,0,1), n cells, CFL 0.8, transmissive), the mean
+//! over `seeds` seeds. Rate: the least-squares slope of `ln L1` against `ln ppc`
+//! (so `-0.5` is Monte Carlo's `ppc^-1/2`). Repeat with
+//! `cargo test --release -- --ignored particle_noise_table --nocapture`.
+
+use crate::analysis::l1_errors;
+use crate::boundary::{Boundaries, Boundary};
+use crate::cases;
+use crate::error::Result;
+use crate::flux::FluxName;
+use crate::gas::Gas;
+use crate::grid::Grid;
+use crate::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
+use crate::riemann::ExactRiemann;
+use crate::solver::{run, RunParams};
+
+/// One point of the study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoisePoint {
+    pub flux: FluxName,
+    pub sampling: Sampling,
+    pub conserve: bool,
+    pub ppc: usize,
+    /// Mean over the seeds of `L1(rho)` between particle and finite-volume results.
+    pub to_fv: f64,
+    /// Mean over the seeds of the particle result's `L1(rho)` against the exact solution.
+    pub to_exact: f64,
+}
+
+/// The finite-volume and exact references of the seed case on `n` cells.
+pub struct SeedReference {
+    pub grid: Grid,
+    pub gas: Gas,
+    pub fv_rho: Vec<f64>,
+    pub fv_to_exact: f64,
+    exact: Vec<crate::gas::Primitive>,
+    initial: Vec<crate::gas::Primitive>,
+    params: RunParams,
+}
+
+impl SeedReference {
+    pub fn new(flux: FluxName, n: usize, cfl: f64) -> Self {
+        let problem = cases::find("seed").expect("built-in").problem;
+        let gas = Gas::new(problem.gamma);
+        let grid = Grid::new(n, problem.domain[0], problem.domain[1]);
+        let initial = problem.initial_cells(&grid);
+        let params = RunParams {
+            flux,
+            cfl,
+            t_end: problem.t_end,
+            boundaries: Boundaries::both(Boundary::Transmissive),
+            threads: 1,
+            max_steps: None,
+        };
+        let fv = run(gas, grid, &initial, &params).primitives();
+        let exact = ExactRiemann::new(gas, problem.left, problem.right)
+            .expect("seed case is solvable")
+            .sample_at(&grid.centres(), problem.x0, problem.t_end);
+        Self {
+            grid,
+            gas,
+            fv_rho: fv.iter().map(|w| w.rho).collect(),
+            fv_to_exact: l1_errors(grid.dx, &fv, &exact).rho,
+            exact,
+            initial,
+            params,
+        }
+    }
+
+    /// `(L1(rho) to finite volume, L1(rho) to exact)` of one particle run.
+    pub fn particle_distance(&self, particles: &ParticleParams) -> Result<(f64, f64)> {
+        let kinds = CellKinds::all(self.grid.n, true);
+        let r = run_particles(
+            self.gas,
+            self.grid,
+            &self.initial,
+            &self.params,
+            particles,
+            &kinds,
+        )?;
+        let cells = r.primitives();
+        let to_fv = cells
+            .iter()
+            .zip(&self.fv_rho)
+            .map(|(w, f)| (w.rho - f).abs())
+            .sum::<f64>()
+            * self.grid.dx;
+        Ok((to_fv, l1_errors(self.grid.dx, &cells, &self.exact).rho))
+    }
+}
+
+/// Least-squares slope of `ln y` against `ln x`.
+pub fn fitted_rate(x: &[f64], y: &[f64]) -> f64 {
+    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
+    let n = lx.len() as f64;
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+/// Every combination of `samplings x conserve x ppcs` for one flux, the mean over
+/// `seeds` seeds (1, 2, ...).
+pub fn noise_study(
+    flux: FluxName,
+    n: usize,
+    ppcs: &[usize],
+    samplings: &[Sampling],
+    shape: Shape,
+    seeds: u64,
+) -> Result<(SeedReference, Vec<NoisePoint>)> {
+    let reference = SeedReference::new(flux, n, 0.8);
+    let mut points = Vec::new();
+    for &sampling in samplings {
+        for conserve in [true, false] {
+            for &ppc in ppcs {
+                let (mut to_fv, mut to_exact) = (0.0, 0.0);
+                for seed in 1..=seeds {
+                    let p = ParticleParams {
+                        ppc,
+                        sampling,
+                        seed,
+                        conserve,
+                        shape,
+                    };
+                    let (a, b) = reference.particle_distance(&p)?;
+                    to_fv += a;
+                    to_exact += b;
+                }
+                points.push(NoisePoint {
+                    flux,
+                    sampling,
+                    conserve,
+                    ppc,
+                    to_fv: to_fv / seeds as f64,
+                    to_exact: to_exact / seeds as f64,
+                });
+            }
+        }
+    }
+    Ok((reference, points))
+}
+
+/// The study as a markdown table: one row per (sampling, conserve), one
+/// column per ppc, and the fitted rate.
+pub fn markdown(reference: &SeedReference, points: &[NoisePoint]) -> String {
+    let mut ppcs: Vec<usize> = points.iter().map(|p| p.ppc).collect();
+    ppcs.sort();
+    ppcs.dedup();
+    let mut s = String::from("| sampling | conserve |");
+    for p in &ppcs {
+        s += &format!(" ppc = {p} |");
+    }
+    s += " rate |\n|---|---|";
+    for _ in &ppcs {
+        s += "---|";
+    }
+    s += "---|\n";
+    let mut rows: Vec<(Sampling, bool)> = points.iter().map(|p| (p.sampling, p.conserve)).collect();
+    rows.dedup();
+    for (sampling, conserve) in rows {
+        let row: Vec<&NoisePoint> = points
+            .iter()
+            .filter(|p| p.sampling == sampling && p.conserve == conserve)
+            .collect();
+        s += &format!("| {sampling} | {conserve} |");
+        for p in &row {
+            s += &format!(" {:.2e} |", p.to_fv);
+        }
+        let x: Vec<f64> = row.iter().map(|p| p.ppc as f64).collect();
+        let y: Vec<f64> = row.iter().map(|p| p.to_fv).collect();
+        s += &format!(" {:.2} |\n", fitted_rate(&x, &y));
+    }
+    s += &format!(
+        "\n(finite-volume {} L1(rho) against the exact solution: {:.4e})\n",
+        reference.params.flux, reference.fv_to_exact
+    );
+    s
+}
+
+/// The particle runs' own `L1(rho)` against the exact solution, per row.
+pub fn markdown_to_exact(points: &[NoisePoint]) -> String {
+    let mut s =
+        String::from("| sampling | conserve | ppc | L1(rho) to exact |\n|---|---|---|---|\n");
+    for p in points {
+        s += &format!(
+            "| {} | {} | {} | {:.4e} |\n",
+            p.sampling, p.conserve, p.ppc, p.to_exact
+        );
+    }
+    s
+}
