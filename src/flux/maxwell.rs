@@ -62,6 +62,6 @@ impl Splitting for Maxwell {
         crate::special::inverse_normal_cdf(q)
     }
 
-    /// `Phi^-1(2^-54) = -8.29`: the samplers never use a `q` closer to 0 or 1.
+    /// `Phi^-1(2^-53) = -8.2`: the samplers never use a `q` closer to 0 or 1.
     const XI_SAMPLE_MAX: f64 = 8.3;
 }

@@ -92,7 +92,7 @@ pub trait Splitting: Copy + Send + Sync + 'static {
     const BEAMS: &'static [(f64, f64)] = &[];
 
     /// Largest `|xi|` the particle samplers produce in practice: the support for
-    /// bounded densities, the quantile of the smallest `q` used (`2^-54`) for
+    /// bounded densities, the quantile of the smallest `q` used (`2^-53`) for
     /// Maxwell. It sizes how far a particle can fly in one step (the step grows
     /// the reach if a moment-matched sample goes further).
     const XI_SAMPLE_MAX: f64 = Self::XI_MAX;

@@ -17,8 +17,8 @@
 //!   Each stratum `[k/N, (k+1)/N)` holds one position, and every particle's
 //!   position is uniform in the cell, so the expectation is the exact scheme.
 //!
-//! Quantiles are kept on the grid `(k + 1/2) 2^-53`, so `q` is never 0 or 1 and
-//! `|xi| <= 8.3` for Maxwell.
+//! Quantiles are kept on the grid `(k + 1/2) 2^-52`, so `q` is never 0 or 1 and
+//! `|xi| <= 8.2` for Maxwell.
 //!
 //! **Streams.** The stream of cell `j` in step `s` is xoshiro256++ seeded from a
 //! hash of `(seed, s, j)` (SplitMix64's finalizer, Steele, Lea & Flood 2014), so
@@ -87,6 +87,7 @@ pub fn cell_stream(seed: u64, step: u64, cell: i64) -> CellRng {
 pub struct CellRng(Xoshiro256PlusPlus);
 
 const TWO_POW_M53: f64 = 1.0 / 9_007_199_254_740_992.0;
+const TWO_POW_M52: f64 = 1.0 / 4_503_599_627_370_496.0;
 
 impl CellRng {
     /// Uniform on `[0, 1)`, 53 bits.
@@ -95,10 +96,11 @@ impl CellRng {
         (self.0.next_u64() >> 11) as f64 * TWO_POW_M53
     }
 
-    /// Uniform on the open grid `(k + 1/2) 2^-53`, never 0 or 1 (for quantiles).
+    /// Uniform on the open grid `(k + 1/2) 2^-52`, never 0 or 1 (for quantiles;
+    /// 52 bits, so that `1 - 2^-53` at the top is still a double below 1).
     #[inline(always)]
     pub fn quantile(&mut self) -> f64 {
-        ((self.0.next_u64() >> 11) as f64 + 0.5) * TWO_POW_M53
+        ((self.0.next_u64() >> 12) as f64 + 0.5) * TWO_POW_M52
     }
 }
 
@@ -113,10 +115,14 @@ pub fn shifted(a: f64, b: f64) -> f64 {
     }
 }
 
-/// A quantile moved onto the open grid `(k + 1/2) 2^-53` (never 0 or 1).
+/// A quantile in `[0, 1]` moved onto the open grid `(k + 1/2) 2^-52` (never 0 or 1).
 #[inline(always)]
 pub fn open_quantile(q: f64) -> f64 {
-    ((q * 9_007_199_254_740_992.0).floor() + 0.5) * TWO_POW_M53
+    ((q * 4_503_599_627_370_496.0)
+        .floor()
+        .min(4_503_599_627_370_495.0)
+        + 0.5)
+        * TWO_POW_M52
 }
 
 /// Van der Corput's radical inverse of `i` in base `b`.
@@ -255,7 +261,10 @@ mod tests {
         }
         // Standard error of the mean of n uniforms: 1/sqrt(12 n) = 9e-4; 5 sigma.
         assert!((sum / n as f64 - 0.5).abs() < 5e-3);
-        assert!(open_quantile(0.0) > 0.0 && open_quantile(1.0 - 1e-17) < 1.0);
+        assert!(open_quantile(0.0) > 0.0 && open_quantile(1.0) < 1.0);
+        assert!(open_quantile(1.0 - 1e-17) < 1.0);
+        // The top of the stream's grid is a double below 1.
+        assert!((4_503_599_627_370_495.0 + 0.5) * TWO_POW_M52 < 1.0);
     }
 
     #[test]
