@@ -264,7 +264,7 @@ mod tests {
         assert!(open_quantile(0.0) > 0.0 && open_quantile(1.0) < 1.0);
         assert!(open_quantile(1.0 - 1e-17) < 1.0);
         // The top of the stream's grid is a double below 1.
-        assert!((4_503_599_627_370_495.0 + 0.5) * TWO_POW_M52 < 1.0);
+        const { assert!((4_503_599_627_370_495.0 + 0.5) * TWO_POW_M52 < 1.0) };
     }
 
     #[test]
