@@ -10,9 +10,10 @@ use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
 use crate::output::{self, FluxSummary, Profile, Summary};
+use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
 use crate::scheme::Order;
-use crate::solver::{run, RunParams, RunResult};
+use crate::solver::{run, RunParams};
 
 /// The name of a method in file names, tables and CSV: the flux at first
 /// order, `<flux>-o2` at second order.
@@ -101,8 +102,18 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         || (boundaries.left == Boundary::Transmissive
             && boundaries.right == Boundary::Transmissive);
 
-    let mut results: Vec<RunResult> = Vec::new();
+    let mut results: Vec<Drawn> = Vec::new();
     let mut runs = Vec::new();
+    // Particle cells only when the scene asks for them (no allocation otherwise).
+    let kinds = match cfg.mode {
+        Mode::Particles => CellKinds::all(grid.n, true),
+        Mode::Fv => CellKinds::from_regions(&grid, &cfg.particle_regions),
+    };
+    let particle_label = if cfg.mode == Mode::Particles {
+        "particles"
+    } else {
+        "hybrid"
+    };
     let start_totals = crate::grid::State::from_primitive(gas, &initial).totals(grid.dx);
     let methods = cfg
         .orders()
@@ -119,30 +130,70 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         let result = run(gas, grid, &initial, &params);
         let cells = result.primitives();
         output::write_profile(&cfg.out.join(format!("{method}.csv")), gas, &x, &cells)?;
-        let end = result.state.totals(grid.dx);
-        let change = end - start_totals;
-        runs.push(FluxSummary {
-            method,
-            flux: flux.to_string(),
-            order: order.number(),
-            limiter: (order == Order::Second).then(|| cfg.limiter.to_string()),
-            fallbacks: result.fallbacks,
-            status: if result.failure.is_some() {
-                "failed"
-            } else {
-                "ok"
-            }
-            .into(),
-            steps: result.steps,
-            t: result.t,
-            wall_seconds: result.wall_seconds,
-            cells_per_second: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
-            l1: (exact_is_reference && result.failure.is_none())
-                .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
-            conservation_change: [change.rho, change.mom, change.e_total],
-            failure: result.failure.map(|f| f.to_string()),
-        });
-        results.push(result);
+        let legend = match order {
+            Order::First => flux.to_string(),
+            Order::Second => format!("{flux} (2nd order, {})", cfg.limiter),
+        };
+        let mut variants = vec![(method.clone(), legend, result, cells, None)];
+        // The particle form is the first-order kinetic scheme's twin.
+        let particles_wanted = cfg.has_particles() && flux.is_kinetic() && order == Order::First;
+        if particles_wanted && kinds.count() > 0 {
+            let p = particles::run_particles(
+                gas,
+                grid,
+                &initial,
+                &params,
+                &cfg.particle_params(),
+                &kinds,
+            )?;
+            let cells = p.primitives();
+            output::write_profile(
+                &cfg.out.join(format!("{flux}-{particle_label}.csv")),
+                gas,
+                &x,
+                &cells,
+            )?;
+            variants.push((
+                format!("{flux}-{particle_label}"),
+                format!("{flux} ({particle_label})"),
+                p.result,
+                cells,
+                Some(p.stats),
+            ));
+        }
+        for (method, label, result, cells, particle_stats) in variants {
+            let end = result.state.totals(grid.dx);
+            let change = end - start_totals;
+            runs.push(FluxSummary {
+                method,
+                flux: flux.to_string(),
+                order: order.number(),
+                limiter: (order == Order::Second).then(|| cfg.limiter.to_string()),
+                fallbacks: result.fallbacks,
+                status: if result.failure.is_some() {
+                    "failed"
+                } else {
+                    "ok"
+                }
+                .into(),
+                steps: result.steps,
+                t: result.t,
+                wall_seconds: result.wall_seconds,
+                cells_per_second: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
+                l1: (exact_is_reference && result.failure.is_none())
+                    .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
+                conservation_change: [change.rho, change.mom, change.e_total],
+                failure: result.failure.map(|f| f.to_string()),
+                particles: particle_stats,
+            });
+            results.push(Drawn {
+                label: match result.failure {
+                    None => label,
+                    Some(_) => format!("{label} (failed at t = {:.4})", result.t),
+                },
+                cells,
+            });
+        }
     }
 
     output::write_profile(&cfg.out.join("exact.csv"), gas, &x, &exact_cells)?;
@@ -161,11 +212,17 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
     })
 }
 
+/// One profile of the figures.
+struct Drawn {
+    label: String,
+    cells: Vec<Primitive>,
+}
+
 fn write_figures(
     cfg: &RunConfig,
     grid: &Grid,
     x: &[f64],
-    results: &[RunResult],
+    results: &[Drawn],
     exact: &ExactRiemann,
     exact_is_reference: bool,
 ) -> Result<()> {
@@ -174,24 +231,12 @@ fn write_figures(
     let fine = Grid::new(2000.max(2 * grid.n).min(20_000), grid.x_min, grid.x_max);
     let exact_x = fine.centres();
     let exact_fine: Vec<Primitive> = exact.sample_at(&exact_x, problem.x0, problem.t_end);
-    let cells: Vec<Vec<Primitive>> = results.iter().map(RunResult::primitives).collect();
-    let labels: Vec<String> = results
+    let profiles: Vec<Profile<'_>> = results
         .iter()
-        .map(|r| {
-            let name = match r.order {
-                Order::First => r.flux.to_string(),
-                Order::Second => format!("{} (2nd order, {})", r.flux, cfg.limiter),
-            };
-            match r.failure {
-                None => name,
-                Some(_) => format!("{name} (failed at t = {:.4})", r.t),
-            }
+        .map(|r| Profile {
+            label: &r.label,
+            cells: &r.cells,
         })
-        .collect();
-    let profiles: Vec<Profile<'_>> = labels
-        .iter()
-        .zip(&cells)
-        .map(|(label, cells)| Profile { label, cells })
         .collect();
     let title = format!(
         "{}, n = {}, t = {}",

@@ -26,6 +26,7 @@ pub mod flux;
 pub mod gas;
 pub mod grid;
 pub mod output;
+pub mod particles;
 pub mod plot;
 pub mod riemann;
 pub mod scheme;

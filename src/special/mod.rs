@@ -12,6 +12,9 @@
 //! identical with and without FMA hardware (and between the scalar and the
 //! vectorized code).
 //!
+//! The normal distribution function and its inverse (Wichura's AS 241), for
+//! the particle samplers, are in [`inverse_normal`].
+//!
 //! # Method
 //!
 //! * `exp`: Cody–Waite reduction `x = n ln2 + r`, `n = round(x / ln2)` obtained
@@ -87,7 +90,11 @@
 //!   the two-constant reduction `x - n LN2_HI - n LN2_LO` used in `exp`.
 //! * T. J. Dekker, "A floating-point technique for extending the available
 //!   precision", Numer. Math. 18 (1971), 224–242: `two_sum` / `two_prod`.
+
 #![allow(clippy::excessive_precision)]
+
+pub mod inverse_normal;
+pub use inverse_normal::{inverse_normal_cdf, normal_cdf};
 
 use std::f64::consts::LOG2_E;
 
