@@ -73,6 +73,13 @@ pub enum StudyCommand {
         /// Timed repeats per point (fewer for long runs); the median is used.
         #[arg(long, default_value_t = 5)]
         repeats: usize,
+        /// Particles per cell of the particle-mode lines (optimal sampling,
+        /// conserve); an empty list leaves them out.
+        #[arg(long, default_value = "100,1000", value_delimiter = ',')]
+        ppc: Vec<usize>,
+        /// Largest grid of the particle-mode lines.
+        #[arg(long, default_value_t = 400)]
+        particle_max_n: usize,
     },
     /// Sweep the CFL number over hard cases and classify where each method fails.
     Stability {
@@ -500,14 +507,23 @@ fn run_study(
             ladder,
             cfl,
             repeats,
-        } => command::precision_study(
-            &common.common("precision")?,
-            &case,
-            &ladder,
-            cfl,
-            repeats,
-            progress,
-        ),
+            ppc,
+            particle_max_n,
+        } => {
+            let particles = command::ParticleLadder {
+                ppcs: ppc,
+                max_n: particle_max_n,
+            };
+            command::precision_study(
+                &common.common("precision")?,
+                &case,
+                &ladder,
+                cfl,
+                repeats,
+                &particles,
+                progress,
+            )
+        }
         StudyCommand::Stability {
             common,
             cases,

@@ -30,9 +30,33 @@ fn work_precision_conclusions() {
     let rows = table("plots/precision/precision.csv");
     let at = |m: &str, n: usize| {
         rows.iter()
-            .find(|r| r["method"] == m && r["n"] == n.to_string())
+            .find(|r| r["method"] == m && r["n"] == n.to_string() && r["ppc"].is_empty())
             .unwrap_or_else(|| panic!("{m} n={n}"))
     };
+    // The particle mode is noise-bound and costly: from n = 100 on, above the
+    // finite-volume error of its flux at 100x the time or more.
+    let particle_rows: Vec<_> = rows.iter().filter(|r| !r["ppc"].is_empty()).collect();
+    assert!(particle_rows.len() >= 18, "particle lines present");
+    for r in particle_rows {
+        let e = f(r, "l1_rho");
+        assert!(
+            (1.4e-2..0.3).contains(&e),
+            "{} ppc {} n {}: {e}",
+            r["method"],
+            r["ppc"],
+            r["n"]
+        );
+        let n: usize = r["n"].parse().unwrap();
+        let fv = at(&r["flux"], n);
+        if n >= 100 {
+            assert!(e > f(fv, "l1_rho"), "{} n {n}", r["method"]);
+        }
+        assert!(
+            f(r, "seconds") > 10.0 * f(fv, "seconds"),
+            "{} n {n}",
+            r["method"]
+        );
+    }
     // The cheapest method to any error below 1e-2 is a second-order kinetic one.
     for target in [1e-2, 5e-3, 3e-3, 1e-3, 6e-4] {
         let best = rows

@@ -46,11 +46,15 @@ fn precision_study_writes_its_csv_and_figures() {
     ] {
         assert!(header.iter().any(|h| h == col), "precision.csv lacks {col}");
     }
-    assert_eq!(
-        rows(&dir.path().join("precision.csv")).len(),
-        2 * 2 * 2,
-        "2 fluxes x 2 orders x 2 grids"
-    );
+    let all = rows(&dir.path().join("precision.csv"));
+    let fv = all.iter().filter(|r| r[5].is_empty()).count();
+    assert_eq!(fv, 2 * 2 * 2, "2 fluxes x 2 orders x 2 grids");
+    // The particle mode of the kinetic flux: 2 ppc values x 2 grids.
+    assert_eq!(all.len() - fv, 2 * 2, "kaniel-particles lines");
+    assert!(all
+        .iter()
+        .filter(|r| !r[5].is_empty())
+        .all(|r| &r[0] == "kaniel-particles"));
     for f in ["precision.png", "precision-n.png"] {
         assert_eq!(&std::fs::read(dir.path().join(f)).unwrap()[..4], b"\x89PNG");
     }

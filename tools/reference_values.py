@@ -6,7 +6,8 @@
         unit tests (arguments and the correctly rounded f64 value).
 
     python3 tools/reference_values.py file DIR [N] [SEED]
-        writes DIR/ref_erfc.txt, DIR/ref_phi.txt, DIR/ref_exp.txt with N random
+        writes DIR/ref_erfc.txt, DIR/ref_phi.txt, DIR/ref_exp.txt and
+        DIR/ref_tail.txt (erfc(|s|/sqrt2) for s = the argument) with N random
         arguments each; every line is "x  v  e" where v is the correctly rounded
         f64 value and e = (true - v) / ulp(v) (so the error of a candidate w in ulp
         is (w - v)/ulp(v) - e).  Used by the ignored test `accuracy_vs_mpmath_files`
@@ -39,6 +40,12 @@ def erfc(x):
 def phi(s):
     s = mp.mpf(s)
     return mp.exp(-s * s / 2) / mp.sqrt(2 * mp.pi)
+
+
+def tail(s):
+    """erfc(|s|/sqrt2) with the exact quotient (the second result of
+    normal_density_and_tail)."""
+    return mp.erfc(abs(mp.mpf(s)) / mp.sqrt(2))
 
 
 def ulp(v):
@@ -89,8 +96,12 @@ def files(out_dir, n, seed):
     def exp_arg(i):
         return rng.uniform(-745.2, 709.78) if i % 2 else rng.uniform(-2, 2)
 
+    def tail_arg(i):
+        return rng.uniform(-38.6, 38.6) if i % 2 else rng.uniform(-8, 8)
+
     for name, f, arg in (("erfc", erfc, erfc_arg), ("phi", phi, phi_arg),
-                         ("exp", lambda x: mp.exp(mp.mpf(x)), exp_arg)):
+                         ("exp", lambda x: mp.exp(mp.mpf(x)), exp_arg),
+                         ("tail", tail, tail_arg)):
         with open(os.path.join(out_dir, f"ref_{name}.txt"), "w") as fh:
             for i in range(n):
                 x = arg(i)

@@ -11,17 +11,17 @@
 //!
 //! The smaller of `M0+`, `M0-` is taken from `erfc(|s|/sqrt2)/2` (accurate to a few
 //! ulp, also deep in the tail) and the larger as `1 -` it, so the two halves are
-//! exact mirror images and sum to 1 to round-off. `erfc` and `phi` are the
-//! branch-free [`crate::special::erfc_nonneg`] and
-//! [`crate::special::normal_density`] (within 1 ulp, tested against libm and
-//! mpmath), so the cell loop vectorizes.
+//! exact mirror images and sum to 1 to round-off. `phi` and `erfc` come together
+//! from the branch-free [`crate::special::normal_density_and_tail`] (one shared
+//! exponential; within 1 and 3 ulp, tested against libm and mpmath), so the
+//! cell loop vectorizes.
 //!
 //! The support is unbounded, so the one-cell restriction of the three-point
 //! scheme can only hold for most molecules: the time step counts speeds up to
 //! `|u| + 3 sqrt(T)` (99.73% of the molecules; the usual EFM convention).
 
 use super::{HalfMoments, Moments, Splitting};
-use crate::special::{erfc_nonneg, normal_density};
+use crate::special::normal_density_and_tail;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Maxwell;
@@ -33,8 +33,9 @@ impl Splitting for Maxwell {
 
     #[inline(always)]
     fn half_moments(s: f64) -> HalfMoments {
-        let phi = normal_density(s);
-        let small = 0.5 * erfc_nonneg(s.abs() * std::f64::consts::FRAC_1_SQRT_2);
+        // phi(s) and erfc(|s|/sqrt2) from one shared exponential.
+        let (phi, tail) = normal_density_and_tail(s);
+        let small = 0.5 * tail;
         let big = 1.0 - small;
         let (m0_plus, m0_minus) = if s >= 0.0 { (big, small) } else { (small, big) };
         let s_phi = s * phi;

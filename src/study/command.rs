@@ -99,12 +99,15 @@ pub fn order_study(
     ))
 }
 
+pub use super::precision::ParticleLadder;
+
 pub fn precision_study(
     common: &Common,
     case: &str,
     ladder: &[usize],
     cfl: f64,
     repeats: usize,
+    particles: &ParticleLadder,
     progress: Progress<'_>,
 ) -> Result<String> {
     let s = scenario(case)?;
@@ -121,19 +124,32 @@ pub fn precision_study(
         ));
     }
     prepare_dir(&common.out)?;
-    let rows = precision::run(&s, &common.methods(), ladder, cfl, repeats, progress);
+    for &ppc in &particles.ppcs {
+        crate::particles::check_ppc("--ppc", ppc, particles.max_n, 1)?;
+    }
+    let mut rows = precision::run(&s, &common.methods(), ladder, cfl, repeats, progress);
+    rows.extend(precision::run_particles(
+        &s,
+        &common.methods(),
+        ladder,
+        particles,
+        cfl,
+        repeats,
+        progress,
+    ));
     write_csv(&common.out.join("precision.csv"), &rows)?;
     report::precision_figures(&common.out, case, &rows)?;
     let mut text = format!("work-precision, {case}, cfl {cfl}\n");
     text += &format!(
-        "{:<24} {:>6} {:>12} {:>12}  status\n",
-        "method", "n", "seconds", "L1_rho"
+        "{:<30} {:>6} {:>6} {:>12} {:>12}  status\n",
+        "method", "n", "ppc", "seconds", "L1_rho"
     );
     for r in &rows {
         text += &format!(
-            "{:<24} {:>6} {:>12.4e} {:>12}  {}\n",
+            "{:<30} {:>6} {:>6} {:>12.4e} {:>12}  {}\n",
             r.method,
             r.n,
+            r.ppc.map(|p| p.to_string()).unwrap_or_default(),
             r.seconds,
             r.l1_rho
                 .map(|e| format!("{e:.4e}"))

@@ -32,7 +32,13 @@ fn method_names<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
 /// `precision.png` (L1(rho) against seconds) and `precision-n.png` (against n),
 /// one line per method, log-log; failed points are left out.
 pub fn precision_figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
-    let methods = method_names(rows.iter().map(|r| r.method.as_str()));
+    // A line per method and particle count.
+    let key = |r: &PrecisionRow| match r.ppc {
+        Some(p) => format!("{} ppc={p}", r.method),
+        None => r.method.clone(),
+    };
+    let keys: Vec<String> = rows.iter().map(key).collect();
+    let methods = method_names(keys.iter().map(String::as_str));
     // Per method: its name, seconds, n and L1(rho) of the successful points.
     type Line = (String, Vec<f64>, Vec<f64>, Vec<f64>);
     let data: Vec<Line> = methods
@@ -40,7 +46,7 @@ pub fn precision_figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Resul
         .map(|m| {
             let mine: Vec<&PrecisionRow> = rows
                 .iter()
-                .filter(|r| &r.method == m && r.l1_rho.is_some())
+                .filter(|r| &key(r) == m && r.l1_rho.is_some())
                 .collect();
             (
                 m.clone(),
