@@ -81,6 +81,9 @@ pub enum StudyCommand {
         #[arg(long, default_value_t = 400)]
         particle_max_n: usize,
     },
+    /// Particle noise against the finite-volume result on the seed case, over ppc,
+    /// sampling and --conserve, with fitted rates.
+    Particles(ParticleStudyArgs),
     /// Sweep the CFL number over hard cases and classify where each method fails.
     Stability {
         #[command(flatten)]
@@ -97,6 +100,32 @@ pub enum StudyCommand {
         #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
         cfl_step: f64,
     },
+}
+
+/// Flags of `kfvs study particles`.
+#[derive(Debug, Args)]
+pub struct ParticleStudyArgs {
+    /// Kinetic fluxes (comma list).
+    #[arg(long, default_value = "kaniel")]
+    pub flux: String,
+    /// Cells of the seed case.
+    #[arg(long, default_value_t = 100)]
+    pub n: usize,
+    /// Particles per cell, comma list.
+    #[arg(long, default_value = "10,100,1000,10000", value_delimiter = ',')]
+    pub ppc: Vec<usize>,
+    /// Samplings, comma list: random, halton, optimal.
+    #[arg(long, default_value = "random,halton,optimal", value_delimiter = ',')]
+    pub sampling: Vec<String>,
+    /// Particle shape: point or cell.
+    #[arg(long, default_value = "point")]
+    pub shape: String,
+    /// Seeds averaged per point.
+    #[arg(long, default_value_t = 3)]
+    pub seeds: u64,
+    /// Output folder (default out/study-particles).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Flags every study takes.
@@ -524,6 +553,7 @@ fn run_study(
                 progress,
             )
         }
+        StudyCommand::Particles(a) => particle_study(&a, progress),
         StudyCommand::Stability {
             common,
             cases,
@@ -573,4 +603,71 @@ fn progress_reporter() -> impl Fn(usize, usize, &str) + Sync {
             }
         }
     }
+}
+
+fn particle_study(
+    a: &ParticleStudyArgs,
+    progress: crate::study::Progress<'_>,
+) -> crate::error::Result<String> {
+    use crate::particles::study::{markdown, markdown_to_exact, noise_study};
+    use crate::particles::{Sampling, Shape};
+    let fluxes =
+        FluxName::parse_list(&a.flux).map_err(|msg| KfvsError::invalid("--flux", &a.flux, msg))?;
+    if let Some(f) = fluxes.iter().find(|f| !f.is_kinetic()) {
+        return Err(KfvsError::invalid(
+            "--flux",
+            f,
+            "the particle mode needs a kinetic splitting: kaniel, maxwell, sanders-prendergast",
+        ));
+    }
+    let samplings = a
+        .sampling
+        .iter()
+        .map(|s| {
+            Sampling::parse(s).ok_or_else(|| {
+                KfvsError::invalid("--sampling", s, format!("valid are {}", Sampling::VALID))
+            })
+        })
+        .collect::<crate::error::Result<Vec<_>>>()?;
+    let shape = Shape::parse(&a.shape)
+        .ok_or_else(|| KfvsError::invalid("--shape", &a.shape, Shape::VALID))?;
+    if a.ppc.is_empty() {
+        return Err(KfvsError::invalid(
+            "--ppc",
+            "(empty)",
+            "give at least one ppc",
+        ));
+    }
+    for &ppc in &a.ppc {
+        crate::particles::check_ppc("--ppc", ppc, a.n, 1)?;
+    }
+    if !(2..=100_000).contains(&a.n) {
+        return Err(KfvsError::invalid("--n", a.n, "2 ... 100000 cells"));
+    }
+    if !(1..=100).contains(&a.seeds) {
+        return Err(KfvsError::invalid("--seeds", a.seeds, "1 ... 100"));
+    }
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| command::default_out("particles"));
+    crate::output::prepare_dir(&out)?;
+    let mut text = String::new();
+    let mut all = Vec::new();
+    for (k, &flux) in fluxes.iter().enumerate() {
+        progress(k, fluxes.len(), &format!("{flux}"));
+        let (reference, points) = noise_study(flux, a.n, &a.ppc, &samplings, shape, a.seeds)?;
+        text += &format!(
+            "\n{flux}, shape {shape}: L1(rho) between particle and finite-volume results, seed case, n = {} (mean of {} seeds)\n\n",
+            a.n, a.seeds
+        );
+        text += &markdown(&reference, &points);
+        text += "\n";
+        text += &markdown_to_exact(&points);
+        all.extend(points);
+    }
+    progress(fluxes.len(), fluxes.len(), "done");
+    crate::study::report::write_csv(&out.join("particles.csv"), &all)?;
+    text += &format!("wrote {}\n", out.join("particles.csv").display());
+    Ok(text)
 }

@@ -11,9 +11,10 @@ use kfvs::boundary::{Boundaries, Boundary};
 use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::grid::{Grid, State};
-use kfvs::particles::study::{fitted_rate, SeedReference};
+use kfvs::particles::study::SeedReference;
 use kfvs::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
 use kfvs::solver::{run, RunParams};
+use kfvs::study::fitted_rate;
 
 fn pp(ppc: usize, sampling: Sampling, seed: u64, conserve: bool) -> ParticleParams {
     ParticleParams {

@@ -115,6 +115,34 @@ fn order_study_prints_orders() {
 }
 
 #[test]
+fn particle_study_prints_its_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = kfvs(&[
+        "study",
+        "particles",
+        "--ppc",
+        "10,100",
+        "--seeds",
+        "1",
+        "--n",
+        "40",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("| optimal | true |") && text.contains("rate"),
+        "{text}"
+    );
+    // 3 samplings x 2 conserve x 2 ppc.
+    assert_eq!(rows(&dir.path().join("particles.csv")).len(), 12);
+    let o = kfvs(&["study", "particles", "--flux", "godunov"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
 fn study_bad_input_exits_2() {
     let cases: [(&[&str], &str); 8] = [
         (&["study", "precision", "--ladder", ""], "ladder"),

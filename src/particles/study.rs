@@ -6,6 +6,7 @@
 //! seed case (gamma 3, (2,0,4)|(1,0,1), n cells, CFL 0.8, transmissive), the mean
 //! over `seeds` seeds. Rate: the least-squares slope of `ln L1` against `ln ppc`
 //! (so `-0.5` is Monte Carlo's `ppc^-1/2`). Repeat with
+//! `kfvs study particles`, or for every table of README.md
 //! `cargo test --release -- --ignored particle_noise_table --nocapture`.
 
 use crate::analysis::l1_errors;
@@ -18,9 +19,10 @@ use crate::grid::Grid;
 use crate::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
 use crate::riemann::ExactRiemann;
 use crate::solver::{run, RunParams};
+use crate::study::fitted_rate;
 
 /// One point of the study.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct NoisePoint {
     pub flux: FluxName,
     pub sampling: Sampling,
@@ -90,17 +92,6 @@ impl SeedReference {
             * self.grid.dx;
         Ok((to_fv, l1_errors(self.grid.dx, &cells, &self.exact).rho))
     }
-}
-
-/// Least-squares slope of `ln y` against `ln x`.
-pub fn fitted_rate(x: &[f64], y: &[f64]) -> f64 {
-    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
-    let n = lx.len() as f64;
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
-    sxy / sxx
 }
 
 /// Every combination of `samplings x conserve x ppcs` for one flux, the mean over
