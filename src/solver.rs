@@ -78,6 +78,22 @@ pub struct Failure {
     pub p: f64,
 }
 
+impl Failure {
+    /// The failure of `cell` of state `s` at `step`, time `t`.
+    pub fn at(s: &State, gas: Gas, grid: Grid, cell: usize, step: usize, t: f64) -> Self {
+        let w = gas.primitive(&s.get(cell));
+        Failure {
+            step,
+            t,
+            cell,
+            x: grid.x(cell),
+            rho: w.rho,
+            u: w.u,
+            p: w.p,
+        }
+    }
+}
+
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
@@ -308,19 +324,10 @@ fn time_loop<K: FaceKernel>(
 
 /// The first non-admissible cell of a state (the slow path after a failed step).
 fn first_bad_cell(s: &State, gas: Gas, grid: Grid, step: usize, t: f64) -> Failure {
-    let cells = s.primitives(gas);
-    let cell = cells.iter().position(|w| !w.is_admissible()).unwrap_or(0);
-    let w = cells
-        .get(cell)
-        .copied()
-        .unwrap_or(Primitive::new(f64::NAN, f64::NAN, f64::NAN));
-    Failure {
-        step,
-        t,
-        cell,
-        x: grid.x(cell),
-        rho: w.rho,
-        u: w.u,
-        p: w.p,
-    }
+    let cell = s
+        .primitives(gas)
+        .iter()
+        .position(|w| !w.is_admissible())
+        .unwrap_or(0);
+    Failure::at(s, gas, grid, cell, step, t)
 }

@@ -140,19 +140,6 @@ fn measure(s: &State, gas: Gas, kinds: &CellKinds, speed_coefficient: f64) -> Me
     m
 }
 
-fn failure_at(s: &State, gas: Gas, grid: Grid, cell: usize, step: usize, t: f64) -> Failure {
-    let w = gas.primitive(&s.get(cell));
-    Failure {
-        step,
-        t,
-        cell,
-        x: grid.x(cell),
-        rho: w.rho,
-        u: w.u,
-        p: w.p,
-    }
-}
-
 /// Map an unfolded cell onto the domain: `(cell, momentum sign)`, or `None`
 /// for a cell outside a transmissive boundary.
 fn fold(mut t: i64, n: i64, b: Boundaries) -> Option<(usize, f64)> {
@@ -337,7 +324,7 @@ fn time_loop<S: Splitting>(
     let mut measured = measure(&old, gas, kinds, speed_coefficient);
     let mut failure = measured
         .bad_cell
-        .map(|c| failure_at(&old, gas, grid, c, 0, 0.0));
+        .map(|c| Failure::at(&old, gas, grid, c, 0, 0.0));
     while failure.is_none() && t < params.t_end && steps < max_steps {
         if measured.max_speed <= 0.0 {
             // Everything is vacuum or at rest and cold: nothing moves any more.
@@ -378,7 +365,7 @@ fn time_loop<S: Splitting>(
         let t_new = if last { params.t_end } else { t + dt };
         measured = measure(&new, gas, kinds, speed_coefficient);
         if let Some(c) = measured.bad_cell {
-            failure = Some(failure_at(&new, gas, grid, c, steps + 1, t_new));
+            failure = Some(Failure::at(&new, gas, grid, c, steps + 1, t_new));
             break;
         }
         stats.empty_cell_events += measured.empty as u64;
