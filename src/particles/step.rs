@@ -180,6 +180,8 @@ struct Buffers {
     reach: usize,
     bins: Vec<f64>,
     scratch: Vec<Scratch>,
+    /// Mass, momentum and energy each cell receives (reused every step).
+    totals: Vec<[f64; 3]>,
 }
 
 impl Buffers {
@@ -188,6 +190,7 @@ impl Buffers {
             reach,
             bins: vec![0.0; (n + 2 * reach) * (2 * reach + 1) * 3],
             scratch: (0..workers).map(|_| Scratch::new(ppc)).collect(),
+            totals: vec![[0.0; 3]; n],
         }
     }
 }
@@ -256,7 +259,7 @@ fn step<S: Splitting>(
             .reduce(EmitInfo::default, EmitInfo::merge)
     };
     // Gather on the unfolded line t = -2R .. n + 2R, then fold.
-    let bins = &buffers.bins[..sources * per_source];
+    let (bins, totals) = (&buffers.bins[..sources * per_source], &mut buffers.totals);
     let received = |t: i64| -> [f64; 3] {
         let mut acc = [0.0f64; 3];
         for o in -(r as i64)..=(r as i64) {
@@ -270,7 +273,6 @@ fn step<S: Splitting>(
         }
         acc
     };
-    let mut totals = vec![[0.0f64; 3]; n];
     for (k, total) in totals.iter_mut().enumerate() {
         *total = received(k as i64);
     }
