@@ -1,15 +1,11 @@
 //! The command line as a user meets it: files, headers, exit codes, messages.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn kfvs(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kfvs"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use common::kfvs;
+
+use std::path::Path;
+use std::process::Output;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

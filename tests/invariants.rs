@@ -6,26 +6,9 @@ mod common;
 use common::*;
 use kfvs::boundary::Boundary;
 use kfvs::flux::FluxName;
-use kfvs::gas::{Gas, Primitive};
+use kfvs::gas::Gas;
 use kfvs::grid::{Grid, State};
 use kfvs::solver::run;
-
-/// A smooth periodic profile with a jump: density wave plus a shock tube.
-fn periodic_data(n: usize) -> (Grid, Vec<Primitive>) {
-    let grid = Grid::new(n, 0.0, 1.0);
-    let cells = (0..n)
-        .map(|i| {
-            let x = grid.x(i);
-            let s = (2.0 * std::f64::consts::PI * x).sin();
-            if x < 0.5 {
-                prim(1.0 + 0.3 * s, 0.4 + 0.2 * s, 1.0)
-            } else {
-                prim(0.3, -0.2, 0.2 + 0.05 * s)
-            }
-        })
-        .collect();
-    (grid, cells)
-}
 
 #[test]
 fn conservation_to_round_off_on_a_periodic_domain() {

@@ -4,8 +4,6 @@
 
 mod common;
 
-use std::process::Command;
-
 use common::*;
 use kfvs::boundary::{Boundaries, Boundary};
 use kfvs::flux::FluxName;
@@ -24,23 +22,6 @@ fn pp(ppc: usize, sampling: Sampling, seed: u64, conserve: bool) -> ParticlePara
         conserve,
         shape: Shape::Point,
     }
-}
-
-/// A periodic profile with a density wave and a jump, moving both ways.
-fn periodic_data(n: usize) -> (Grid, Vec<Primitive>) {
-    let grid = Grid::new(n, 0.0, 1.0);
-    let cells = (0..n)
-        .map(|i| {
-            let x = grid.x(i);
-            let s = (2.0 * std::f64::consts::PI * x).sin();
-            if x < 0.5 {
-                prim(1.0 + 0.3 * s, 0.4 + 0.2 * s, 1.0)
-            } else {
-                prim(0.3, -0.2, 0.2 + 0.05 * s)
-            }
-        })
-        .collect();
-    (grid, cells)
 }
 
 fn steps_params(flux: FluxName, steps: usize, b: Boundary) -> RunParams {
@@ -370,14 +351,6 @@ fn vacuum_cells_are_reported_never_nan() {
         .primitives()
         .iter()
         .all(|w| w.p.is_finite() && w.u.is_finite()));
-}
-
-fn kfvs(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_kfvs"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
 }
 
 #[test]

@@ -1,15 +1,9 @@
 //! The study commands on reduced ladders: files, headers, failures recorded,
 //! bad input.
 
-use std::process::{Command, Output};
+mod common;
 
-fn kfvs(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kfvs"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use common::kfvs;
 
 fn rows(path: &std::path::Path) -> Vec<csv::StringRecord> {
     csv::Reader::from_path(path)

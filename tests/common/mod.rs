@@ -74,3 +74,29 @@ pub fn mirrored(p: &RiemannProblem) -> RiemannProblem {
 pub fn prim(rho: f64, u: f64, p: f64) -> Primitive {
     Primitive::new(rho, u, p)
 }
+
+/// A periodic profile with a density wave and a jump, moving both ways.
+pub fn periodic_data(n: usize) -> (Grid, Vec<Primitive>) {
+    let grid = Grid::new(n, 0.0, 1.0);
+    let cells = (0..n)
+        .map(|i| {
+            let x = grid.x(i);
+            let s = (2.0 * std::f64::consts::PI * x).sin();
+            if x < 0.5 {
+                prim(1.0 + 0.3 * s, 0.4 + 0.2 * s, 1.0)
+            } else {
+                prim(0.3, -0.2, 0.2 + 0.05 * s)
+            }
+        })
+        .collect();
+    (grid, cells)
+}
+
+/// Run the `kfvs` binary from the crate root.
+pub fn kfvs(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_kfvs"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
