@@ -140,14 +140,95 @@ fn half_flux(rho: f64, u: f64, a: f64, t: f64, internal: f64, m: &Moments) -> Co
 /// Limits: needs `rho > 0`, `T > 0` (checked by the caller once per step).
 #[inline(always)]
 pub fn split_flux<S: Splitting>(c: &SplitConstants, rho: f64, u: f64, t: f64) -> SplitFlux {
+    split_flux_carrying::<S>(rho, u, t, c.internal_per_t * t)
+}
+
+/// The 1D assembly with the energy per unit mass `internal` that the molecules
+/// carry besides their normal kinetic energy.
+#[inline(always)]
+fn split_flux_carrying<S: Splitting>(rho: f64, u: f64, t: f64, internal: f64) -> SplitFlux {
     let inv_a = 1.0 / t.sqrt();
     let a = t * inv_a;
     let s = u * inv_a;
     let m = S::half_moments(s);
-    let internal = c.internal_per_t * t;
     SplitFlux {
         plus: half_flux(rho, u, a, t, internal, &m.plus),
         minus: half_flux(rho, u, a, t, internal, &m.minus),
+    }
+}
+
+/// A flux through a face of a 2D grid in the face's frame: mass, normal and
+/// tangential momentum, energy.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NormalFlux {
+    pub mass: f64,
+    pub mom_normal: f64,
+    pub mom_tangential: f64,
+    pub energy: f64,
+}
+
+impl std::ops::Add for NormalFlux {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self {
+            mass: self.mass + o.mass,
+            mom_normal: self.mom_normal + o.mom_normal,
+            mom_tangential: self.mom_tangential + o.mom_tangential,
+            energy: self.energy + o.energy,
+        }
+    }
+}
+
+/// The split fluxes of one 2D cell normal to one family of faces.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SplitFlux2d {
+    pub plus: NormalFlux,
+    pub minus: NormalFlux,
+}
+
+/// `F+` and `F-` normal to a face of a 2D cell with density `rho`, velocity
+/// `u_normal` across the face and `u_tangential` along it, temperature `T`
+/// (KINETIC.md, "2D, face normal x"): only the normal velocity is split; the
+/// molecules carry the tangential velocity, so `F+_{m_t} = u_t F+_mass`, and
+/// its kinetic energy `u_t^2 / 2` joins `I` in the energy line. It is the 1D
+/// assembly ([`split_flux`]) with `I + u_t^2/2`, not a copy of it: for
+/// `u_t = 0` it gives the 1D fluxes bit for bit (`I + 0 = I`).
+///
+/// Limits: as [`split_flux`], `rho > 0`, `T > 0`, `1 < gamma <= 3`.
+#[inline(always)]
+pub fn split_flux_2d<S: Splitting>(
+    c: &SplitConstants,
+    rho: f64,
+    u_normal: f64,
+    u_tangential: f64,
+    t: f64,
+) -> SplitFlux2d {
+    let internal = c.internal_per_t * t + 0.5 * u_tangential * u_tangential;
+    let f = split_flux_carrying::<S>(rho, u_normal, t, internal);
+    let face = |h: Conserved| NormalFlux {
+        mass: h.rho,
+        mom_normal: h.mom,
+        mom_tangential: u_tangential * h.rho,
+        energy: h.e_total,
+    };
+    SplitFlux2d {
+        plus: face(f.plus),
+        minus: face(f.minus),
+    }
+}
+
+/// The exact 2D Euler flux normal to a face, `(rho u_n, rho u_n^2 + p,
+/// rho u_n u_t, u_n (E + p))` (Toro eq. 3.68, rotated to the face), of the state
+/// `(rho, u_n, u_t, p)`.
+pub fn euler_flux_2d(gas: Gas, rho: f64, u_normal: f64, u_tangential: f64, p: f64) -> NormalFlux {
+    let e_total =
+        p / (gas.gamma - 1.0) + 0.5 * rho * (u_normal * u_normal + u_tangential * u_tangential);
+    NormalFlux {
+        mass: rho * u_normal,
+        mom_normal: rho * u_normal * u_normal + p,
+        mom_tangential: rho * u_normal * u_tangential,
+        energy: u_normal * (e_total + p),
     }
 }
 

@@ -277,3 +277,77 @@ fn flux_names_round_trip() {
     let err = FluxName::parse_list("nonsense").unwrap_err();
     assert!(err.contains("kaniel") && err.contains("nonsense"));
 }
+
+/// The 2D split fluxes normal to a face at every 1D test state, with tangential
+/// velocities from -3 to 3 times the thermal speed.
+fn check_all_2d<S: Splitting>() {
+    for (gas, w) in states() {
+        let c = SplitConstants::new(gas);
+        let t = w.temperature();
+        let one_d = split_flux_of::<S>(gas, &w);
+        for k in -3..=3 {
+            let u_t = k as f64 * t.sqrt();
+            let f = split_flux_2d::<S>(&c, w.rho, w.u, u_t, t);
+            let exact = euler_flux_2d(gas, w.rho, w.u, u_t, w.p);
+            let sum = f.plus + f.minus;
+            // The tangential kinetic energy enters the scales of mass, momentum
+            // and energy like the normal one: the 1D relative bound of 1e-14
+            // (a few dozen rounding errors, margin ~10) with these scales.
+            let speed = w.u.abs() + u_t.abs() + t.sqrt();
+            let e_total = w.p / (gas.gamma - 1.0) + 0.5 * w.rho * (w.u * w.u + u_t * u_t);
+            for (what, got, want, scale) in [
+                ("mass", sum.mass, exact.mass, w.rho * speed),
+                (
+                    "mom_n",
+                    sum.mom_normal,
+                    exact.mom_normal,
+                    w.rho * speed * speed,
+                ),
+                (
+                    "mom_t",
+                    sum.mom_tangential,
+                    exact.mom_tangential,
+                    w.rho * speed * speed,
+                ),
+                ("energy", sum.energy, exact.energy, (e_total + w.p) * speed),
+            ] {
+                assert!(
+                    (got - want).abs() <= 1e-14 * scale,
+                    "{} 2D {what}: F+ + F- = {got} but F = {want} at {w:?}, u_t {u_t}, gamma {}",
+                    S::NAME,
+                    gas.gamma
+                );
+            }
+            // Mirror in the normal direction, bit for bit: F-(W) = -R_n F+(R_n W).
+            let m = split_flux_2d::<S>(&c, w.rho, -w.u, u_t, t);
+            assert_eq!(f.minus.mass, -m.plus.mass, "{} normal mirror", S::NAME);
+            assert_eq!(f.minus.mom_normal, m.plus.mom_normal);
+            assert_eq!(f.minus.mom_tangential, -m.plus.mom_tangential);
+            assert_eq!(f.minus.energy, -m.plus.energy);
+            // Mirror in the tangential direction, bit for bit: only m_t flips.
+            let r = split_flux_2d::<S>(&c, w.rho, w.u, -u_t, t);
+            for (a, b) in [(f.plus, r.plus), (f.minus, r.minus)] {
+                assert_eq!(a.mass, b.mass, "{} tangential mirror", S::NAME);
+                assert_eq!(a.mom_normal, b.mom_normal);
+                assert_eq!(a.mom_tangential, -b.mom_tangential);
+                assert_eq!(a.energy, b.energy);
+            }
+            // No tangential velocity: the 1D fluxes, bit for bit.
+            if k == 0 {
+                for (a, b) in [(f.plus, one_d.plus), (f.minus, one_d.minus)] {
+                    assert_eq!(a.mass, b.rho, "{} 2D = 1D mass at {w:?}", S::NAME);
+                    assert_eq!(a.mom_normal, b.mom);
+                    assert_eq!(a.energy, b.e_total);
+                    assert_eq!(a.mom_tangential, 0.0);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn split_fluxes_2d_identities() {
+    check_all_2d::<Kaniel>();
+    check_all_2d::<Maxwell>();
+    check_all_2d::<SandersPrendergast>();
+}
