@@ -33,3 +33,4 @@ pub mod scheme;
 pub mod solver;
 pub mod special;
 pub mod study;
+pub mod two_d;

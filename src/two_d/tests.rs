@@ -1,0 +1,480 @@
+//! Tests of the 2D solver: consistency with 1D, symmetries, conservation,
+//! positivity, thread independence, failures and bad input.
+
+use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
+use super::scheme::{advance, Measure2d};
+use super::*;
+use crate::boundary::{Boundaries, Boundary};
+use crate::config::DEFAULT_CFL;
+use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
+use crate::gas::{Gas, Primitive};
+use crate::grid::State;
+use crate::scheme::{self as scheme1d, Measure, SplitKernel};
+
+const KINETIC: [FluxName; 3] = [
+    FluxName::Kaniel,
+    FluxName::Maxwell,
+    FluxName::SandersPrendergast,
+];
+
+/// A Sod-like profile with a moving, heated right part (not symmetric).
+fn profile(x: f64) -> Primitive {
+    if x < 0.37 {
+        Primitive::new(1.0, 0.2, 1.0)
+    } else {
+        Primitive::new(0.125 + 0.3 * x, -0.4 * x, 0.1 + x * x)
+    }
+}
+
+/// Which way the 1D profile is laid out on the 2D grid.
+#[derive(Clone, Copy)]
+enum Along {
+    X,
+    Y,
+}
+
+/// `steps` steps of the 1D scheme and of the 2D scheme with the same
+/// `dt/dx` on a profile along `along`: every row (column) equals the 1D lane
+/// bit for bit. Sizes cross the 2D tile (256) and band (16) edges.
+fn consistent_with_1d<S: Splitting>(along: Along) {
+    let gas = Gas::new(1.4);
+    let (n, m) = (300usize, 19usize);
+    // Both grids span [0, 1] along the profile, so the cell centres agree bitwise.
+    let line = crate::grid::Grid::new(n, 0.0, 1.0);
+    let cells: Vec<Primitive> = (0..n).map(|i| profile(line.x(i))).collect();
+    let mut lane = State::from_primitive(gas, &cells);
+    let (nx, ny) = match along {
+        Along::X => (n, m),
+        Along::Y => (m, n),
+    };
+    let across = [0.0, m as f64 / n as f64];
+    let grid = match along {
+        Along::X => Grid2d::new(nx, ny, [0.0, 1.0], across),
+        Along::Y => Grid2d::new(nx, ny, across, [0.0, 1.0]),
+    };
+    let mut plane = State2d::from_fn(gas, &grid, |x, y| {
+        let w = profile(match along {
+            Along::X => x,
+            Along::Y => y,
+        });
+        match along {
+            Along::X => Primitive2d::new(w.rho, w.u, 0.0, w.p),
+            Along::Y => Primitive2d::new(w.rho, 0.0, w.u, w.p),
+        }
+    });
+    let boundaries = match along {
+        Along::X => Boundaries2d {
+            left: Side::Transmissive,
+            right: Side::Transmissive,
+            bottom: Side::Periodic,
+            top: Side::Periodic,
+        },
+        Along::Y => Boundaries2d {
+            left: Side::Periodic,
+            right: Side::Periodic,
+            bottom: Side::Transmissive,
+            top: Side::Transmissive,
+        },
+    };
+    let kernel = SplitKernel::<S>::new(gas);
+    let measure = Measure {
+        gamma_minus_1: gas.gamma - 1.0,
+        speed_coefficient: S::XI_MAX,
+    };
+    let measure_2d = Measure2d {
+        gamma_minus_1: gas.gamma - 1.0,
+        speed_coefficient: S::XI_MAX,
+        inv_dx: 1.0 / grid.dx,
+        inv_dy: 1.0 / grid.dy,
+    };
+    let constants = SplitConstants::new(gas);
+    let mut lane_new = lane.clone();
+    let mut plane_new = plane.clone();
+    for step in 0..40 {
+        Boundaries::both(Boundary::Transmissive).fill(&mut lane);
+        boundaries.fill(gas, &mut plane);
+        let dt_dx = 0.4 / measure.state(&lane).max_speed;
+        scheme1d::advance(&kernel, &measure, &lane, None, &mut lane_new, dt_dx, 1);
+        advance::<S>(
+            &constants,
+            &measure_2d,
+            &plane,
+            &mut plane_new,
+            dt_dx,
+            dt_dx,
+            step % 2 == 0,
+        );
+        std::mem::swap(&mut lane, &mut lane_new);
+        std::mem::swap(&mut plane, &mut plane_new);
+    }
+    for k in 0..n {
+        let want = lane.get(k);
+
+        for l in 0..m {
+            let (got, normal, tangential) = match along {
+                Along::X => {
+                    let c = plane.get(k, l);
+                    (c, c.mom_x, c.mom_y)
+                }
+                Along::Y => {
+                    let c = plane.get(l, k);
+                    (c, c.mom_y, c.mom_x)
+                }
+            };
+            let what = format!("{} cell {k} of lane {l}", S::NAME);
+            assert_eq!(got.rho, want.rho, "rho, {what}");
+            assert_eq!(normal, want.mom, "normal momentum, {what}");
+            assert_eq!(got.e_total, want.e_total, "energy, {what}");
+            assert_eq!(tangential, 0.0, "tangential momentum, {what}");
+        }
+    }
+}
+
+#[test]
+fn data_varying_in_x_only_reproduce_the_1d_run_bitwise() {
+    consistent_with_1d::<Kaniel>(Along::X);
+    consistent_with_1d::<Maxwell>(Along::X);
+    consistent_with_1d::<SandersPrendergast>(Along::X);
+}
+
+#[test]
+fn data_varying_in_y_only_reproduce_the_1d_run_bitwise() {
+    consistent_with_1d::<Kaniel>(Along::Y);
+    consistent_with_1d::<Maxwell>(Along::Y);
+    consistent_with_1d::<SandersPrendergast>(Along::Y);
+}
+
+/// An asymmetric 2D problem on [0,1]^2: an off-centre high-pressure disc in
+/// a gas that moves along x and shears along y.
+fn lopsided(x: f64, y: f64) -> Primitive2d {
+    let r2 = (x - 0.3).powi(2) + (y - 0.6).powi(2);
+    if r2 < 0.04 {
+        Primitive2d::new(1.0, 0.1, -0.2, 1.0)
+    } else {
+        Primitive2d::new(0.125 + 0.1 * y, 0.3 * y, 0.1 * x, 0.1 + 0.05 * x)
+    }
+}
+
+fn run(
+    flux: FluxName,
+    grid: Grid2d,
+    s: State2d,
+    b: Boundaries2d,
+    t_end: f64,
+    threads: usize,
+) -> RunResult2d {
+    let params = RunParams2d {
+        threads,
+        ..RunParams2d::new(flux, DEFAULT_CFL, t_end, b)
+    };
+    let r = run2d(Gas::new(1.4), grid, s, &params).expect("valid run");
+    assert!(r.failure.is_none(), "{flux}: {}", r.failure.unwrap());
+    r
+}
+
+#[test]
+fn mirror_images_give_mirrored_solutions_bitwise() {
+    let gas = Gas::new(1.4);
+    let n = 40;
+    let grid = Grid2d::new(n, n, [0.0, 1.0], [0.0, 1.0]);
+    let b = Boundaries2d {
+        left: Side::Reflective,
+        right: Side::Transmissive,
+        bottom: Side::Reflective,
+        top: Side::Transmissive,
+    };
+    for flux in KINETIC {
+        let base = run(
+            flux,
+            grid,
+            State2d::from_fn(gas, &grid, lopsided),
+            b,
+            0.1,
+            1,
+        );
+        // x -> -x: the problem seen in a mirror at x = 1/2, sides swapped.
+        // Built cell by cell from the original (1 - x is not the mirrored
+        // cell centre to the bit).
+        let original = State2d::from_fn(gas, &grid, lopsided);
+        let mut flipped = original.clone();
+        for j in 0..n {
+            for i in 0..n {
+                let c = original.get(n - 1 - i, j);
+                flipped.set(
+                    i,
+                    j,
+                    Conserved2d {
+                        mom_x: -c.mom_x,
+                        ..c
+                    },
+                );
+            }
+        }
+        let b_flipped = Boundaries2d {
+            left: b.right,
+            right: b.left,
+            ..b
+        };
+        let mirror = run(flux, grid, flipped, b_flipped, 0.1, 1);
+        // x <-> y: the problem seen in a mirror on the diagonal.
+        let swapped = State2d::from_fn(gas, &grid, |x, y| {
+            let w = lopsided(y, x);
+            Primitive2d::new(w.rho, w.v, w.u, w.p)
+        });
+        let b_swapped = Boundaries2d {
+            left: b.bottom,
+            right: b.top,
+            bottom: b.left,
+            top: b.right,
+        };
+        let transposed = run(flux, grid, swapped, b_swapped, 0.1, 1);
+        assert_eq!(base.steps, mirror.steps);
+        assert_eq!(base.steps, transposed.steps);
+        for j in 0..n {
+            for i in 0..n {
+                let c = base.state.get(i, j);
+                let m = mirror.state.get(n - 1 - i, j);
+                let want_m = Conserved2d {
+                    mom_x: -c.mom_x,
+                    ..c
+                };
+                assert_eq!(m, want_m, "{flux} x -> -x at ({i}, {j})");
+                let s = transposed.state.get(j, i);
+                let want_s = Conserved2d {
+                    mom_x: c.mom_y,
+                    mom_y: c.mom_x,
+                    ..c
+                };
+                assert_eq!(s, want_s, "{flux} x <-> y at ({i}, {j})");
+            }
+        }
+    }
+}
+
+#[test]
+fn diagonal_sod_stays_symmetric_about_the_diagonal_bitwise() {
+    let gas = Gas::new(1.4);
+    let n = 64;
+    let grid = Grid2d::new(n, n, [0.0, 1.0], [0.0, 1.0]);
+    let sod = |x: f64, y: f64| {
+        if x + y < 1.0 {
+            Primitive2d::new(1.0, 0.0, 0.0, 1.0)
+        } else {
+            Primitive2d::new(0.125, 0.0, 0.0, 0.1)
+        }
+    };
+    for flux in KINETIC {
+        let r = run(
+            flux,
+            grid,
+            State2d::from_fn(gas, &grid, sod),
+            Boundaries2d::all(Side::Transmissive),
+            0.1,
+            2,
+        );
+        for j in 0..n {
+            for i in 0..n {
+                let c = r.state.get(i, j);
+                let d = r.state.get(j, i);
+                assert_eq!(
+                    c,
+                    Conserved2d {
+                        mom_x: d.mom_y,
+                        mom_y: d.mom_x,
+                        ..d
+                    },
+                    "{flux} at ({i}, {j})"
+                );
+            }
+        }
+        // The solution is not trivially uniform: the diaphragm has moved.
+        assert!(r.state.get(n / 2 + 3, n / 2 + 3).mom_x > 0.0);
+    }
+}
+
+#[test]
+fn totals_are_conserved_to_round_off_on_a_periodic_domain() {
+    let gas = Gas::new(1.4);
+    let (nx, ny) = (48, 36);
+    let grid = Grid2d::new(nx, ny, [0.0, 1.0], [0.0, 0.75]);
+    let b = Boundaries2d::all(Side::Periodic);
+    for flux in KINETIC {
+        let start = State2d::from_fn(gas, &grid, lopsided);
+        let before = start.totals(grid.dx, grid.dy);
+        let r = run(flux, grid, start, b, 0.2, 2);
+        assert!(r.steps > 20);
+        let after = r.state.totals(grid.dx, grid.dy);
+        // Each step adds and subtracts the same face fluxes: the totals move by
+        // the rounding of the updates, ~1e-16 per cell and step relative to the
+        // state (measured: below 1e-15 relative); 1e-13 of the scale is ample.
+        for (what, a, b, scale) in [
+            ("mass", after.rho, before.rho, before.rho),
+            ("mom_x", after.mom_x, before.mom_x, before.e_total),
+            ("mom_y", after.mom_y, before.mom_y, before.e_total),
+            ("energy", after.e_total, before.e_total, before.e_total),
+        ] {
+            assert!((a - b).abs() <= 1e-13 * scale, "{flux} {what}: {b} -> {a}");
+        }
+    }
+}
+
+/// Toro's cylindrical explosion (Toro sec. 17.1.1): r < 0.4: rho = 1, p = 1;
+/// outside rho = 0.125, p = 0.1; gamma 1.4 on [-1,1]^2.
+fn explosion(x: f64, y: f64) -> Primitive2d {
+    if x * x + y * y < 0.16 {
+        Primitive2d::new(1.0, 0.0, 0.0, 1.0)
+    } else {
+        Primitive2d::new(0.125, 0.0, 0.0, 0.1)
+    }
+}
+
+#[test]
+fn explosion_stays_positive_at_the_default_cfl_and_does_not_depend_on_threads() {
+    let gas = Gas::new(1.4);
+    let n = 100;
+    let grid = Grid2d::new(n, n, [-1.0, 1.0], [-1.0, 1.0]);
+    for flux in KINETIC {
+        let start = State2d::from_fn(gas, &grid, explosion);
+        let b = Boundaries2d::all(Side::Transmissive);
+        let one = run(flux, grid, start.clone(), b, 0.25, 1);
+        let two = run(flux, grid, start, b, 0.25, 2);
+        assert_eq!(one.state, two.state, "{flux}: 1 and 2 threads differ");
+        assert_eq!(one.t, 0.25);
+        let mut min_rho = f64::INFINITY;
+        let mut min_p = f64::INFINITY;
+        for j in 0..n {
+            for i in 0..n {
+                let w = one.state.get(i, j).primitive(gas);
+                min_rho = min_rho.min(w.rho);
+                min_p = min_p.min(w.p);
+            }
+        }
+        // The density dips below the outer 0.125 behind the outgoing shock
+        // but stays well away from zero.
+        assert!(
+            min_rho > 0.05 && min_p > 0.05,
+            "{flux}: min rho {min_rho}, min p {min_p}"
+        );
+    }
+}
+
+#[test]
+fn a_failed_step_reports_its_cell_and_keeps_the_last_good_state() {
+    let gas = Gas::new(1.4);
+    let n = 40;
+    let grid = Grid2d::new(n, n, [-1.0, 1.0], [-1.0, 1.0]);
+    let start = State2d::from_fn(gas, &grid, explosion);
+    let params = RunParams2d::new(
+        FluxName::Kaniel,
+        6.0,
+        1.0,
+        Boundaries2d::all(Side::Transmissive),
+    );
+    let r = run2d(gas, grid, start, &params).unwrap();
+    let f = r.failure.expect("CFL 6 fails");
+    assert_eq!(f.step, r.steps + 1);
+    assert!(f.t > r.t);
+    assert!(f.i < n && f.j < n);
+    assert!(
+        !(f.state.rho > 0.0 && f.state.p > 0.0 && f.state.u.is_finite() && f.state.v.is_finite())
+    );
+    let measure = Measure2d {
+        gamma_minus_1: 0.4,
+        speed_coefficient: FluxName::Kaniel.speed_coefficient(gas),
+        inv_dx: 1.0 / grid.dx,
+        inv_dy: 1.0 / grid.dy,
+    };
+    assert_eq!(measure.first_bad(&r.state), None, "the kept state is good");
+}
+
+#[test]
+fn bad_input_is_refused() {
+    let gas = Gas::new(1.4);
+    let grid = Grid2d::new(8, 8, [0.0, 1.0], [0.0, 1.0]);
+    let start = State2d::from_fn(gas, &grid, explosion);
+    let ok = RunParams2d::new(
+        FluxName::Maxwell,
+        0.8,
+        0.1,
+        Boundaries2d::all(Side::Transmissive),
+    );
+    let godunov = RunParams2d {
+        flux: FluxName::Godunov,
+        ..ok
+    };
+    let one_periodic = RunParams2d {
+        boundaries: Boundaries2d {
+            left: Side::Periodic,
+            ..ok.boundaries
+        },
+        ..ok
+    };
+    let bad_inflow = RunParams2d {
+        boundaries: Boundaries2d {
+            top: Side::Inflow(Primitive2d::new(1.0, 0.0, 0.0, -1.0)),
+            ..ok.boundaries
+        },
+        ..ok
+    };
+    for p in [godunov, one_periodic, bad_inflow] {
+        let e = run2d(gas, grid, start.clone(), &p).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+    }
+    assert_eq!(
+        run2d(Gas::new(3.5), grid, start.clone(), &ok)
+            .unwrap_err()
+            .exit_code(),
+        2
+    );
+    let mut bad = start;
+    let k = bad.index(3, 4);
+    bad.rho[k] = -1.0;
+    let e = run2d(gas, grid, bad, &ok).unwrap_err();
+    assert!(e.to_string().contains("(3, 4)"), "{e}");
+}
+
+#[test]
+fn inflow_and_reflective_sides_fill_their_ghosts() {
+    let gas = Gas::new(1.4);
+    let grid = Grid2d::new(3, 2, [0.0, 1.0], [0.0, 1.0]);
+    let mut s = State2d::from_fn(gas, &grid, |x, y| {
+        Primitive2d::new(1.0 + x, 0.5, -0.25, 1.0 + y)
+    });
+    let inflow = Primitive2d::new(8.0, 8.25, 0.0, 116.5);
+    let b = Boundaries2d {
+        left: Side::Inflow(inflow),
+        right: Side::Reflective,
+        bottom: Side::Reflective,
+        top: Side::Transmissive,
+    };
+    b.fill(gas, &mut s);
+    let stride = s.stride();
+    let at = |s: &State2d, is: usize, js: usize| s.get_stored(js * stride + is);
+    let g = super::grid::GHOSTS;
+    for j in 0..2 {
+        for d in 1..=g {
+            assert_eq!(at(&s, g - d, g + j), Conserved2d::of(gas, &inflow));
+            let mirror = s.get(3 - d, j);
+            assert_eq!(
+                at(&s, g + 2 + d, g + j),
+                Conserved2d {
+                    mom_x: -mirror.mom_x,
+                    ..mirror
+                }
+            );
+        }
+    }
+    for i in 0..3 {
+        for d in 1..=g {
+            let mirror = s.get(i, d - 1);
+            assert_eq!(
+                at(&s, g + i, g - d),
+                Conserved2d {
+                    mom_y: -mirror.mom_y,
+                    ..mirror
+                }
+            );
+            assert_eq!(at(&s, g + i, g + 1 + d), s.get(i, 1));
+        }
+    }
+}
