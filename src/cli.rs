@@ -310,9 +310,13 @@ pub struct BenchArgs {
     /// One flux.
     #[arg(long, default_value = "kaniel")]
     pub flux: String,
-    /// Number of cells.
+    /// Number of cells (per side with --dim 2).
     #[arg(long, default_value_t = 1_000_000)]
     pub n: usize,
+    /// 1: a lane of n cells (the seed case); 2: an n x n grid (Toro's
+    /// cylindrical explosion, first order, kinetic splittings).
+    #[arg(long, default_value_t = 1)]
+    pub dim: usize,
     /// Steps per repeat.
     #[arg(long, default_value_t = 100)]
     pub steps: usize,
@@ -431,6 +435,7 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
                 threads: args.threads,
                 repeats: args.repeats,
                 particles,
+                dim: args.dim,
             };
             let line = bench::run(&params).map_err(no_output)?;
             Ok(Outcome {

@@ -155,6 +155,16 @@ fn bad_input_exits_2_naming_the_value() {
         (vec!["run", "no-such-scene.toml"], "no-such-scene.toml"),
         (vec!["bench", "--flux", "nonsense"], "nonsense"),
         (vec!["bench", "--n", "1"], "--n = 1"),
+        (vec!["bench", "--dim", "3"], "--dim = 3"),
+        (vec!["bench", "--dim", "2", "--n", "100000"], "GB"),
+        (
+            vec!["bench", "--dim", "2", "--n", "8", "--flux", "godunov"],
+            "1D only",
+        ),
+        (
+            vec!["bench", "--dim", "2", "--n", "8", "--order", "2"],
+            "first order",
+        ),
     ];
     for (args, word) in cases {
         let o = kfvs(&args);
@@ -231,4 +241,36 @@ fn bench_prints_cells_per_second() {
         .parse()
         .unwrap();
     assert!(rate > 0.0, "{line}");
+}
+
+#[test]
+fn bench_dim_2_prints_cells_per_second_and_bytes_per_cell() {
+    let o = kfvs(&[
+        "bench",
+        "--dim",
+        "2",
+        "--flux",
+        "kaniel",
+        "--n",
+        "96",
+        "--steps",
+        "3",
+        "--repeats",
+        "1",
+        "--threads",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = String::from_utf8_lossy(&o.stdout);
+    let value = |key: &str| -> f64 {
+        line.split_whitespace()
+            .find_map(|w| w.strip_prefix(key))
+            .unwrap_or_else(|| panic!("{key}<number> in {line}"))
+            .parse()
+            .unwrap()
+    };
+    assert!(value("cells_per_s=") > 0.0, "{line}");
+    // Two states of four f64, ghost layers included: 64 (100/96)^2 = 69.4.
+    assert!((value("bytes_per_cell=") - 69.4).abs() < 0.1, "{line}");
+    assert_eq!(value("cells="), 9216.0);
 }
