@@ -145,9 +145,85 @@ fn max_of(values: &[f64]) -> f64 {
         .fold(0.0f64, |m, &v| if v > m { v } else { m })
 }
 
-/// Advance the `rows` rows of the band starting at interior row `j0`.
+/// The band kernel compiled for wider vector units, chosen at run time as in
+/// the 1D kernel. No `mul_add` is used, so every variant gives bitwise the
+/// results of the portable one (tested).
+macro_rules! simd_variant {
+    ($name:ident, $features:literal) => {
+        /// # Safety
+        /// The CPU must support the enabled target features.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<S: Splitting>(
+            c: &SplitConstants,
+            measure: &Measure2d,
+            old: &State2d,
+            j0: usize,
+            dt_dx: f64,
+            dt_dy: f64,
+            out: BandOut<'_>,
+        ) -> f64 {
+            advance_band_body::<S>(c, measure, old, j0, dt_dx, dt_dy, out)
+        }
+    };
+}
+
+simd_variant!(advance_band_avx512, "avx512f,avx2,fma");
+simd_variant!(advance_band_avx2, "avx2,fma");
+
+/// Which compiled variant of the band kernel runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Variant {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Variant {
+    fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx512f") && has!("avx2") && has!("fma") {
+                return Variant::Avx512;
+            }
+            if has!("avx2") && has!("fma") {
+                return Variant::Avx2;
+            }
+        }
+        Variant::Portable
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn advance_band<S: Splitting>(
+    variant: Variant,
+    c: &SplitConstants,
+    measure: &Measure2d,
+    old: &State2d,
+    j0: usize,
+    dt_dx: f64,
+    dt_dy: f64,
+    out: BandOut<'_>,
+) -> f64 {
+    match variant {
+        Variant::Portable => advance_band_body::<S>(c, measure, old, j0, dt_dx, dt_dy, out),
+        // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
+        #[cfg(target_arch = "x86_64")]
+        Variant::Avx2 => unsafe { advance_band_avx2::<S>(c, measure, old, j0, dt_dx, dt_dy, out) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Variant::Avx512 => unsafe {
+            advance_band_avx512::<S>(c, measure, old, j0, dt_dx, dt_dy, out)
+        },
+    }
+}
+
+/// Advance the `rows` rows of the band starting at interior row `j0`.
+#[inline(always)]
+fn advance_band_body<S: Splitting>(
     c: &SplitConstants,
     measure: &Measure2d,
     old: &State2d,
@@ -201,30 +277,38 @@ fn advance_band<S: Splitting>(
             let (lo, mid, hi) = (&buffers[below], &buffers[here], &buffers[above]);
             let k0 = js * stride + col0 + GHOSTS;
             let o0 = r * stride + col0 + GHOSTS;
-            for (i, rate) in rates[..m].iter_mut().enumerate() {
+            let (rho_old, mom_x_old, mom_y_old, e_old) = (
+                &old.rho[k0..k0 + m],
+                &old.mom_x[k0..k0 + m],
+                &old.mom_y[k0..k0 + m],
+                &old.e_total[k0..k0 + m],
+            );
+            let rho_out = &mut out.rho[o0..o0 + m];
+            let mom_x_out = &mut out.mom_x[o0..o0 + m];
+            let mom_y_out = &mut out.mom_y[o0..o0 + m];
+            let e_out = &mut out.e_total[o0..o0 + m];
+            let (lo, mid, hi) = (&lo[..m + 2], &mid[..m + 2], &hi[..m + 2]);
+            for i in 0..m {
                 let b = i + 1;
                 let fx_lo = mid[b - 1].x.plus + mid[b].x.minus;
                 let fx_hi = mid[b].x.plus + mid[b + 1].x.minus;
                 let gy_lo = lo[b].y.plus + mid[b].y.minus;
                 let gy_hi = mid[b].y.plus + hi[b].y.minus;
-                let k = k0 + i;
-                let rho = old.rho[k]
+                rho_out[i] = rho_old[i]
                     - (dt_dx * (fx_hi.mass - fx_lo.mass) + dt_dy * (gy_hi.mass - gy_lo.mass));
-                let mom_x = old.mom_x[k]
+                mom_x_out[i] = mom_x_old[i]
                     - (dt_dx * (fx_hi.mom_normal - fx_lo.mom_normal)
                         + dt_dy * (gy_hi.mom_tangential - gy_lo.mom_tangential));
-                let mom_y = old.mom_y[k]
+                mom_y_out[i] = mom_y_old[i]
                     - (dt_dx * (fx_hi.mom_tangential - fx_lo.mom_tangential)
                         + dt_dy * (gy_hi.mom_normal - gy_lo.mom_normal));
-                let e_total = old.e_total[k]
+                e_out[i] = e_old[i]
                     - (dt_dx * (fx_hi.energy - fx_lo.energy)
                         + dt_dy * (gy_hi.energy - gy_lo.energy));
-                let o = o0 + i;
-                out.rho[o] = rho;
-                out.mom_x[o] = mom_x;
-                out.mom_y[o] = mom_y;
-                out.e_total[o] = e_total;
-                *rate = measure.rate(rho, mom_x, mom_y, e_total);
+            }
+            // The measurement in its own loop over contiguous rows vectorizes.
+            for (i, rate) in rates[..m].iter_mut().enumerate() {
+                *rate = measure.rate(rho_out[i], mom_x_out[i], mom_y_out[i], e_out[i]);
             }
             max_rate = max_rate.max(max_of(&rates[..m]));
             (below, here, above) = (here, above, below);
@@ -248,6 +332,29 @@ pub fn advance<S: Splitting>(
     dt_dy: f64,
     parallel: bool,
 ) -> f64 {
+    advance_with::<S>(
+        Variant::detect(),
+        c,
+        measure,
+        old,
+        new,
+        dt_dx,
+        dt_dy,
+        parallel,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn advance_with<S: Splitting>(
+    variant: Variant,
+    c: &SplitConstants,
+    measure: &Measure2d,
+    old: &State2d,
+    new: &mut State2d,
+    dt_dx: f64,
+    dt_dy: f64,
+    parallel: bool,
+) -> f64 {
     let (ny, stride) = (old.ny, old.stride());
     let interior = GHOSTS * stride..(GHOSTS + ny) * stride;
     let chunk = BAND * stride;
@@ -262,7 +369,7 @@ pub fn advance<S: Splitting>(
             mom_y,
             e_total,
         };
-        advance_band::<S>(c, measure, old, b * BAND, dt_dx, dt_dy, out)
+        advance_band::<S>(variant, c, measure, old, b * BAND, dt_dx, dt_dy, out)
     };
     if parallel {
         rho.par_chunks_mut(chunk)
@@ -280,5 +387,58 @@ pub fn advance<S: Splitting>(
             .enumerate()
             .map(band)
             .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flux::{Kaniel, Maxwell, SandersPrendergast};
+    use crate::gas::Gas;
+    use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, Side};
+
+    /// Every compiled variant gives the same bits on a lopsided 2D state
+    /// whose sizes cross the tile and band edges.
+    fn same_bits<S: Splitting>() {
+        let gas = Gas::new(1.4);
+        let grid = Grid2d::new(BLOCK + 37, BAND + 5, [0.0, 1.0], [0.0, 0.3]);
+        let mut old = State2d::from_fn(gas, &grid, |x, y| {
+            if x < 0.4 + 0.2 * y {
+                Primitive2d::new(2.0 + x, 0.3, -0.2 * y, 4.0)
+            } else {
+                Primitive2d::new(1.0, -0.7 * x, 0.5 * x, 0.5 + y)
+            }
+        });
+        Boundaries2d::all(Side::Transmissive).fill(gas, &mut old);
+        let c = SplitConstants::new(gas);
+        let measure = Measure2d {
+            gamma_minus_1: 0.4,
+            speed_coefficient: S::XI_MAX,
+            inv_dx: 1.0 / grid.dx,
+            inv_dy: 1.0 / grid.dy,
+        };
+        let run = |v: Variant| {
+            let mut new = old.clone();
+            let rate = advance_with::<S>(v, &c, &measure, &old, &mut new, 0.1, 0.2, false);
+            (new, rate)
+        };
+        let portable = run(Variant::Portable);
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx2") && has!("fma") {
+                assert_eq!(run(Variant::Avx2), portable, "{} avx2", S::NAME);
+            }
+            if has!("avx512f") && has!("avx2") && has!("fma") {
+                assert_eq!(run(Variant::Avx512), portable, "{} avx512", S::NAME);
+            }
+        }
+    }
+
+    #[test]
+    fn every_simd_variant_gives_the_same_bits() {
+        same_bits::<Kaniel>();
+        same_bits::<Maxwell>();
+        same_bits::<SandersPrendergast>();
     }
 }
