@@ -12,6 +12,8 @@
 //! - [`config`] (layered TOML/CLI configuration), [`output`] and [`plot`]
 //!   (CSV, JSON, PNG), [`driver`] (a configured run end to end);
 //! - [`study`]: convergence orders, work-precision, stability maps;
+//! - [`two_d`]: 2D Cartesian grids (first order, kinetic splittings), the same
+//!   split-flux assembly normal to each face;
 //! - [`cli`], [`bench`]: the command line.
 
 pub mod analysis;
