@@ -30,18 +30,71 @@
 use rayon::prelude::*;
 
 use super::grid::{State2d, GHOSTS};
-use crate::flux::{split_flux_2d, SplitConstants, SplitFlux2d, Splitting};
+use crate::flux::{split_flux_2d, NormalFlux, SplitConstants, Splitting};
 
 /// Columns per tile (row buffers of `BLOCK + 2` cells x 3 rows stay in L2).
 pub const BLOCK: usize = 256;
 /// Rows per parallel task.
 pub const BAND: usize = 16;
 
-/// Split fluxes of one cell normal to x and to y.
-#[derive(Debug, Clone, Copy, Default)]
-struct CellFluxes {
-    x: SplitFlux2d,
-    y: SplitFlux2d,
+/// Cells of a row buffer: a tile and one neighbour each side.
+const ROW: usize = BLOCK + 2;
+
+/// One half of the split fluxes of a row of cells, component by component
+/// (structure of arrays, so that the row loops load and store whole vectors).
+#[derive(Clone)]
+struct HalfRow {
+    mass: [f64; ROW],
+    mom_normal: [f64; ROW],
+    mom_tangential: [f64; ROW],
+    energy: [f64; ROW],
+}
+
+impl HalfRow {
+    const ZERO: Self = Self {
+        mass: [0.0; ROW],
+        mom_normal: [0.0; ROW],
+        mom_tangential: [0.0; ROW],
+        energy: [0.0; ROW],
+    };
+
+    #[inline(always)]
+    fn set(&mut self, b: usize, f: NormalFlux) {
+        self.mass[b] = f.mass;
+        self.mom_normal[b] = f.mom_normal;
+        self.mom_tangential[b] = f.mom_tangential;
+        self.energy[b] = f.energy;
+    }
+
+    #[inline(always)]
+    fn at(&self, b: usize) -> NormalFlux {
+        NormalFlux {
+            mass: self.mass[b],
+            mom_normal: self.mom_normal[b],
+            mom_tangential: self.mom_tangential[b],
+            energy: self.energy[b],
+        }
+    }
+}
+
+/// Split fluxes of a row of cells normal to x and to y.
+#[derive(Clone)]
+struct RowFluxes {
+    x_plus: HalfRow,
+    x_minus: HalfRow,
+    y_plus: HalfRow,
+    y_minus: HalfRow,
+}
+
+impl RowFluxes {
+    fn zeros() -> Box<Self> {
+        Box::new(Self {
+            x_plus: HalfRow::ZERO,
+            x_minus: HalfRow::ZERO,
+            y_plus: HalfRow::ZERO,
+            y_minus: HalfRow::ZERO,
+        })
+    }
 }
 
 /// Constants of the state measurement: `p = (gamma-1)(E - (m_x u + m_y v)/2)`
@@ -104,7 +157,7 @@ struct BandOut<'a> {
     e_total: &'a mut [f64],
 }
 
-/// Split fluxes of the `m + 2` cells of stored row `js` from stored column `first`.
+/// Split fluxes of the `n` cells of stored row `js` from stored column `first`.
 #[inline(always)]
 fn fill_row<S: Splitting>(
     c: &SplitConstants,
@@ -112,27 +165,29 @@ fn fill_row<S: Splitting>(
     old: &State2d,
     js: usize,
     first: usize,
-    out: &mut [CellFluxes],
+    n: usize,
+    out: &mut RowFluxes,
 ) {
     let k0 = js * old.stride() + first;
-    let n = out.len();
     let (rho, mom_x, mom_y, e_total) = (
         &old.rho[k0..k0 + n],
         &old.mom_x[k0..k0 + n],
         &old.mom_y[k0..k0 + n],
         &old.e_total[k0..k0 + n],
     );
-    for (b, o) in out.iter_mut().enumerate() {
+    for b in 0..n {
         let inv_rho = 1.0 / rho[b];
         let u = mom_x[b] * inv_rho;
         let v = mom_y[b] * inv_rho;
         let p = gamma_minus_1 * (e_total[b] - 0.5 * (mom_x[b] * u + mom_y[b] * v));
         let t = p * inv_rho;
         // One sqrt(T) for both: the same expression, so the compiler shares it.
-        *o = CellFluxes {
-            x: split_flux_2d::<S>(c, rho[b], u, v, t),
-            y: split_flux_2d::<S>(c, rho[b], v, u, t),
-        };
+        let x = split_flux_2d::<S>(c, rho[b], u, v, t);
+        let y = split_flux_2d::<S>(c, rho[b], v, u, t);
+        out.x_plus.set(b, x.plus);
+        out.x_minus.set(b, x.minus);
+        out.y_plus.set(b, y.plus);
+        out.y_minus.set(b, y.minus);
     }
 }
 
@@ -235,11 +290,7 @@ fn advance_band_body<S: Splitting>(
     let (nx, stride) = (old.nx, old.stride());
     let rows = out.rho.len() / stride;
     let gamma_minus_1 = measure.gamma_minus_1;
-    let mut buffers = [
-        vec![CellFluxes::default(); BLOCK + 2],
-        vec![CellFluxes::default(); BLOCK + 2],
-        vec![CellFluxes::default(); BLOCK + 2],
-    ];
+    let mut buffers = [RowFluxes::zeros(), RowFluxes::zeros(), RowFluxes::zeros()];
     let mut rates = [0.0f64; BLOCK];
     let mut max_rate = 0.0f64;
     let mut col0 = 0;
@@ -254,7 +305,8 @@ fn advance_band_body<S: Splitting>(
             old,
             j0 + GHOSTS - 1,
             first,
-            &mut buffers[below][..m + 2],
+            m + 2,
+            &mut buffers[below],
         );
         fill_row::<S>(
             c,
@@ -262,7 +314,8 @@ fn advance_band_body<S: Splitting>(
             old,
             j0 + GHOSTS,
             first,
-            &mut buffers[here][..m + 2],
+            m + 2,
+            &mut buffers[here],
         );
         for r in 0..rows {
             let js = j0 + GHOSTS + r;
@@ -272,7 +325,8 @@ fn advance_band_body<S: Splitting>(
                 old,
                 js + 1,
                 first,
-                &mut buffers[above][..m + 2],
+                m + 2,
+                &mut buffers[above],
             );
             let (lo, mid, hi) = (&buffers[below], &buffers[here], &buffers[above]);
             let k0 = js * stride + col0 + GHOSTS;
@@ -287,13 +341,12 @@ fn advance_band_body<S: Splitting>(
             let mom_x_out = &mut out.mom_x[o0..o0 + m];
             let mom_y_out = &mut out.mom_y[o0..o0 + m];
             let e_out = &mut out.e_total[o0..o0 + m];
-            let (lo, mid, hi) = (&lo[..m + 2], &mid[..m + 2], &hi[..m + 2]);
             for i in 0..m {
                 let b = i + 1;
-                let fx_lo = mid[b - 1].x.plus + mid[b].x.minus;
-                let fx_hi = mid[b].x.plus + mid[b + 1].x.minus;
-                let gy_lo = lo[b].y.plus + mid[b].y.minus;
-                let gy_hi = mid[b].y.plus + hi[b].y.minus;
+                let fx_lo = mid.x_plus.at(b - 1) + mid.x_minus.at(b);
+                let fx_hi = mid.x_plus.at(b) + mid.x_minus.at(b + 1);
+                let gy_lo = lo.y_plus.at(b) + mid.y_minus.at(b);
+                let gy_hi = mid.y_plus.at(b) + hi.y_minus.at(b);
                 rho_out[i] = rho_old[i]
                     - (dt_dx * (fx_hi.mass - fx_lo.mass) + dt_dy * (gy_hi.mass - gy_lo.mass));
                 mom_x_out[i] = mom_x_old[i]
