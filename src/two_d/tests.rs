@@ -306,7 +306,8 @@ fn totals_are_conserved_to_round_off_on_a_periodic_domain() {
         let after = r.state.totals(grid.dx, grid.dy);
         // Each step adds and subtracts the same face fluxes: the totals move by
         // the rounding of the updates, ~1e-16 per cell and step relative to the
-        // state (measured: below 1e-15 relative); 1e-13 of the scale is ample.
+        // state (measured: 0, the compensated totals agree to the bit for all three
+        // splittings after 20+ steps); 1e-13 of the scale is ample.
         for (what, a, b, scale) in [
             ("mass", after.rho, before.rho, before.rho),
             ("mom_x", after.mom_x, before.mom_x, before.e_total),
