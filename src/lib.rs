@@ -32,6 +32,7 @@ pub mod particles;
 pub mod plot;
 pub mod riemann;
 pub mod scheme;
+pub mod simd;
 pub mod solver;
 pub mod special;
 pub mod study;

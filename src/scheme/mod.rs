@@ -31,6 +31,7 @@ pub use kernels::{
 pub use limiter::{LimiterName, Order};
 
 use crate::grid::{State, GHOSTS};
+use crate::simd::Variant;
 use kernels::Cell;
 
 /// Cells per block of the lane kernel (the buffers stay in L1).
@@ -283,23 +284,21 @@ fn advance_chunk<K: FaceKernel, const BLEND: bool>(
     dt_dx: f64,
     new: NewLane<'_>,
 ) -> StepStats {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::is_x86_feature_detected as has;
-        if has!("avx512f") && has!("avx2") && has!("fma") {
-            // SAFETY: the features were detected on this CPU.
-            return unsafe {
-                advance_chunk_avx512::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
-            };
+    match Variant::detect() {
+        Variant::Portable => {
+            advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
         }
-        if has!("avx2") && has!("fma") {
-            // SAFETY: the features were detected on this CPU.
-            return unsafe {
-                advance_chunk_avx2::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
-            };
-        }
+        // SAFETY: the variant was detected on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Variant::Avx2 => unsafe {
+            advance_chunk_avx2::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+        },
+        // SAFETY: the variant was detected on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Variant::Avx512 => unsafe {
+            advance_chunk_avx512::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+        },
     }
-    advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
 }
 
 fn lane(s: &State) -> OldLane<'_> {
@@ -392,7 +391,7 @@ mod tests {
             speed_coefficient: 3.0,
         };
         let lane = lane(&old);
-        let run = |variant: usize| {
+        let run = |variant: Variant| {
             let mut new = State::zeros(n);
             let nl = NewLane {
                 rho: &mut new.rho.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
@@ -400,30 +399,24 @@ mod tests {
                 e_total: &mut new.e_total.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
             };
             let stats = match variant {
-                0 => advance_chunk_body::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl),
+                Variant::Portable => {
+                    advance_chunk_body::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
+                }
+                // SAFETY: only variants this CPU runs are passed.
                 #[cfg(target_arch = "x86_64")]
-                1 => unsafe {
+                Variant::Avx2 => unsafe {
                     advance_chunk_avx2::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
                 },
                 #[cfg(target_arch = "x86_64")]
-                _ => unsafe {
+                Variant::Avx512 => unsafe {
                     advance_chunk_avx512::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
                 },
-                #[cfg(not(target_arch = "x86_64"))]
-                _ => unreachable!(),
             };
             (new, stats)
         };
-        let portable = run(0);
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx2") && has!("fma") {
-                assert_eq!(run(1), portable, "avx2 variant");
-            }
-            if has!("avx512f") && has!("avx2") && has!("fma") {
-                assert_eq!(run(2), portable, "avx512 variant");
-            }
+        let portable = run(Variant::Portable);
+        for v in Variant::available() {
+            assert_eq!(run(v), portable, "{v:?} variant");
         }
     }
 

@@ -27,6 +27,7 @@
 //! (addition commutes), and data that vary only in x give the 1D update bit
 //! for bit (the y increment is exactly zero, and `a + 0 = a`).
 
+use crate::simd::Variant;
 use rayon::prelude::*;
 
 use super::grid::{State2d, GHOSTS};
@@ -225,32 +226,6 @@ macro_rules! simd_variant {
 
 simd_variant!(advance_band_avx512, "avx512f,avx2,fma");
 simd_variant!(advance_band_avx2, "avx2,fma");
-
-/// Which compiled variant of the band kernel runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Variant {
-    Portable,
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-}
-
-impl Variant {
-    fn detect() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx512f") && has!("avx2") && has!("fma") {
-                return Variant::Avx512;
-            }
-            if has!("avx2") && has!("fma") {
-                return Variant::Avx2;
-            }
-        }
-        Variant::Portable
-    }
-}
 
 #[allow(clippy::too_many_arguments)]
 fn advance_band<S: Splitting>(
@@ -476,15 +451,8 @@ mod tests {
             (new, rate)
         };
         let portable = run(Variant::Portable);
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx2") && has!("fma") {
-                assert_eq!(run(Variant::Avx2), portable, "{} avx2", S::NAME);
-            }
-            if has!("avx512f") && has!("avx2") && has!("fma") {
-                assert_eq!(run(Variant::Avx512), portable, "{} avx512", S::NAME);
-            }
+        for v in Variant::available() {
+            assert_eq!(run(v), portable, "{} {v:?}", S::NAME);
         }
     }
 
