@@ -560,7 +560,11 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
         Command::Bench(args) => {
             let flux = FluxName::parse(&args.flux)
                 .ok_or_else(|| {
-                    KfvsError::invalid("--flux", &args.flux, format!("one of {}", FluxName::VALID))
+                    KfvsError::invalid(
+                        "--flux",
+                        &args.flux,
+                        format!("one of {}", FluxName::valid()),
+                    )
                 })
                 .map_err(no_output)?;
             let order = Order::from_number(args.order)

@@ -23,6 +23,7 @@ pub mod cases;
 pub mod cli;
 pub mod config;
 pub mod driver;
+pub mod equations;
 pub mod error;
 pub mod flux;
 pub mod gas;

@@ -12,14 +12,12 @@
 use std::time::Instant;
 
 use crate::boundary::Boundaries;
-use crate::flux::Splitting;
-use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast};
+use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::grid::{Grid, State};
-use crate::scheme::limiter::{Limiter, Minmod, MonotonizedCentral, Superbee, VanLeer};
 use crate::scheme::{
-    advance, FaceKernel, GodunovKernel, LimiterName, Measure, MusclGodunovKernel, MusclSplitKernel,
-    Order, SplitKernel,
+    advance, with_kernel, FaceKernel, Kernel, KernelVisitor, LimiterName, Measure, Method, Order,
+    Step,
 };
 
 /// Numerical parameters of one run.
@@ -153,84 +151,38 @@ pub fn run(gas: Gas, grid: Grid, initial: &[Primitive], params: &RunParams) -> R
     run_state(gas, grid, start, params)
 }
 
-/// Pick the monomorphized loop once per run: flux x order x limiter.
+/// Run the method's monomorphized loop ([`with_kernel`], the one dispatch).
 fn run_state(gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult {
-    match params.flux {
-        FluxName::Kaniel => run_splitting::<Kaniel>(gas, grid, start, params),
-        FluxName::Maxwell => run_splitting::<Maxwell>(gas, grid, start, params),
-        FluxName::SandersPrendergast => {
-            run_splitting::<SandersPrendergast>(gas, grid, start, params)
+    struct Lane<'a> {
+        gas: Gas,
+        grid: Grid,
+        start: State,
+        params: &'a RunParams,
+    }
+    impl KernelVisitor for Lane<'_> {
+        type Output = RunResult;
+        fn kernel<K: Kernel>(self, kernel: &K) -> RunResult {
+            time_loop(kernel, self.gas, self.grid, self.start, self.params)
         }
-        FluxName::Godunov => match params.order {
-            Order::First => time_loop(&GodunovKernel::new(gas), gas, grid, start, params),
-            Order::Second => by_limiter(params.limiter, GodunovFactory, gas, grid, start, params),
+    }
+    let method = Method {
+        flux: params.flux,
+        order: params.order,
+        limiter: params.limiter,
+    };
+    with_kernel(
+        gas,
+        method,
+        Lane {
+            gas,
+            grid,
+            start,
+            params,
         },
-    }
+    )
 }
 
-fn run_splitting<S: Splitting>(
-    gas: Gas,
-    grid: Grid,
-    start: State,
-    params: &RunParams,
-) -> RunResult {
-    match params.order {
-        Order::First => time_loop(&SplitKernel::<S>::new(gas), gas, grid, start, params),
-        Order::Second => by_limiter(
-            params.limiter,
-            SplitFactory::<S>(std::marker::PhantomData),
-            gas,
-            grid,
-            start,
-            params,
-        ),
-    }
-}
-
-/// Makes the second-order kernel of one flux for a limiter type.
-trait KernelFactory {
-    fn run<L: Limiter>(&self, gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult;
-}
-
-struct SplitFactory<S>(std::marker::PhantomData<S>);
-
-impl<S: Splitting> KernelFactory for SplitFactory<S> {
-    fn run<L: Limiter>(&self, gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult {
-        time_loop(
-            &MusclSplitKernel::<S, L>::new(gas),
-            gas,
-            grid,
-            start,
-            params,
-        )
-    }
-}
-
-struct GodunovFactory;
-
-impl KernelFactory for GodunovFactory {
-    fn run<L: Limiter>(&self, gas: Gas, grid: Grid, start: State, params: &RunParams) -> RunResult {
-        time_loop(&MusclGodunovKernel::<L>::new(gas), gas, grid, start, params)
-    }
-}
-
-fn by_limiter<F: KernelFactory>(
-    limiter: LimiterName,
-    factory: F,
-    gas: Gas,
-    grid: Grid,
-    start: State,
-    params: &RunParams,
-) -> RunResult {
-    match limiter {
-        LimiterName::Minmod => factory.run::<Minmod>(gas, grid, start, params),
-        LimiterName::VanLeer => factory.run::<VanLeer>(gas, grid, start, params),
-        LimiterName::Mc => factory.run::<MonotonizedCentral>(gas, grid, start, params),
-        LimiterName::Superbee => factory.run::<Superbee>(gas, grid, start, params),
-    }
-}
-
-fn time_loop<K: FaceKernel>(
+fn time_loop<K: FaceKernel<()>>(
     kernel: &K,
     gas: Gas,
     grid: Grid,
@@ -264,21 +216,16 @@ fn time_loop<K: FaceKernel>(
         if last {
             dt = params.t_end - t;
         }
-        let dt_dx = dt / grid.dx;
+        let step = Step {
+            dt,
+            dt_dx: dt / grid.dx,
+        };
         let t_new = if last { params.t_end } else { t + dt };
         params.boundaries.fill(&mut old);
         stats = match stage.as_mut() {
-            None => advance(
-                kernel,
-                &measure,
-                &old,
-                None,
-                &mut new,
-                dt_dx,
-                params.threads,
-            ),
+            None => advance(kernel, &measure, &old, None, &mut new, step, params.threads),
             Some(stage) => {
-                let first = advance(kernel, &measure, &old, None, stage, dt_dx, params.threads);
+                let first = advance(kernel, &measure, &old, None, stage, step, params.threads);
                 if !first.admissible {
                     failure = Some(first_bad_cell(stage, gas, grid, steps + 1, t_new));
                     break;
@@ -290,7 +237,7 @@ fn time_loop<K: FaceKernel>(
                     stage,
                     Some(&old),
                     &mut new,
-                    dt_dx,
+                    step,
                     params.threads,
                 );
                 crate::scheme::StepStats {

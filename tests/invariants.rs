@@ -14,7 +14,7 @@ use kfvs::solver::run;
 fn conservation_to_round_off_on_a_periodic_domain() {
     for gamma in [1.4, 3.0] {
         let gas = Gas::new(gamma);
-        for flux in FluxName::ALL {
+        for &flux in FluxName::ALL {
             let (grid, cells) = periodic_data(200);
             let start = State::from_primitive(gas, &cells).totals(grid.dx);
             let r = run(
@@ -169,7 +169,7 @@ fn thread_count_does_not_change_a_bit() {
 
 #[test]
 fn the_last_step_lands_on_t_end() {
-    for flux in FluxName::ALL {
+    for &flux in FluxName::ALL {
         let (r, _) = solve(&problem("seed"), flux, 100, 0.8);
         assert_eq!(r.t, 0.15, "{flux}");
     }

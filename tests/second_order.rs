@@ -15,7 +15,7 @@ use kfvs::study::{methods, order, scenario};
 fn observed_orders_on_the_density_wave() {
     let s = scenario::find("density-wave").unwrap();
     let ms = methods(
-        &FluxName::ALL,
+        FluxName::ALL,
         &[Order::First, Order::Second],
         LimiterName::VanLeer,
     );
@@ -62,7 +62,7 @@ fn acoustic_wave_at_second_order_with_every_limiter() {
 #[test]
 fn second_order_improves_the_seed_case() {
     let p = problem("seed");
-    for flux in FluxName::ALL {
+    for &flux in FluxName::ALL {
         let (_, first) = solve_order(&p, flux, Order::First, 100, 0.8);
         let (r, second) = solve_order(&p, flux, Order::Second, 100, 0.8);
         assert!(

@@ -9,6 +9,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use common::kfvs;
+use kfvs::flux::FluxName;
 
 fn read_csv(path: &Path) -> (Vec<String>, Vec<csv::StringRecord>) {
     let mut r = csv::Reader::from_path(path).unwrap();
@@ -37,10 +38,12 @@ fn growth(rows: &[csv::StringRecord]) -> HashMap<String, f64> {
 }
 
 /// Quirk's test at 100 x 10 with 3 samples (a tenth of a second in release).
-/// Measured growth factors at this size: godunov 1.16e2; kaniel 3.98e-3,
-/// maxwell 4.40e-3, sanders-prendergast 8.90e-3. Bounds: godunov > 10 (a
-/// tenth of the measured), every kinetic splitting < 0.1 (11 times the worst
-/// measured), so godunov's factor exceeds each kinetic one by 100 at least.
+/// Measured growth factors at this size: godunov 1.16e2, hllc 7.90e1 (HLLC
+/// has Godunov's odd-even instability, Quirk 1994); kaniel 3.98e-3, maxwell
+/// 4.40e-3, sanders-prendergast 8.90e-3. Bounds: each Riemann-solver flux > 10
+/// (about a tenth of the measured), every kinetic splitting < 0.1 (11 times the
+/// worst measured), so the Riemann solvers' factors exceed each kinetic one by
+/// 100 at least.
 #[test]
 fn quirk_study_writes_its_files_and_godunov_grows_the_seed() {
     let dir = tempfile::tempdir().unwrap();
@@ -60,14 +63,19 @@ fn quirk_study_writes_its_files_and_godunov_grows_the_seed() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (header, rows) = read_csv(&dir.path().join("quirk.csv"));
     assert_eq!(header, ["method", "t", "max_rel_rho", "max_abs_v"]);
-    // 4 fluxes x (t = 0 and 3 samples).
-    assert_eq!(rows.len(), 4 * 4);
+    // Every flux x (t = 0 and 3 samples).
+    assert_eq!(rows.len(), FluxName::ALL.len() * 4);
     let last_t: f64 = rows[3][1].parse().unwrap();
     assert_eq!(last_t, 2.5, "the last sample is the case's end time");
     let g = growth(&rows);
-    assert!(g["godunov"] > 10.0, "{g:?}");
-    for m in ["kaniel", "maxwell", "sanders-prendergast"] {
-        assert!(g[m] < 0.1 && g["godunov"] > 100.0 * g[m], "{m}: {g:?}");
+    let (kinetic, riemann): (Vec<FluxName>, Vec<FluxName>) =
+        FluxName::ALL.iter().partition(|f| f.is_kinetic());
+    for r in &riemann {
+        assert!(g[r.as_str()] > 10.0, "{r}: {g:?}");
+        for m in &kinetic {
+            assert!(g[m.as_str()] < 0.1, "{m}: {g:?}");
+            assert!(g[r.as_str()] > 100.0 * g[m.as_str()], "{r} vs {m}: {g:?}");
+        }
     }
     for f in ["quirk.png", "quirk-v.png"] {
         assert!(is_png(&dir.path().join(f)), "{f}");
@@ -75,7 +83,7 @@ fn quirk_study_writes_its_files_and_godunov_grows_the_seed() {
     let text = std::fs::read_to_string(dir.path().join("quirk.txt")).unwrap();
     assert!(
         text.contains(
-            "conclusion: godunov grows the perturbation (x1.2e2); the kinetic splittings damp it"
+            "conclusion: godunov x1.2e2, hllc x7.9e1 grow the perturbation; the kinetic splittings damp it"
         ),
         "{text}"
     );
@@ -107,8 +115,8 @@ fn vortex_study_writes_its_files_with_positive_rates() {
     }
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (method, n, t_end, l1) = (col("method"), col("n"), col("t_end"), col("l1_rho"));
-    // 4 fluxes x 2 orders x 2 grids.
-    assert_eq!(rows.len(), 16);
+    // Every flux x 2 orders x 2 grids.
+    assert_eq!(rows.len(), FluxName::ALL.len() * 2 * 2);
     for pair in rows.chunks(2) {
         assert_eq!(&pair[0][method], &pair[1][method]);
         assert_eq!((&pair[0][n], &pair[1][n]), ("16", "32"));

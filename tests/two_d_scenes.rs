@@ -17,7 +17,7 @@ use kfvs::two_d::cases::{double_mach_shock_x, post_shock};
 use kfvs::two_d::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
 use kfvs::two_d::reference::{
     diagonal_asymmetry, front_x, l1_rho_to_finer, min_rho_p, odd_even, odd_even_history,
-    planar_l1_rho, radial_l1_rho, radial_reference, KINETIC_2D,
+    planar_l1_rho, radial_l1_rho, radial_reference,
 };
 use kfvs::two_d::{
     case2d, run2d, Case2d, Grid2d, Initial2d, Primitive2d, RunParams2d, RunResult2d, CASES_2D,
@@ -270,7 +270,7 @@ fn lax_liu_stay_positive_and_symmetric_about_the_diagonal() {
         } else {
             (0.5, 0.39)
         };
-        for flux in KINETIC_2D {
+        for flux in FluxName::kinetic() {
             let (gas, _, res) = run(&c, c.params(flux), 100, 100);
             let (rho, p) = min_rho_p(gas, &res.state);
             assert!(
@@ -317,7 +317,7 @@ fn lax_liu_distance_to_a_finer_run_halves_with_refinement() {
 #[test]
 fn double_mach_stays_positive_and_its_incident_shock_is_where_the_exact_one_is() {
     let c = case("double-mach");
-    for flux in KINETIC_2D {
+    for flux in FluxName::kinetic() {
         let (gas, grid, res) = run(&c, c.params(flux), c.nx, c.ny);
         let (rho, p) = min_rho_p(gas, &res.state);
         assert!(
@@ -356,7 +356,7 @@ fn double_mach_does_not_depend_on_the_thread_count() {
 #[test]
 fn quirk_kinetic_splittings_do_not_grow_the_odd_even_perturbation() {
     let c = case("quirk");
-    for flux in KINETIC_2D {
+    for flux in FluxName::kinetic() {
         let history = odd_even_history(&c, c.params(flux), c.nx, c.ny, 5).unwrap();
         let seed = history[0].1;
         assert!(seed.max_rel_rho > 9e-7 && seed.max_abs_v == 0.0, "{seed:?}");
@@ -469,7 +469,7 @@ fn lax_liu_and_double_mach_stay_above_their_initial_minima_at_both_orders() {
         let c = case(name);
         let (gas, _, start, _) = c.build(nx, ny).unwrap();
         let (rho_0, p_0) = min_rho_p(gas, &start);
-        for flux in FluxName::ALL {
+        for &flux in FluxName::ALL {
             for params in [
                 c.params(flux),
                 c.params(flux).second_order(LimiterName::VanLeer),
@@ -562,7 +562,7 @@ fn scene_study_tables() {
     }
     let reference = explosion_reference(&c);
     println!("| flux | explosion n | L1(rho) r < 0.9 |");
-    for flux in KINETIC_2D {
+    for flux in FluxName::kinetic() {
         for n in [100, 200, 400] {
             let (_, grid, res) = run(&c, c.params(flux), n, n);
             let e = radial_l1_rho(&grid, &res.state, [0.0, 0.0], &reference, 0.9);
@@ -572,7 +572,7 @@ fn scene_study_tables() {
     println!("| case | flux | L1(rho) 40^2 to 320^2 | 80^2 to 320^2 | ratio |");
     for name in ["lax-liu-3", "lax-liu-12"] {
         let lc = case(name);
-        for flux in KINETIC_2D {
+        for flux in FluxName::kinetic() {
             let (_, fg, fine) = run(&lc, lc.params(flux), 320, 320);
             let d: Vec<f64> = [40, 80]
                 .iter()
@@ -591,7 +591,7 @@ fn scene_study_tables() {
     }
     let dm = case("double-mach");
     println!("| flux | double Mach grid | incident shock offset, cells (rows y > 0.5) |");
-    for flux in KINETIC_2D {
+    for flux in FluxName::kinetic() {
         for (nx, ny) in [(240, 60), (480, 120)] {
             let (_, grid, res) = run(&dm, dm.params(flux), nx, ny);
             let offsets: Vec<f64> = (0..ny)
@@ -608,7 +608,7 @@ fn scene_study_tables() {
     }
     let q = case("quirk");
     println!("| flux | Quirk t | max_rel_rho | max abs v |");
-    for flux in KINETIC_2D {
+    for flux in FluxName::kinetic() {
         for (t, m) in odd_even_history(&q, q.params(flux), q.nx, q.ny, 5).unwrap() {
             println!(
                 "| {flux} | {t} | {:.3e} | {:.3e} |",
@@ -618,13 +618,14 @@ fn scene_study_tables() {
     }
 }
 
-/// The radial scheme's HLLC flux: consistent (`F(U, U) = F(U)` to round-off)
+/// The HLLC flux (the radial scheme's): consistent (`F(U, U) = F(U)` to round-off)
 /// and mirror symmetric (`F(R W_r, R W_l) = -R F(W_l, W_r)`, R flipping the
 /// velocity) to round-off.
 #[test]
 fn hllc_is_consistent_and_mirror_symmetric() {
-    use kfvs::two_d::radial::hllc;
+    use kfvs::flux::{flux_1d, Hllc, InterfaceFlux};
     let gas = Gas::new(1.4);
+    let hllc = |_: Gas, l: &Primitive, r: &Primitive| flux_1d(&Hllc::new(gas), l, r);
     let states = [
         Primitive::new(1.0, 0.0, 1.0),
         Primitive::new(0.125, 0.3, 0.1),

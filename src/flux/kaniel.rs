@@ -39,6 +39,7 @@ fn upper(l: f64) -> Moments {
 
 impl Splitting for Kaniel {
     const NAME: &'static str = "kaniel";
+    const ALIASES: &'static [&'static str] = &["uniform"];
     /// The support is exactly `[-sqrt3, sqrt3]`.
     const XI_MAX: f64 = SQRT3;
 

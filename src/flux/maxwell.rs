@@ -28,6 +28,7 @@ pub struct Maxwell;
 
 impl Splitting for Maxwell {
     const NAME: &'static str = "maxwell";
+    const ALIASES: &'static [&'static str] = &["efm"];
     /// Three standard deviations: see the module documentation.
     const XI_MAX: f64 = 3.0;
 

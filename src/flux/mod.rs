@@ -24,15 +24,18 @@
 //! mirror-image problems give mirror-image solutions to round-off.
 
 pub mod godunov;
+pub mod hllc;
 pub mod kaniel;
 pub mod maxwell;
 pub mod sanders_prendergast;
 
 pub use godunov::Godunov;
+pub use hllc::Hllc;
 pub use kaniel::Kaniel;
 pub use maxwell::Maxwell;
 pub use sanders_prendergast::SandersPrendergast;
 
+use crate::equations::{FaceFlux, FaceState, Tangent};
 use crate::gas::{Conserved, Gas, Primitive};
 
 /// The four moments `M0..M3` of one half of a velocity density.
@@ -73,6 +76,8 @@ pub struct HalfMoments {
 pub trait Splitting: Copy + Send + Sync + 'static {
     /// The name used on the command line, in TOML, file names and legends.
     const NAME: &'static str;
+    /// Other names accepted for it on the command line and in TOML.
+    const ALIASES: &'static [&'static str] = &[];
     /// Largest `|xi|` a molecule is given credit for in the time step:
     /// `dt (|u| + XI_MAX sqrt(T)) <= CFL dx`. Exact support bound for bounded
     /// distributions; a convention for Maxwell (documented there).
@@ -98,11 +103,11 @@ pub trait Splitting: Copy + Send + Sync + 'static {
     const XI_SAMPLE_MAX: f64 = Self::XI_MAX;
 }
 
-/// The split fluxes of one cell.
+/// The split fluxes of one cell normal to one face, in the face frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SplitFlux {
-    pub plus: Conserved,
-    pub minus: Conserved,
+pub struct SplitFlux<T = ()> {
+    pub plus: FaceFlux<T>,
+    pub minus: FaceFlux<T>,
 }
 
 /// Per-gas constants of the split-flux assembly, computed once per run.
@@ -121,210 +126,237 @@ impl SplitConstants {
     }
 }
 
-/// One half of the kinetic flux from its moments (KINETIC.md, "half-range moments").
+/// One half of the kinetic flux from its moments (KINETIC.md, "half-range
+/// moments"): mass, normal momentum, energy.
 #[inline(always)]
-fn half_flux(rho: f64, u: f64, a: f64, t: f64, internal: f64, m: &Moments) -> Conserved {
+fn half_flux(rho: f64, u: f64, a: f64, t: f64, internal: f64, m: &Moments) -> [f64; 3] {
     let mass = rho * (u * m.m0 + a * m.m1);
     let u2 = u * u;
     let mom = rho * (u2 * m.m0 + 2.0 * u * a * m.m1 + t * m.m2);
     let energy =
         0.5 * rho * (u2 * u * m.m0 + 3.0 * u2 * a * m.m1 + 3.0 * u * t * m.m2 + a * t * m.m3)
             + internal * mass;
-    Conserved::new(mass, mom, energy)
+    [mass, mom, energy]
 }
 
-/// `F+` and `F-` of a cell with density, velocity and temperature `T = p/rho`, for any
-/// `1 < gamma <= 3` (KINETIC.md; Mandal & Deshpande, Computers & Fluids 23, 1994,
-/// eqs. for the 1D split fluxes, generalised to any half-range moments).
+/// `F+` and `F-` normal to a face of a cell with density `rho`, velocity
+/// `u_n` across the face and `u_t` along it, temperature `T = p/rho`, for any
+/// `1 < gamma <= 3` (KINETIC.md; Mandal & Deshpande, Computers & Fluids 23,
+/// 1994, the 1D split fluxes generalised to any half-range moments; KINETIC.md
+/// "2D, face normal x" for the tangential part). Only the normal velocity is
+/// split: the molecules carry the tangential velocity, so `F+_{m_t} = u_t
+/// F+_mass`, and its kinetic energy `|u_t|^2 / 2` joins `I` in the energy line.
+/// With no tangential component (1D) it is the 1D assembly bit for bit.
 ///
 /// Limits: needs `rho > 0`, `T > 0` (checked by the caller once per step).
 #[inline(always)]
-pub fn split_flux<S: Splitting>(c: &SplitConstants, rho: f64, u: f64, t: f64) -> SplitFlux {
-    split_flux_carrying::<S>(rho, u, t, c.internal_per_t * t)
-}
-
-/// The 1D assembly with the energy per unit mass `internal` that the molecules
-/// carry besides their normal kinetic energy.
-#[inline(always)]
-fn split_flux_carrying<S: Splitting>(rho: f64, u: f64, t: f64, internal: f64) -> SplitFlux {
-    let inv_a = 1.0 / t.sqrt();
-    let a = t * inv_a;
-    let s = u * inv_a;
-    let m = S::half_moments(s);
-    SplitFlux {
-        plus: half_flux(rho, u, a, t, internal, &m.plus),
-        minus: half_flux(rho, u, a, t, internal, &m.minus),
-    }
-}
-
-/// A flux through a face of a 2D grid in the face's frame: mass, normal and
-/// tangential momentum, energy.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct NormalFlux {
-    pub mass: f64,
-    pub mom_normal: f64,
-    pub mom_tangential: f64,
-    pub energy: f64,
-}
-
-impl std::ops::Add for NormalFlux {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        Self {
-            mass: self.mass + o.mass,
-            mom_normal: self.mom_normal + o.mom_normal,
-            mom_tangential: self.mom_tangential + o.mom_tangential,
-            energy: self.energy + o.energy,
-        }
-    }
-}
-
-/// The split fluxes of one 2D cell normal to one family of faces.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SplitFlux2d {
-    pub plus: NormalFlux,
-    pub minus: NormalFlux,
-}
-
-/// `F+` and `F-` normal to a face of a 2D cell with density `rho`, velocity
-/// `u_normal` across the face and `u_tangential` along it, temperature `T`
-/// (KINETIC.md, "2D, face normal x"): only the normal velocity is split; the
-/// molecules carry the tangential velocity, so `F+_{m_t} = u_t F+_mass`, and
-/// its kinetic energy `u_t^2 / 2` joins `I` in the energy line. It is the 1D
-/// assembly ([`split_flux`]) with `I + u_t^2/2`, not a copy of it: for
-/// `u_t = 0` it gives the 1D fluxes bit for bit (`I + 0 = I`).
-///
-/// Limits: as [`split_flux`], `rho > 0`, `T > 0`, `1 < gamma <= 3`.
-#[inline(always)]
-pub fn split_flux_2d<S: Splitting>(
+pub fn split_flux<S: Splitting, T: Tangent>(
     c: &SplitConstants,
     rho: f64,
-    u_normal: f64,
-    u_tangential: f64,
-    t: f64,
-) -> SplitFlux2d {
-    let internal = c.internal_per_t * t + 0.5 * u_tangential * u_tangential;
-    let f = split_flux_carrying::<S>(rho, u_normal, t, internal);
-    let face = |h: Conserved| NormalFlux {
-        mass: h.rho,
-        mom_normal: h.mom,
-        mom_tangential: u_tangential * h.rho,
-        energy: h.e_total,
+    u_n: f64,
+    u_t: T,
+    temperature: f64,
+) -> SplitFlux<T> {
+    let internal = u_t.plus_half_square(c.internal_per_t * temperature);
+    let t = temperature;
+    let inv_a = 1.0 / t.sqrt();
+    let a = t * inv_a;
+    let s = u_n * inv_a;
+    let m = S::half_moments(s);
+    let face = |[mass, mom_n, energy]: [f64; 3]| FaceFlux {
+        mass,
+        mom_n,
+        mom_t: u_t.scaled(mass),
+        energy,
     };
-    SplitFlux2d {
-        plus: face(f.plus),
-        minus: face(f.minus),
+    SplitFlux {
+        plus: face(half_flux(rho, u_n, a, t, internal, &m.plus)),
+        minus: face(half_flux(rho, u_n, a, t, internal, &m.minus)),
     }
 }
 
-/// The exact 2D Euler flux normal to a face, `(rho u_n, rho u_n^2 + p,
-/// rho u_n u_t, u_n (E + p))` (Toro eq. 3.68, rotated to the face), of the state
-/// `(rho, u_n, u_t, p)`.
-pub fn euler_flux_2d(gas: Gas, rho: f64, u_normal: f64, u_tangential: f64, p: f64) -> NormalFlux {
-    let e_total =
-        p / (gas.gamma - 1.0) + 0.5 * rho * (u_normal * u_normal + u_tangential * u_tangential);
-    NormalFlux {
-        mass: rho * u_normal,
-        mom_normal: rho * u_normal * u_normal + p,
-        mom_tangential: rho * u_normal * u_tangential,
-        energy: u_normal * (e_total + p),
+/// An interface flux from the two states next to a face, in the face frame:
+/// the classical approximate and exact Riemann solvers, and any flux that is
+/// not a sum of per-cell halves. `dt` is the step (or stage) the flux is used
+/// for, for fluxes that depend on it (gas-kinetic); others ignore it.
+pub trait InterfaceFlux: Copy + Send + Sync + 'static {
+    /// The name used on the command line, in TOML, file names and legends.
+    const NAME: &'static str;
+    /// Other names accepted for it.
+    const ALIASES: &'static [&'static str] = &[];
+    /// The constants of the flux for one gas (computed once per run).
+    fn new(gas: Gas) -> Self;
+    /// The speed coefficient `k` of the time step `dt = CFL dx / max(|u| + k
+    /// sqrt(T))`; `sqrt(gamma)` gives `|u| + c` (Toro eq. 6.17).
+    fn speed_coefficient(gas: Gas) -> f64 {
+        gas.gamma.sqrt()
     }
+    /// Whether it needs `1 < gamma <= 3` (the kinetic splittings do).
+    const KINETIC: bool = false;
+    /// The flux through the face between `left` and `right` (admissible,
+    /// checked once per stage by the caller; a flux that cannot be evaluated
+    /// returns [`FaceFlux::nan`]).
+    fn flux<T: Tangent>(&self, left: &FaceState<T>, right: &FaceState<T>, dt: f64) -> FaceFlux<T>;
 }
 
-/// `split_flux` of a primitive state.
-pub fn split_flux_of<S: Splitting>(gas: Gas, w: &Primitive) -> SplitFlux {
-    split_flux::<S>(&SplitConstants::new(gas), w.rho, w.u, w.p / w.rho)
+/// The 1D flux of an interface flux between two primitive states.
+pub fn flux_1d<F: InterfaceFlux>(flux: &F, left: &Primitive, right: &Primitive) -> Conserved {
+    let state = |w: &Primitive| FaceState::new(w.rho, w.u, (), w.p);
+    let f = flux.flux(&state(left), &state(right), 0.0);
+    Conserved::new(f.mass, f.mom_n, f.energy)
 }
 
-/// The interface fluxes a user can choose: the three kinetic splittings and the
-/// exact-solver Godunov flux as the classical reference.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum FluxName {
-    Kaniel,
-    Maxwell,
-    SandersPrendergast,
-    Godunov,
+/// The refusal of a flux that has no molecules in the particle mode.
+pub fn particle_refusal(name: &str) -> crate::error::KfvsError {
+    let kinetic: Vec<&str> = FluxName::kinetic().map(FluxName::as_str).collect();
+    crate::error::KfvsError::invalid(
+        "flux (particle mode)",
+        name,
+        format!(
+            "particle mode needs a kinetic splitting ({}): {name} has no molecules",
+            kinetic.join(", ")
+        ),
+    )
+}
+
+/// What to do with the type behind a [`FluxName`] ([`FluxName::visit`]): the
+/// one place where a run-time flux name becomes monomorphized code.
+pub trait FluxVisitor {
+    type Output;
+    fn splitting<S: Splitting>(self) -> Self::Output;
+    fn interface<F: InterfaceFlux>(self) -> Self::Output;
+}
+
+/// The flux table: each flux once, with its type. Everything that lists or
+/// dispatches on fluxes (names, aliases, `all`, CLI help, the time step, the
+/// monomorphized kernels, tests, studies) comes from here, so a new flux is its
+/// file plus one line below.
+macro_rules! flux_table {
+    (
+        splittings { $($s_variant:ident => $s_type:ty),* $(,)? }
+        interface { $($i_variant:ident => $i_type:ty),* $(,)? }
+    ) => {
+        /// The interface fluxes a user can choose: the kinetic splittings and the
+        /// classical Riemann-solver fluxes.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum FluxName {
+            $($s_variant,)*
+            $($i_variant,)*
+        }
+
+        impl FluxName {
+            /// Every flux, splittings first, in table order.
+            pub const ALL: &'static [FluxName] = &[$(FluxName::$s_variant,)* $(FluxName::$i_variant,)*];
+
+            /// The name used on the command line, in TOML, file names and legends.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $(FluxName::$s_variant => <$s_type as Splitting>::NAME,)*
+                    $(FluxName::$i_variant => <$i_type as InterfaceFlux>::NAME,)*
+                }
+            }
+
+            /// Other accepted names.
+            pub fn aliases(self) -> &'static [&'static str] {
+                match self {
+                    $(FluxName::$s_variant => <$s_type as Splitting>::ALIASES,)*
+                    $(FluxName::$i_variant => <$i_type as InterfaceFlux>::ALIASES,)*
+                }
+            }
+
+            /// Whether the flux is a kinetic splitting (molecules: particle mode,
+            /// and `gamma <= 3`).
+            pub fn is_kinetic(self) -> bool {
+                match self {
+                    $(FluxName::$s_variant => true,)*
+                    $(FluxName::$i_variant => <$i_type as InterfaceFlux>::KINETIC,)*
+                }
+            }
+
+            /// The speed coefficient `k` of the time step `dt = CFL dx / max(|u| + k sqrt(T))`:
+            /// the splitting's `XI_MAX`, or the interface flux's own (`sqrt(gamma)`, so
+            /// `|u| + c`, Toro eq. 6.17, for the Riemann solvers).
+            pub fn speed_coefficient(self, gas: Gas) -> f64 {
+                match self {
+                    $(FluxName::$s_variant => <$s_type as Splitting>::XI_MAX,)*
+                    $(FluxName::$i_variant => <$i_type as InterfaceFlux>::speed_coefficient(gas),)*
+                }
+            }
+
+            /// Hand the flux's type to `v`.
+            pub fn visit<V: FluxVisitor>(self, v: V) -> V::Output {
+                match self {
+                    $(FluxName::$s_variant => v.splitting::<$s_type>(),)*
+                    $(FluxName::$i_variant => v.interface::<$i_type>(),)*
+                }
+            }
+        }
+    };
+}
+
+flux_table! {
+    splittings {
+        Kaniel => Kaniel,
+        Maxwell => Maxwell,
+        SandersPrendergast => SandersPrendergast,
+    }
+    interface {
+        Godunov => Godunov,
+        Hllc => Hllc,
+    }
 }
 
 impl FluxName {
-    pub const ALL: [FluxName; 4] = [
-        FluxName::Kaniel,
-        FluxName::Maxwell,
-        FluxName::SandersPrendergast,
-        FluxName::Godunov,
-    ];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            FluxName::Kaniel => Kaniel::NAME,
-            FluxName::Maxwell => Maxwell::NAME,
-            FluxName::SandersPrendergast => SandersPrendergast::NAME,
-            FluxName::Godunov => "godunov",
-        }
+    /// The kinetic splittings (the fluxes the particle mode can run).
+    pub fn kinetic() -> impl Iterator<Item = FluxName> {
+        Self::ALL.iter().copied().filter(|f| f.is_kinetic())
     }
 
-    /// Whether the flux is a kinetic splitting (and so needs `gamma <= 3`).
-    pub fn is_kinetic(self) -> bool {
-        !matches!(self, FluxName::Godunov)
+    /// Names and aliases accepted on the command line and in TOML, for messages
+    /// and help: `kaniel (alias uniform), ..., or all`.
+    pub fn valid() -> String {
+        let names: Vec<String> = Self::ALL
+            .iter()
+            .map(|f| match f.aliases() {
+                [] => f.as_str().to_string(),
+                a => format!("{} (alias {})", f.as_str(), a.join(", ")),
+            })
+            .collect();
+        format!("{}, or all", names.join(", "))
     }
-
-    /// The speed coefficient `k` of the time step `dt = CFL dx / max(|u| + k sqrt(T))`:
-    /// the splitting's `XI_MAX`, or `sqrt(gamma)` (so `|u| + c`, Toro eq. 6.17) for Godunov.
-    pub fn speed_coefficient(self, gas: Gas) -> f64 {
-        match self {
-            FluxName::Kaniel => Kaniel::XI_MAX,
-            FluxName::Maxwell => Maxwell::XI_MAX,
-            FluxName::SandersPrendergast => SandersPrendergast::XI_MAX,
-            FluxName::Godunov => gas.gamma.sqrt(),
-        }
-    }
-
-    /// Names and aliases accepted on the command line and in TOML.
-    pub const VALID: &'static str =
-        "kaniel, maxwell, sanders-prendergast (alias sp), godunov (alias exact-godunov), or all";
 
     /// Parse one name (or alias).
     pub fn parse(name: &str) -> Option<FluxName> {
-        match name.trim().to_ascii_lowercase().as_str() {
-            "kaniel" | "uniform" => Some(FluxName::Kaniel),
-            "maxwell" | "efm" => Some(FluxName::Maxwell),
-            "sanders-prendergast" | "sanders_prendergast" | "sp" | "three-delta" => {
-                Some(FluxName::SandersPrendergast)
-            }
-            "godunov" | "exact-godunov" => Some(FluxName::Godunov),
-            _ => None,
-        }
+        let name = name.trim().to_ascii_lowercase();
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|f| f.as_str() == name || f.aliases().contains(&name.as_str()))
     }
 
     /// Parse a comma-separated list, or `all`.
     pub fn parse_list(list: &str) -> Result<Vec<FluxName>, String> {
         let mut out = Vec::new();
         for name in list.split(',') {
-            if name.trim().eq_ignore_ascii_case("all") {
-                for f in FluxName::ALL {
-                    if !out.contains(&f) {
-                        out.push(f);
-                    }
+            let found: Vec<FluxName> = if name.trim().eq_ignore_ascii_case("all") {
+                Self::ALL.to_vec()
+            } else {
+                vec![FluxName::parse(name).ok_or_else(|| {
+                    format!(
+                        "unknown flux {:?}: valid are {}",
+                        name.trim(),
+                        Self::valid()
+                    )
+                })?]
+            };
+            for f in found {
+                if !out.contains(&f) {
+                    out.push(f);
                 }
-                continue;
-            }
-            let f = FluxName::parse(name).ok_or_else(|| {
-                format!(
-                    "unknown flux {:?}: valid are {}",
-                    name.trim(),
-                    FluxName::VALID
-                )
-            })?;
-            if !out.contains(&f) {
-                out.push(f);
             }
         }
         if out.is_empty() {
-            return Err(format!("empty flux list: valid are {}", FluxName::VALID));
+            return Err(format!("empty flux list: valid are {}", Self::valid()));
         }
         Ok(out)
     }
@@ -333,6 +365,24 @@ impl FluxName {
 impl std::fmt::Display for FluxName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())
+    }
+}
+
+impl serde::Serialize for FluxName {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for FluxName {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        FluxName::parse(&name).ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "unknown flux {name:?}: valid are {}",
+                FluxName::valid()
+            ))
+        })
     }
 }
 

@@ -50,6 +50,7 @@ fn beams(h_fast: f64, h_mid: f64, h_slow: f64) -> Moments {
 
 impl Splitting for SandersPrendergast {
     const NAME: &'static str = "sanders-prendergast";
+    const ALIASES: &'static [&'static str] = &["sp", "sanders_prendergast", "three-delta"];
     /// The fastest beam sits at `sqrt3`.
     const XI_MAX: f64 = SQRT3;
 

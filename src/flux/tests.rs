@@ -1,6 +1,22 @@
 //! Identity tests of the splittings at many states.
 
 use super::*;
+use crate::gas::Conserved;
+
+/// The split fluxes of a 1D state, as conserved triples.
+struct SplitFlux1d {
+    plus: Conserved,
+    minus: Conserved,
+}
+
+fn split_flux_of<S: Splitting>(gas: Gas, w: &Primitive) -> SplitFlux1d {
+    let f = split_flux::<S, ()>(&SplitConstants::new(gas), w.rho, w.u, (), w.p / w.rho);
+    let c = |h: FaceFlux<()>| Conserved::new(h.mass, h.mom_n, h.energy);
+    SplitFlux1d {
+        plus: c(f.plus),
+        minus: c(f.minus),
+    }
+}
 
 const GAMMAS: [f64; 5] = [1.1, 1.4, 5.0 / 3.0, 2.0, 3.0];
 
@@ -266,7 +282,7 @@ fn supersonic_limits() {
 
 #[test]
 fn flux_names_round_trip() {
-    for f in FluxName::ALL {
+    for &f in FluxName::ALL {
         assert_eq!(FluxName::parse(f.as_str()), Some(f));
     }
     assert_eq!(FluxName::parse_list("all").unwrap(), FluxName::ALL.to_vec());
@@ -287,8 +303,8 @@ fn check_all_2d<S: Splitting>() {
         let one_d = split_flux_of::<S>(gas, &w);
         for k in -3..=3 {
             let u_t = k as f64 * t.sqrt();
-            let f = split_flux_2d::<S>(&c, w.rho, w.u, u_t, t);
-            let exact = euler_flux_2d(gas, w.rho, w.u, u_t, w.p);
+            let f = split_flux::<S, f64>(&c, w.rho, w.u, u_t, t);
+            let exact = FaceState::new(w.rho, w.u, u_t, w.p).euler_flux(gas);
             let sum = f.plus + f.minus;
             // The tangential kinetic energy enters the scales of mass, momentum
             // and energy like the normal one: the 1D relative bound of 1e-14
@@ -297,18 +313,8 @@ fn check_all_2d<S: Splitting>() {
             let e_total = w.p / (gas.gamma - 1.0) + 0.5 * w.rho * (w.u * w.u + u_t * u_t);
             for (what, got, want, scale) in [
                 ("mass", sum.mass, exact.mass, w.rho * speed),
-                (
-                    "mom_n",
-                    sum.mom_normal,
-                    exact.mom_normal,
-                    w.rho * speed * speed,
-                ),
-                (
-                    "mom_t",
-                    sum.mom_tangential,
-                    exact.mom_tangential,
-                    w.rho * speed * speed,
-                ),
+                ("mom_n", sum.mom_n, exact.mom_n, w.rho * speed * speed),
+                ("mom_t", sum.mom_t, exact.mom_t, w.rho * speed * speed),
                 ("energy", sum.energy, exact.energy, (e_total + w.p) * speed),
             ] {
                 assert!(
@@ -319,26 +325,26 @@ fn check_all_2d<S: Splitting>() {
                 );
             }
             // Mirror in the normal direction, bit for bit: F-(W) = -R_n F+(R_n W).
-            let m = split_flux_2d::<S>(&c, w.rho, -w.u, u_t, t);
+            let m = split_flux::<S, f64>(&c, w.rho, -w.u, u_t, t);
             assert_eq!(f.minus.mass, -m.plus.mass, "{} normal mirror", S::NAME);
-            assert_eq!(f.minus.mom_normal, m.plus.mom_normal);
-            assert_eq!(f.minus.mom_tangential, -m.plus.mom_tangential);
+            assert_eq!(f.minus.mom_n, m.plus.mom_n);
+            assert_eq!(f.minus.mom_t, -m.plus.mom_t);
             assert_eq!(f.minus.energy, -m.plus.energy);
             // Mirror in the tangential direction, bit for bit: only m_t flips.
-            let r = split_flux_2d::<S>(&c, w.rho, w.u, -u_t, t);
+            let r = split_flux::<S, f64>(&c, w.rho, w.u, -u_t, t);
             for (a, b) in [(f.plus, r.plus), (f.minus, r.minus)] {
                 assert_eq!(a.mass, b.mass, "{} tangential mirror", S::NAME);
-                assert_eq!(a.mom_normal, b.mom_normal);
-                assert_eq!(a.mom_tangential, -b.mom_tangential);
+                assert_eq!(a.mom_n, b.mom_n);
+                assert_eq!(a.mom_t, -b.mom_t);
                 assert_eq!(a.energy, b.energy);
             }
             // No tangential velocity: the 1D fluxes, bit for bit.
             if k == 0 {
                 for (a, b) in [(f.plus, one_d.plus), (f.minus, one_d.minus)] {
                     assert_eq!(a.mass, b.rho, "{} 2D = 1D mass at {w:?}", S::NAME);
-                    assert_eq!(a.mom_normal, b.mom);
+                    assert_eq!(a.mom_n, b.mom);
                     assert_eq!(a.energy, b.e_total);
-                    assert_eq!(a.mom_tangential, 0.0);
+                    assert_eq!(a.mom_t, 0.0);
                 }
             }
         }

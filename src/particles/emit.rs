@@ -96,28 +96,28 @@ fn add(bins: &mut [f64], b: usize, mass: f64, mom: f64, energy: f64) {
 pub fn emit_fv<S: Splitting>(ctx: &StepContext<'_>, rho: f64, mom: f64, e: f64, bins: &mut [f64]) {
     let u = mom / rho;
     let t = ctx.gamma_minus_1 * (e - 0.5 * mom * u) / rho;
-    let f = split_flux::<S>(&ctx.constants, rho, u, t);
+    let f = split_flux::<S, ()>(&ctx.constants, rho, u, (), t);
     let (dx, dt, r) = (ctx.dx, ctx.dt, ctx.reach);
     add(
         bins,
         r,
-        rho * dx - dt * (f.plus.rho - f.minus.rho),
-        mom * dx - dt * (f.plus.mom - f.minus.mom),
-        e * dx - dt * (f.plus.e_total - f.minus.e_total),
+        rho * dx - dt * (f.plus.mass - f.minus.mass),
+        mom * dx - dt * (f.plus.mom_n - f.minus.mom_n),
+        e * dx - dt * (f.plus.energy - f.minus.energy),
     );
     add(
         bins,
         r + 1,
-        dt * f.plus.rho,
-        dt * f.plus.mom,
-        dt * f.plus.e_total,
+        dt * f.plus.mass,
+        dt * f.plus.mom_n,
+        dt * f.plus.energy,
     );
     add(
         bins,
         r - 1,
-        -dt * f.minus.rho,
-        -dt * f.minus.mom,
-        -dt * f.minus.e_total,
+        -dt * f.minus.mass,
+        -dt * f.minus.mom_n,
+        -dt * f.minus.energy,
     );
 }
 

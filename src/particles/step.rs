@@ -24,7 +24,7 @@ use rayon::prelude::*;
 
 use crate::boundary::{Boundaries, Boundary};
 use crate::error::{KfvsError, Result};
-use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
+use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::grid::{Grid, State};
 use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
@@ -73,23 +73,40 @@ pub fn run_particles(
     if particles.ppc < 1 {
         return Err(KfvsError::invalid("ppc", particles.ppc, "at least 1"));
     }
-    let go = || {
-        match params.flux {
-        FluxName::Kaniel => Ok(time_loop::<Kaniel>(
-            gas, grid, initial, params, particles, kinds,
-        )),
-        FluxName::Maxwell => Ok(time_loop::<Maxwell>(
-            gas, grid, initial, params, particles, kinds,
-        )),
-        FluxName::SandersPrendergast => Ok(time_loop::<SandersPrendergast>(
-            gas, grid, initial, params, particles, kinds,
-        )),
-        FluxName::Godunov => Err(KfvsError::invalid(
-            "flux (particle mode)",
-            "godunov",
-            "particle mode needs a kinetic splitting (kaniel, maxwell, sanders-prendergast): godunov has no molecules",
-        )),
+    struct Particles<'a> {
+        gas: Gas,
+        grid: Grid,
+        initial: &'a [Primitive],
+        params: &'a RunParams,
+        particles: &'a ParticleParams,
+        kinds: &'a CellKinds,
     }
+    impl FluxVisitor for Particles<'_> {
+        type Output = Result<ParticleRun>;
+        fn splitting<S: Splitting>(self) -> Self::Output {
+            let Particles {
+                gas,
+                grid,
+                initial,
+                params,
+                particles,
+                kinds,
+            } = self;
+            Ok(time_loop::<S>(gas, grid, initial, params, particles, kinds))
+        }
+        fn interface<F: InterfaceFlux>(self) -> Self::Output {
+            Err(particle_refusal(F::NAME))
+        }
+    }
+    let go = || {
+        params.flux.visit(Particles {
+            gas,
+            grid,
+            initial,
+            params,
+            particles,
+            kinds,
+        })
     };
     if params.threads > 1 {
         if let Ok(pool) = rayon::ThreadPoolBuilder::new()

@@ -469,7 +469,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
                 KfvsError::invalid(
                     name("flux"),
                     f.text(),
-                    format!("{e}; valid: {}", FluxName::VALID),
+                    format!("{e}; valid: {}", FluxName::valid()),
                 )
             })?;
         }

@@ -1,44 +1,49 @@
-//! The face kernels: what is computed once per cell from its stencil, and how
-//! two neighbours' data make the flux through their common face.
+//! The face kernels, for every dimension: what is computed once per cell from
+//! its stencil along one direction, and how two neighbours' data make the flux
+//! through their common face. States are in the face frame
+//! ([`crate::equations`]): `(rho, u, p)` in 1D; `(rho, u_n, u_t, p)` in 2D, with
+//! `u_n = u, u_t = v` on faces normal to x and `u_n = v, u_t = u` on faces
+//! normal to y. The same code serves every direction and dimension, so swapping
+//! x and y swaps the fluxes bit for bit, and a 2D profile along x gives the 1D
+//! fluxes bit for bit.
 //!
-//! - First order: `G_{j+1/2} = F+(W_j) + F-(W_{j+1})` (KINETIC.md; Deshpande
-//!   1986), or the Godunov flux between `W_j` and `W_{j+1}` (Toro eq. 6.11).
+//! - First order, kinetic: `G_{j+1/2} = F+(W_j) + F-(W_{j+1})` (KINETIC.md;
+//!   Deshpande 1986) with the split fluxes of [`split_flux`], computed once per
+//!   cell and used at both its faces ([`SplitKernel`]).
+//! - First order, any [`InterfaceFlux`] (Godunov, HLLC): the flux between
+//!   `W_j` and `W_{j+1}` ([`StateKernel`]).
 //! - Second order (MUSCL, van Leer 1979): limited slopes `sigma_j` of the
-//!   primitive variables `(rho, u, p)`, face values `W_j -+ sigma_j / 2`, and
-//!   `G_{j+1/2} = F+(W_j + sigma_j/2) + F-(W_{j+1} - sigma_{j+1}/2)` (Deshpande &
-//!   Mandal's second-order KFVS), or the Godunov flux between those face states
-//!   (Toro sec. 14.4). A cell whose face values are not admissible falls back to
-//!   zero slope (first order in that cell) and is counted.
+//!   primitive variables `(rho, u_n, u_t, p)`, face values `W_j -+ sigma_j / 2`,
+//!   and the first-order flux of the two face values next to each face:
+//!   `F+(W_j + sigma_j/2) + F-(W_{j+1} - sigma_{j+1}/2)` (Deshpande & Mandal's
+//!   second-order KFVS, [`MusclSplitKernel`]), or the interface flux between
+//!   them (Toro sec. 14.4, [`MusclStateKernel`]). A cell whose face values are
+//!   not admissible falls back to zero slope (first order in that cell) and is
+//!   counted.
 
 use std::marker::PhantomData;
 
 use super::limiter::Limiter;
-use crate::flux::{split_flux, Godunov, SplitConstants, SplitFlux, Splitting};
-use crate::gas::{Conserved, Gas, Primitive};
+use crate::equations::{FaceFlux, FaceState, Tangent};
+use crate::flux::{split_flux, InterfaceFlux, SplitConstants, SplitFlux, Splitting};
+use crate::gas::Gas;
 
-/// Primitive state of a cell with its temperature `T = p / rho`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Cell {
-    pub rho: f64,
-    pub u: f64,
-    pub p: f64,
-    pub t: f64,
-}
-
-/// A cell and its two neighbours.
+/// A cell and its two neighbours along one direction.
 #[derive(Debug, Clone, Copy)]
-pub struct Stencil {
-    pub left: Cell,
-    pub centre: Cell,
-    pub right: Cell,
+pub struct Stencil<T> {
+    pub left: FaceState<T>,
+    pub centre: FaceState<T>,
+    pub right: FaceState<T>,
 }
 
-/// An interface flux in two parts.
-pub trait FaceKernel: Sync {
-    type Data: Copy + Default + Send;
+/// An interface flux in two parts, for faces with tangential velocities `T`.
+pub trait FaceKernel<T: Tangent>: Sync {
+    type Data: Copy + Default + Send + Sync;
     /// The cell's data, and whether its reconstruction fell back to first order.
-    fn cell(&self, s: &Stencil) -> (Self::Data, bool);
-    fn face(&self, left: &Self::Data, right: &Self::Data) -> Conserved;
+    fn cell(&self, s: &Stencil<T>) -> (Self::Data, bool);
+    /// The flux through the face between `left` and `right`, for a step (or
+    /// stage) of length `dt`.
+    fn face(&self, left: &Self::Data, right: &Self::Data, dt: f64) -> FaceFlux<T>;
 }
 
 /// First-order kinetic splitting `S`: `F+` and `F-` of the cell state.
@@ -56,64 +61,98 @@ impl<S: Splitting> SplitKernel<S> {
     }
 }
 
-impl<S: Splitting> FaceKernel for SplitKernel<S> {
-    type Data = SplitFlux;
+impl<S: Splitting, T: Tangent> FaceKernel<T> for SplitKernel<S> {
+    type Data = SplitFlux<T>;
 
     #[inline(always)]
-    fn cell(&self, s: &Stencil) -> (SplitFlux, bool) {
+    fn cell(&self, s: &Stencil<T>) -> (SplitFlux<T>, bool) {
         let c = &s.centre;
-        (split_flux::<S>(&self.constants, c.rho, c.u, c.t), false)
+        let f = split_flux::<S, T>(&self.constants, c.rho, c.u_n, c.u_t, c.temperature);
+        (f, false)
     }
 
     #[inline(always)]
-    fn face(&self, left: &SplitFlux, right: &SplitFlux) -> Conserved {
+    fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _dt: f64) -> FaceFlux<T> {
         left.plus + right.minus
     }
 }
 
-/// First-order Godunov flux from the exact Riemann solver.
-pub struct GodunovKernel {
-    gas: Gas,
+/// First-order interface flux `F` between the two cell states.
+pub struct StateKernel<F> {
+    flux: F,
 }
 
-impl GodunovKernel {
+impl<F: InterfaceFlux> StateKernel<F> {
     pub fn new(gas: Gas) -> Self {
-        Self { gas }
+        Self { flux: F::new(gas) }
     }
 }
 
-impl FaceKernel for GodunovKernel {
-    type Data = Primitive;
+impl<F: InterfaceFlux, T: Tangent> FaceKernel<T> for StateKernel<F> {
+    type Data = FaceState<T>;
 
     #[inline(always)]
-    fn cell(&self, s: &Stencil) -> (Primitive, bool) {
-        let c = &s.centre;
-        (Primitive::new(c.rho, c.u, c.p), false)
+    fn cell(&self, s: &Stencil<T>) -> (FaceState<T>, bool) {
+        (s.centre, false)
     }
 
     #[inline(always)]
-    fn face(&self, left: &Primitive, right: &Primitive) -> Conserved {
-        Godunov::face_flux(self.gas, left, right)
+    fn face(&self, left: &FaceState<T>, right: &FaceState<T>, dt: f64) -> FaceFlux<T> {
+        self.flux.flux(left, right, dt)
     }
 }
 
-/// The two face values of a cell, `W_j - sigma/2` (left face) and
-/// `W_j + sigma/2` (right face), limited by `L`; zero slope if either is not
-/// admissible (second flag).
+/// Face values of one cell along one direction: `at_left = W - sigma/2`,
+/// `at_right = W + sigma/2` (temperature not filled in).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FaceStates<T> {
+    pub at_left: FaceState<T>,
+    pub at_right: FaceState<T>,
+}
+
+/// The two face values of a cell limited by `L`, each primitive component
+/// alike: `half = L(c - l, r - c) / 2`, `c -+ half`; zero slope (both equal to
+/// the cell state) if either is not admissible (flag).
 #[inline(always)]
-fn reconstruct<L: Limiter>(s: &Stencil) -> (Primitive, Primitive, bool) {
+fn reconstruct<L: Limiter, T: Tangent>(s: &Stencil<T>) -> (FaceStates<T>, bool) {
     let (l, c, r) = (&s.left, &s.centre, &s.right);
-    let half_rho = 0.5 * L::slope(c.rho - l.rho, r.rho - c.rho);
-    let half_u = 0.5 * L::slope(c.u - l.u, r.u - c.u);
-    let half_p = 0.5 * L::slope(c.p - l.p, r.p - c.p);
-    let minus = Primitive::new(c.rho - half_rho, c.u - half_u, c.p - half_p);
-    let plus = Primitive::new(c.rho + half_rho, c.u + half_u, c.p + half_p);
+    let half = |l: f64, c: f64, r: f64| 0.5 * L::slope(c - l, r - c);
+    let half_rho = half(l.rho, c.rho, r.rho);
+    let half_u_n = half(l.u_n, c.u_n, r.u_n);
+    let half_u_t = l
+        .u_t
+        .zip(c.u_t, |l, c| c - l)
+        .zip(r.u_t.zip(c.u_t, |r, c| r - c), |a, b| 0.5 * L::slope(a, b));
+    let half_p = half(l.p, c.p, r.p);
+    let face = |sign: f64| FaceState {
+        rho: c.rho + sign * half_rho,
+        u_n: c.u_n + sign * half_u_n,
+        u_t: c.u_t.zip(half_u_t, |v, h| v + sign * h),
+        p: c.p + sign * half_p,
+        temperature: 0.0,
+    };
+    let (minus, plus) = (face(-1.0), face(1.0));
     let ok = (minus.rho > 0.0) & (minus.p > 0.0) & (plus.rho > 0.0) & (plus.p > 0.0);
-    let centre = Primitive::new(c.rho, c.u, c.p);
     if ok {
-        (minus, plus, false)
+        (
+            FaceStates {
+                at_left: minus,
+                at_right: plus,
+            },
+            false,
+        )
     } else {
-        (centre, centre, true)
+        let centre = FaceState {
+            temperature: 0.0,
+            ..*c
+        };
+        (
+            FaceStates {
+                at_left: centre,
+                at_right: centre,
+            },
+            true,
+        )
     }
 }
 
@@ -132,15 +171,17 @@ impl<S: Splitting, L: Limiter> MusclSplitKernel<S, L> {
     }
 }
 
-impl<S: Splitting, L: Limiter> FaceKernel for MusclSplitKernel<S, L> {
+impl<S: Splitting, L: Limiter, T: Tangent> FaceKernel<T> for MusclSplitKernel<S, L> {
     /// `plus` is `F+` at the right face value, `minus` is `F-` at the left one.
-    type Data = SplitFlux;
+    type Data = SplitFlux<T>;
 
     #[inline(always)]
-    fn cell(&self, s: &Stencil) -> (SplitFlux, bool) {
-        let (minus, plus, fell_back) = reconstruct::<L>(s);
-        let at_right = split_flux::<S>(&self.constants, plus.rho, plus.u, plus.p / plus.rho);
-        let at_left = split_flux::<S>(&self.constants, minus.rho, minus.u, minus.p / minus.rho);
+    fn cell(&self, s: &Stencil<T>) -> (SplitFlux<T>, bool) {
+        let (w, fell_back) = reconstruct::<L, T>(s);
+        let (l, r) = (&w.at_left, &w.at_right);
+        let c = &self.constants;
+        let at_right = split_flux::<S, T>(c, r.rho, r.u_n, r.u_t, r.p / r.rho);
+        let at_left = split_flux::<S, T>(c, l.rho, l.u_n, l.u_t, l.p / l.rho);
         (
             SplitFlux {
                 plus: at_right.plus,
@@ -151,44 +192,37 @@ impl<S: Splitting, L: Limiter> FaceKernel for MusclSplitKernel<S, L> {
     }
 
     #[inline(always)]
-    fn face(&self, left: &SplitFlux, right: &SplitFlux) -> Conserved {
+    fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _dt: f64) -> FaceFlux<T> {
         left.plus + right.minus
     }
 }
 
-/// The face values of a cell for the second-order Godunov flux.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct FaceStates {
-    pub at_left: Primitive,
-    pub at_right: Primitive,
-}
-
-/// Second-order (MUSCL) Godunov flux with limiter `L`.
-pub struct MusclGodunovKernel<L> {
-    gas: Gas,
+/// Second-order (MUSCL) interface flux `F` with limiter `L`: the flux between
+/// the two face values next to the face.
+pub struct MusclStateKernel<F, L> {
+    flux: F,
     _limiter: PhantomData<L>,
 }
 
-impl<L: Limiter> MusclGodunovKernel<L> {
+impl<F: InterfaceFlux, L: Limiter> MusclStateKernel<F, L> {
     pub fn new(gas: Gas) -> Self {
         Self {
-            gas,
+            flux: F::new(gas),
             _limiter: PhantomData,
         }
     }
 }
 
-impl<L: Limiter> FaceKernel for MusclGodunovKernel<L> {
-    type Data = FaceStates;
+impl<F: InterfaceFlux, L: Limiter, T: Tangent> FaceKernel<T> for MusclStateKernel<F, L> {
+    type Data = FaceStates<T>;
 
     #[inline(always)]
-    fn cell(&self, s: &Stencil) -> (FaceStates, bool) {
-        let (at_left, at_right, fell_back) = reconstruct::<L>(s);
-        (FaceStates { at_left, at_right }, fell_back)
+    fn cell(&self, s: &Stencil<T>) -> (FaceStates<T>, bool) {
+        reconstruct::<L, T>(s)
     }
 
     #[inline(always)]
-    fn face(&self, left: &FaceStates, right: &FaceStates) -> Conserved {
-        Godunov::face_flux(self.gas, &left.at_right, &right.at_left)
+    fn face(&self, left: &FaceStates<T>, right: &FaceStates<T>, dt: f64) -> FaceFlux<T> {
+        self.flux.flux(&left.at_right, &right.at_left, dt)
     }
 }

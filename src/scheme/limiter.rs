@@ -129,6 +129,24 @@ impl LimiterName {
     }
 }
 
+/// What to do with the type behind a [`LimiterName`] ([`LimiterName::visit`]).
+pub trait LimiterVisitor {
+    type Output;
+    fn limiter<L: Limiter>(self) -> Self::Output;
+}
+
+impl LimiterName {
+    /// Hand the limiter's type to `v`.
+    pub fn visit<V: LimiterVisitor>(self, v: V) -> V::Output {
+        match self {
+            LimiterName::Minmod => v.limiter::<Minmod>(),
+            LimiterName::VanLeer => v.limiter::<VanLeer>(),
+            LimiterName::Mc => v.limiter::<MonotonizedCentral>(),
+            LimiterName::Superbee => v.limiter::<Superbee>(),
+        }
+    }
+}
+
 impl std::fmt::Display for LimiterName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())

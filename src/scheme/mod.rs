@@ -26,16 +26,153 @@ pub mod limiter;
 use rayon::prelude::*;
 
 pub use kernels::{
-    FaceKernel, GodunovKernel, MusclGodunovKernel, MusclSplitKernel, SplitKernel, Stencil,
+    FaceKernel, FaceStates, MusclSplitKernel, MusclStateKernel, SplitKernel, StateKernel, Stencil,
 };
 pub use limiter::{LimiterName, Order};
 
+use crate::equations::FaceState;
+use crate::flux::{FluxName, FluxVisitor, InterfaceFlux, Splitting};
+use crate::gas::Gas;
 use crate::grid::{State, GHOSTS};
 use crate::simd::Variant;
-use kernels::Cell;
+use limiter::{Limiter, LimiterVisitor};
+
+/// A method: flux, order and limiter (the limiter matters at second order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Method {
+    pub flux: FluxName,
+    pub order: Order,
+    pub limiter: LimiterName,
+}
+
+impl Method {
+    pub const fn first(flux: FluxName) -> Self {
+        Self {
+            flux,
+            order: Order::First,
+            limiter: LimiterName::VanLeer,
+        }
+    }
+
+    pub const fn second(flux: FluxName, limiter: LimiterName) -> Self {
+        Self {
+            flux,
+            order: Order::Second,
+            limiter,
+        }
+    }
+
+    /// Every flux of the table at first order, then every flux at second order
+    /// with the limiters taken in turn (so each limiter is used): the methods
+    /// a test of "every method" runs, from the tables alone.
+    pub fn every() -> Vec<Method> {
+        let first = FluxName::ALL.iter().map(|&f| Method::first(f));
+        let second = FluxName::ALL
+            .iter()
+            .zip(LimiterName::ALL.iter().cycle())
+            .map(|(&f, &l)| Method::second(f, l));
+        first.chain(second).collect()
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.order {
+            Order::First => write!(f, "{} order 1", self.flux),
+            Order::Second => write!(f, "{} order 2 {}", self.flux, self.limiter),
+        }
+    }
+}
+
+/// A face kernel for every dimension: the kernels are written once in the
+/// face frame, so each is a kernel for 1D (`()`), 2D (`f64`) and 3D faces.
+pub trait Kernel: FaceKernel<()> + FaceKernel<f64> + FaceKernel<[f64; 2]> {}
+
+impl<K: FaceKernel<()> + FaceKernel<f64> + FaceKernel<[f64; 2]>> Kernel for K {}
+
+/// What a time loop does with the kernel of its method ([`with_kernel`]).
+pub trait KernelVisitor: Sized {
+    type Output;
+    /// Run with face kernel `kernel`.
+    fn kernel<K: Kernel>(self, kernel: &K) -> Self::Output;
+    /// First order with the kinetic splitting `S`: [`SplitKernel`] unless the
+    /// loop has a faster path of its own (the 2D band kernel).
+    fn first_order_splitting<S: Splitting>(self, gas: Gas) -> Self::Output {
+        self.kernel(&SplitKernel::<S>::new(gas))
+    }
+}
+
+/// The one dispatch of the code: flux x order x limiter, chosen at run time,
+/// handed to `visitor` as a monomorphized kernel. Every time loop (1D lane, 2D
+/// faces) goes through here, so a new flux or limiter is added in its table
+/// ([`crate::flux`], [`limiter`]) and nowhere else.
+pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V::Output {
+    struct ByFlux<V> {
+        gas: Gas,
+        method: Method,
+        visitor: V,
+    }
+    struct Muscl<V, M> {
+        gas: Gas,
+        visitor: V,
+        _marker: std::marker::PhantomData<M>,
+    }
+    /// Marks a splitting `S` or an interface flux `F` for [`Muscl`].
+    struct Split<S>(S);
+    struct Interface<F>(F);
+    impl<V: KernelVisitor, S: Splitting> LimiterVisitor for Muscl<V, Split<S>> {
+        type Output = V::Output;
+        fn limiter<L: Limiter>(self) -> V::Output {
+            self.visitor
+                .kernel(&MusclSplitKernel::<S, L>::new(self.gas))
+        }
+    }
+    impl<V: KernelVisitor, F: InterfaceFlux> LimiterVisitor for Muscl<V, Interface<F>> {
+        type Output = V::Output;
+        fn limiter<L: Limiter>(self) -> V::Output {
+            self.visitor
+                .kernel(&MusclStateKernel::<F, L>::new(self.gas))
+        }
+    }
+    impl<V: KernelVisitor> FluxVisitor for ByFlux<V> {
+        type Output = V::Output;
+        fn splitting<S: Splitting>(self) -> V::Output {
+            match self.method.order {
+                Order::First => self.visitor.first_order_splitting::<S>(self.gas),
+                Order::Second => self.method.limiter.visit(Muscl::<V, Split<S>> {
+                    gas: self.gas,
+                    visitor: self.visitor,
+                    _marker: std::marker::PhantomData,
+                }),
+            }
+        }
+        fn interface<F: InterfaceFlux>(self) -> V::Output {
+            match self.method.order {
+                Order::First => self.visitor.kernel(&StateKernel::<F>::new(self.gas)),
+                Order::Second => self.method.limiter.visit(Muscl::<V, Interface<F>> {
+                    gas: self.gas,
+                    visitor: self.visitor,
+                    _marker: std::marker::PhantomData,
+                }),
+            }
+        }
+    }
+    method.flux.visit(ByFlux {
+        gas,
+        method,
+        visitor,
+    })
+}
 
 /// Cells per block of the lane kernel (the buffers stay in L1).
 pub const BLOCK: usize = 256;
+
+/// The length of a step (or stage) and its ratio to the cell size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    pub dt: f64,
+    pub dt_dx: f64,
+}
 
 /// What a step learnt about the new state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -150,15 +287,16 @@ fn max_of(values: &[f64]) -> f64 {
 /// forward-Euler step from `input`; with `BLEND`, store `(base + E(input)) / 2`
 /// instead (the second stage of SSP-RK2).
 #[inline(always)]
-fn advance_chunk_body<K: FaceKernel, const BLEND: bool>(
+fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
     kernel: &K,
     measure: &Measure,
     input: OldLane<'_>,
     base: OldLane<'_>,
     first: usize,
-    dt_dx: f64,
+    step: Step,
     new: NewLane<'_>,
 ) -> StepStats {
+    let Step { dt, dt_dx } = step;
     let mut prim_rho = [0.0f64; BLOCK + 4];
     let mut prim_u = [0.0f64; BLOCK + 4];
     let mut prim_p = [0.0f64; BLOCK + 4];
@@ -191,11 +329,12 @@ fn advance_chunk_body<K: FaceKernel, const BLEND: bool>(
             prim_p[i] = p;
             prim_t[i] = p * inv_rho;
         }
-        let cell = |i: usize| Cell {
+        let cell = |i: usize| FaceState {
             rho: prim_rho[i],
-            u: prim_u[i],
+            u_n: prim_u[i],
+            u_t: (),
             p: prim_p[i],
-            t: prim_t[i],
+            temperature: prim_t[i],
         };
         let mut fell_back = 0u64;
         for (i, d) in data[..m + 2].iter_mut().enumerate() {
@@ -211,10 +350,10 @@ fn advance_chunk_body<K: FaceKernel, const BLEND: bool>(
         // The two neighbour cells are counted by their own blocks.
         fallbacks += fell_back;
         for i in 0..m + 1 {
-            let f = kernel.face(&data[i], &data[i + 1]);
-            face_rho[i] = f.rho;
-            face_mom[i] = f.mom;
-            face_e[i] = f.e_total;
+            let f = kernel.face(&data[i], &data[i + 1], dt);
+            face_rho[i] = f.mass;
+            face_mom[i] = f.mom_n;
+            face_e[i] = f.energy;
         }
         let rho_out = &mut new.rho[start..start + m];
         let mom_out = &mut new.mom[start..start + m];
@@ -258,16 +397,16 @@ macro_rules! simd_variant {
         /// The CPU must support the enabled target features.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<K: FaceKernel, const BLEND: bool>(
+        unsafe fn $name<K: FaceKernel<()>, const BLEND: bool>(
             kernel: &K,
             measure: &Measure,
             input: OldLane<'_>,
             base: OldLane<'_>,
             first: usize,
-            dt_dx: f64,
+            step: Step,
             new: NewLane<'_>,
         ) -> StepStats {
-            advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+            advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, step, new)
         }
     };
 }
@@ -275,28 +414,28 @@ macro_rules! simd_variant {
 simd_variant!(advance_chunk_avx512, "avx512f,avx2,fma");
 simd_variant!(advance_chunk_avx2, "avx2,fma");
 
-fn advance_chunk<K: FaceKernel, const BLEND: bool>(
+fn advance_chunk<K: FaceKernel<()>, const BLEND: bool>(
     kernel: &K,
     measure: &Measure,
     input: OldLane<'_>,
     base: OldLane<'_>,
     first: usize,
-    dt_dx: f64,
+    step: Step,
     new: NewLane<'_>,
 ) -> StepStats {
     match Variant::detect() {
         Variant::Portable => {
-            advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+            advance_chunk_body::<K, BLEND>(kernel, measure, input, base, first, step, new)
         }
         // SAFETY: the variant was detected on this CPU.
         #[cfg(target_arch = "x86_64")]
         Variant::Avx2 => unsafe {
-            advance_chunk_avx2::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+            advance_chunk_avx2::<K, BLEND>(kernel, measure, input, base, first, step, new)
         },
         // SAFETY: the variant was detected on this CPU.
         #[cfg(target_arch = "x86_64")]
         Variant::Avx512 => unsafe {
-            advance_chunk_avx512::<K, BLEND>(kernel, measure, input, base, first, dt_dx, new)
+            advance_chunk_avx512::<K, BLEND>(kernel, measure, input, base, first, step, new)
         },
     }
 }
@@ -313,28 +452,28 @@ fn lane(s: &State) -> OldLane<'_> {
 /// `base`, the SSP-RK2 completion `out = (base + E(input)) / 2`.
 /// `threads > 1` cuts the lane into that many chunks run by rayon (in the
 /// current pool); the result is bitwise the same for any thread count.
-pub fn advance<K: FaceKernel>(
+pub fn advance<K: FaceKernel<()>>(
     kernel: &K,
     measure: &Measure,
     input: &State,
     base: Option<&State>,
     out: &mut State,
-    dt_dx: f64,
+    step: Step,
     threads: usize,
 ) -> StepStats {
     match base {
-        None => advance_lane::<K, false>(kernel, measure, input, input, out, dt_dx, threads),
-        Some(b) => advance_lane::<K, true>(kernel, measure, input, b, out, dt_dx, threads),
+        None => advance_lane::<K, false>(kernel, measure, input, input, out, step, threads),
+        Some(b) => advance_lane::<K, true>(kernel, measure, input, b, out, step, threads),
     }
 }
 
-fn advance_lane<K: FaceKernel, const BLEND: bool>(
+fn advance_lane<K: FaceKernel<()>, const BLEND: bool>(
     kernel: &K,
     measure: &Measure,
     input: &State,
     base: &State,
     out: &mut State,
-    dt_dx: f64,
+    step: Step,
     threads: usize,
 ) -> StepStats {
     let n = input.n();
@@ -348,7 +487,7 @@ fn advance_lane<K: FaceKernel, const BLEND: bool>(
             mom: mom_new,
             e_total: e_new,
         };
-        return advance_chunk::<K, BLEND>(kernel, measure, input, base, 0, dt_dx, new);
+        return advance_chunk::<K, BLEND>(kernel, measure, input, base, 0, step, new);
     }
     let chunk = n.div_ceil(threads).div_ceil(BLOCK) * BLOCK;
     rho_new
@@ -358,7 +497,7 @@ fn advance_lane<K: FaceKernel, const BLEND: bool>(
         .enumerate()
         .map(|(c, ((rho, mom), e_total))| {
             let new = NewLane { rho, mom, e_total };
-            advance_chunk::<K, BLEND>(kernel, measure, input, base, c * chunk, dt_dx, new)
+            advance_chunk::<K, BLEND>(kernel, measure, input, base, c * chunk, step, new)
         })
         .reduce(|| StepStats::EMPTY, StepStats::merge)
 }
@@ -366,13 +505,16 @@ fn advance_lane<K: FaceKernel, const BLEND: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::flux::{Kaniel, Maxwell, SandersPrendergast};
     use crate::gas::{Gas, Primitive};
-    use limiter::{Superbee, VanLeer};
+
+    const STEP: Step = Step {
+        dt: 0.1,
+        dt_dx: 0.1,
+    };
 
     /// Every compiled variant of the kernel gives the same bits (no FMA
     /// contraction, same operations per cell), on a lane with a shock tube.
-    fn same_bits<K: FaceKernel>(kernel: &K, gas: Gas) {
+    fn same_bits<K: FaceKernel<()>>(kernel: &K, gas: Gas) {
         let n = 3 * BLOCK + 17;
         let cells: Vec<Primitive> = (0..n)
             .map(|i| {
@@ -400,16 +542,16 @@ mod tests {
             };
             let stats = match variant {
                 Variant::Portable => {
-                    advance_chunk_body::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
+                    advance_chunk_body::<K, true>(kernel, &measure, lane, lane, 0, STEP, nl)
                 }
                 // SAFETY: only variants this CPU runs are passed.
                 #[cfg(target_arch = "x86_64")]
                 Variant::Avx2 => unsafe {
-                    advance_chunk_avx2::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
+                    advance_chunk_avx2::<K, true>(kernel, &measure, lane, lane, 0, STEP, nl)
                 },
                 #[cfg(target_arch = "x86_64")]
                 Variant::Avx512 => unsafe {
-                    advance_chunk_avx512::<K, true>(kernel, &measure, lane, lane, 0, 0.1, nl)
+                    advance_chunk_avx512::<K, true>(kernel, &measure, lane, lane, 0, STEP, nl)
                 },
             };
             (new, stats)
@@ -420,15 +562,31 @@ mod tests {
         }
     }
 
+    struct SameBits(Gas);
+    impl KernelVisitor for SameBits {
+        type Output = ();
+        fn kernel<K: Kernel>(self, kernel: &K) {
+            same_bits(kernel, self.0)
+        }
+    }
+
+    /// Every method of the flux table, both orders, two limiters.
     #[test]
     fn every_simd_variant_gives_the_same_bits() {
         let gas = Gas::new(1.4);
-        same_bits(&SplitKernel::<Kaniel>::new(gas), gas);
-        same_bits(&SplitKernel::<Maxwell>::new(gas), gas);
-        same_bits(&SplitKernel::<SandersPrendergast>::new(gas), gas);
-        same_bits(&GodunovKernel::new(gas), gas);
-        same_bits(&MusclSplitKernel::<Maxwell, VanLeer>::new(gas), gas);
-        same_bits(&MusclSplitKernel::<Kaniel, Superbee>::new(gas), gas);
-        same_bits(&MusclGodunovKernel::<VanLeer>::new(gas), gas);
+        for &flux in FluxName::ALL {
+            for (order, limiter) in [
+                (Order::First, LimiterName::VanLeer),
+                (Order::Second, LimiterName::VanLeer),
+                (Order::Second, LimiterName::Superbee),
+            ] {
+                let method = Method {
+                    flux,
+                    order,
+                    limiter,
+                };
+                with_kernel(gas, method, SameBits(gas));
+            }
+        }
     }
 }

@@ -3,22 +3,19 @@
 //! kernel, and the isentropic vortex's convergence rates.
 
 use super::faces::FaceUpdate;
+use super::faces::Step2d;
 use super::grid::{Grid2d, Primitive2d, State2d};
-use super::kernels::{
-    FaceKernel2d, GodunovKernel2d, MusclGodunovKernel2d, MusclSplitKernel2d, SplitKernel2d,
-};
 use super::scheme::{advance, Measure2d};
-use super::tests::{assert_rows_are_the_lane, lopsided, profile, Along, Method};
+use super::tests::{assert_rows_are_the_lane, lopsided, profile, Along, Method, MethodParams};
 use super::vortex::IsentropicVortex;
 use super::*;
 use crate::boundary::{Boundaries, Boundary};
 use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::grid::State;
-use crate::scheme::limiter::{Minmod, MonotonizedCentral, Superbee, VanLeer};
 use crate::scheme::{
-    self as scheme1d, FaceKernel, GodunovKernel, LimiterName, Measure, MusclGodunovKernel,
-    MusclSplitKernel, SplitKernel,
+    self as scheme1d, with_kernel, Kernel, KernelVisitor, LimiterName, Measure, Order, SplitKernel,
+    Step,
 };
 
 /// `steps` steps of the 1D lane kernel `k1` and of the 2D face update with
@@ -26,13 +23,8 @@ use crate::scheme::{
 /// `dt/dy = dt/dx`), forward Euler or SSP-RK2 with ghosts filled between the
 /// stages, on a profile along `along`: every row (column) equals the 1D lane
 /// bit for bit. Sizes cross the band (16) edges.
-fn face_path_consistent_with_1d<K1: FaceKernel, K2: FaceKernel2d>(
-    k1: &K1,
-    k2: &K2,
-    second: bool,
-    along: Along,
-    what: &str,
-) {
+fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, what: &str) {
+    let (k1, k2) = (k, k);
     let gas = Gas::new(1.4);
     let (n, m) = (120usize, 19usize);
     let line = crate::grid::Grid::new(n, 0.0, 1.0);
@@ -92,8 +84,17 @@ fn face_path_consistent_with_1d<K1: FaceKernel, K2: FaceKernel2d>(
         lane_b.fill(&mut lane);
         boundaries.fill(gas, &grid, 0.0, &mut plane);
         let dt_dx = 0.4 / measure.state(&lane).max_speed;
+        // dt = dt_dx (dx = 1/120 would do as well: no flux here uses dt).
+        let (step1, step2) = (
+            Step { dt: dt_dx, dt_dx },
+            Step2d {
+                dt: dt_dx,
+                dt_dx,
+                dt_dy: dt_dx,
+            },
+        );
         if second {
-            let a = scheme1d::advance(k1, &measure, &lane, None, &mut lane_stage, dt_dx, 1);
+            let a = scheme1d::advance(k1, &measure, &lane, None, &mut lane_stage, step1, 1);
             lane_b.fill(&mut lane_stage);
             let b = scheme1d::advance(
                 k1,
@@ -101,41 +102,24 @@ fn face_path_consistent_with_1d<K1: FaceKernel, K2: FaceKernel2d>(
                 &lane_stage,
                 Some(&lane),
                 &mut lane_new,
-                dt_dx,
+                step1,
                 1,
             );
             fallbacks.0 += a.fallbacks + b.fallbacks;
-            let a = update.advance(
-                &measure_2d,
-                &plane,
-                None,
-                &mut plane_stage,
-                dt_dx,
-                dt_dx,
-                parallel,
-            );
+            let a = update.advance(&measure_2d, &plane, None, &mut plane_stage, step2, parallel);
             boundaries.fill(gas, &grid, 0.0, &mut plane_stage);
             let b = update.advance(
                 &measure_2d,
                 &plane_stage,
                 Some(&plane),
                 &mut plane_new,
-                dt_dx,
-                dt_dx,
+                step2,
                 parallel,
             );
             fallbacks.1 += a.fallbacks + b.fallbacks;
         } else {
-            scheme1d::advance(k1, &measure, &lane, None, &mut lane_new, dt_dx, 1);
-            update.advance(
-                &measure_2d,
-                &plane,
-                None,
-                &mut plane_new,
-                dt_dx,
-                dt_dx,
-                parallel,
-            );
+            scheme1d::advance(k1, &measure, &lane, None, &mut lane_new, step1, 1);
+            update.advance(&measure_2d, &plane, None, &mut plane_new, step2, parallel);
         }
         std::mem::swap(&mut lane, &mut lane_new);
         std::mem::swap(&mut plane, &mut plane_new);
@@ -148,55 +132,23 @@ fn face_path_consistent_with_1d<K1: FaceKernel, K2: FaceKernel2d>(
     }
 }
 
-fn consistent_both_ways<K1: FaceKernel, K2: FaceKernel2d>(
-    k1: &K1,
-    k2: &K2,
-    second: bool,
-    what: &str,
-) {
-    face_path_consistent_with_1d(k1, k2, second, Along::X, what);
-    face_path_consistent_with_1d(k1, k2, second, Along::Y, what);
-}
-
+/// Every method of the flux table at both orders (the second order with
+/// each limiter), along x and along y.
 #[test]
 fn face_path_with_1d_data_reproduces_the_1d_run_bitwise_at_both_orders() {
+    struct BothWays(Order, String);
+    impl KernelVisitor for BothWays {
+        type Output = ();
+        fn kernel<K: Kernel>(self, k: &K) {
+            let second = self.0 == Order::Second;
+            face_path_consistent_with_1d(k, second, Along::X, &self.1);
+            face_path_consistent_with_1d(k, second, Along::Y, &self.1);
+        }
+    }
     let gas = Gas::new(1.4);
-    consistent_both_ways(
-        &SplitKernel::<Kaniel>::new(gas),
-        &SplitKernel2d::<Kaniel>::new(gas),
-        false,
-        "kaniel 1",
-    );
-    consistent_both_ways(
-        &GodunovKernel::new(gas),
-        &GodunovKernel2d::new(gas),
-        false,
-        "godunov 1",
-    );
-    consistent_both_ways(
-        &MusclSplitKernel::<Kaniel, VanLeer>::new(gas),
-        &MusclSplitKernel2d::<Kaniel, VanLeer>::new(gas),
-        true,
-        "kaniel 2 van-leer",
-    );
-    consistent_both_ways(
-        &MusclSplitKernel::<Maxwell, Minmod>::new(gas),
-        &MusclSplitKernel2d::<Maxwell, Minmod>::new(gas),
-        true,
-        "maxwell 2 minmod",
-    );
-    consistent_both_ways(
-        &MusclSplitKernel::<SandersPrendergast, Superbee>::new(gas),
-        &MusclSplitKernel2d::<SandersPrendergast, Superbee>::new(gas),
-        true,
-        "sanders-prendergast 2 superbee",
-    );
-    consistent_both_ways(
-        &MusclGodunovKernel::<MonotonizedCentral>::new(gas),
-        &MusclGodunovKernel2d::<MonotonizedCentral>::new(gas),
-        true,
-        "godunov 2 mc",
-    );
+    for method in Method::every() {
+        with_kernel(gas, method, BothWays(method.order, method.to_string()));
+    }
 }
 
 /// The face update with a first-order splitting is the band kernel of
@@ -218,7 +170,7 @@ fn face_path_is_the_band_kernel<S: Splitting>() {
         inv_dy: 1.0 / grid.dy,
     };
     let constants = SplitConstants::new(gas);
-    let kernel = SplitKernel2d::<S>::new(gas);
+    let kernel = SplitKernel::<S>::new(gas);
     let mut update = FaceUpdate::new(&kernel, grid.nx, grid.ny);
     let mut band = State2d::from_fn(gas, &grid, lopsided);
     let mut faces = band.clone();
@@ -238,15 +190,12 @@ fn face_path_is_the_band_kernel<S: Splitting>() {
             dt_dy,
             parallel,
         );
-        let r2 = update.advance(
-            &measure,
-            &faces,
-            None,
-            &mut faces_new,
+        let sizes = Step2d {
+            dt: 0.8 / rate,
             dt_dx,
             dt_dy,
-            !parallel,
-        );
+        };
+        let r2 = update.advance(&measure, &faces, None, &mut faces_new, sizes, !parallel);
         assert_eq!(r1, r2.max_rate, "{} rate, step {step}", S::NAME);
         assert_eq!(r2.fallbacks, 0);
         std::mem::swap(&mut band, &mut band_new);
@@ -354,7 +303,7 @@ fn isentropic_vortex_converges_at_first_and_second_order() {
 
 /// Every compiled variant of the face update gives the same bits (both stages
 /// of SSP-RK2) on a lopsided 2D state whose sizes cross the band edges.
-fn face_variants_same_bits<K: FaceKernel2d>(kernel: &K, what: &str) {
+fn face_variants_same_bits<K: Kernel>(kernel: &K, what: &str) {
     use crate::simd::Variant;
     let gas = Gas::new(1.4);
     let grid = Grid2d::new(41, 35, [0.0, 1.0], [0.0, 0.85]);
@@ -371,9 +320,14 @@ fn face_variants_same_bits<K: FaceKernel2d>(kernel: &K, what: &str) {
         let mut update = FaceUpdate::with_variant(kernel, grid.nx, grid.ny, v);
         let mut stage = old.clone();
         let mut new = old.clone();
-        let a = update.advance(&measure, &old, None, &mut stage, 0.1, 0.12, false);
+        let step = Step2d {
+            dt: 0.1 * grid.dx,
+            dt_dx: 0.1,
+            dt_dy: 0.12,
+        };
+        let a = update.advance(&measure, &old, None, &mut stage, step, false);
         b.fill(gas, &grid, 0.0, &mut stage);
-        let s = update.advance(&measure, &stage, Some(&old), &mut new, 0.1, 0.12, true);
+        let s = update.advance(&measure, &stage, Some(&old), &mut new, step, true);
         (new, a, s)
     };
     let portable = run(Variant::Portable);
@@ -384,19 +338,15 @@ fn face_variants_same_bits<K: FaceKernel2d>(kernel: &K, what: &str) {
 
 #[test]
 fn every_simd_variant_of_the_face_update_gives_the_same_bits() {
+    struct Variants(String);
+    impl KernelVisitor for Variants {
+        type Output = ();
+        fn kernel<K: Kernel>(self, k: &K) {
+            face_variants_same_bits(k, &self.0)
+        }
+    }
     let gas = Gas::new(1.4);
-    face_variants_same_bits(&SplitKernel2d::<Maxwell>::new(gas), "maxwell 1");
-    face_variants_same_bits(&GodunovKernel2d::new(gas), "godunov 1");
-    face_variants_same_bits(
-        &MusclSplitKernel2d::<Kaniel, VanLeer>::new(gas),
-        "kaniel 2 van-leer",
-    );
-    face_variants_same_bits(
-        &MusclSplitKernel2d::<SandersPrendergast, Superbee>::new(gas),
-        "sanders-prendergast 2 superbee",
-    );
-    face_variants_same_bits(
-        &MusclGodunovKernel2d::<MonotonizedCentral>::new(gas),
-        "godunov 2 mc",
-    );
+    for method in Method::every() {
+        with_kernel(gas, method, Variants(method.to_string()));
+    }
 }

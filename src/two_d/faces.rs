@@ -1,5 +1,5 @@
 //! The face-based unsplit update of the 2D grid, generic over a 2D face
-//! kernel ([`FaceKernel2d`]): second order, the Godunov flux, and (as a
+//! kernel ([`FaceKernel<f64>`]): second order, the Godunov flux, and (as a
 //! cross-check of the fast band kernel of [`super::scheme`]) first-order
 //! kinetic splittings.
 //!
@@ -38,10 +38,18 @@
 use rayon::prelude::*;
 
 use super::grid::{State2d, GHOSTS};
-use super::kernels::{Cell2d, FaceKernel2d, Stencil2d};
 use super::scheme::{max_of, Measure2d};
-use crate::flux::NormalFlux;
+use crate::equations::{FaceFlux, FaceState};
+use crate::scheme::{FaceKernel, Stencil};
 use crate::simd::Variant;
+
+/// The length of a step (or stage) and its ratios to the cell sizes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step2d {
+    pub dt: f64,
+    pub dt_dx: f64,
+    pub dt_dy: f64,
+}
 
 /// Rows per parallel task.
 pub const BAND: usize = 16;
@@ -127,25 +135,25 @@ struct RowView<'a> {
 impl RowView<'_> {
     /// Column `i` in the frame of the faces normal to x.
     #[inline(always)]
-    fn normal_x(&self, i: usize) -> Cell2d {
-        Cell2d {
+    fn normal_x(&self, i: usize) -> FaceState<f64> {
+        FaceState {
             rho: self.rho[i],
             u_n: self.u[i],
             u_t: self.v[i],
             p: self.p[i],
-            t: self.t[i],
+            temperature: self.t[i],
         }
     }
 
     /// Column `i` in the frame of the faces normal to y.
     #[inline(always)]
-    fn normal_y(&self, i: usize) -> Cell2d {
-        Cell2d {
+    fn normal_y(&self, i: usize) -> FaceState<f64> {
+        FaceState {
             rho: self.rho[i],
             u_n: self.v[i],
             u_t: self.u[i],
             p: self.p[i],
-            t: self.t[i],
+            temperature: self.t[i],
         }
     }
 }
@@ -159,9 +167,9 @@ struct BandScratch<D> {
     /// Kernel data along x of one row (interior columns and one ghost each side).
     x_data: Vec<D>,
     /// x-face fluxes of one row (`nx + 1`).
-    x_faces: Vec<NormalFlux>,
+    x_faces: Vec<FaceFlux<f64>>,
     /// y-face fluxes below and above a row (interior columns).
-    y_faces: [Vec<NormalFlux>; 2],
+    y_faces: [Vec<FaceFlux<f64>>; 2],
     /// [`Measure2d::rate`] of the new cells of one row (interior columns).
     rates: Vec<f64>,
 }
@@ -173,15 +181,15 @@ impl<D: Copy + Default> BandScratch<D> {
             prims: std::array::from_fn(|_| PrimRow::new(stride)),
             y_data: std::array::from_fn(|_| vec![D::default(); nx]),
             x_data: vec![D::default(); nx + 2],
-            x_faces: vec![NormalFlux::default(); nx + 1],
-            y_faces: std::array::from_fn(|_| vec![NormalFlux::default(); nx]),
+            x_faces: vec![FaceFlux::<f64>::default(); nx + 1],
+            y_faces: std::array::from_fn(|_| vec![FaceFlux::<f64>::default(); nx]),
             rates: vec![0.0; nx],
         }
     }
 }
 
 /// The face-based update of one grid size with kernel `K`, and its scratch.
-pub struct FaceUpdate<'k, K: FaceKernel2d> {
+pub struct FaceUpdate<'k, K: FaceKernel<f64>> {
     kernel: &'k K,
     /// The compiled variant of the band loop (detected from the CPU).
     variant: Variant,
@@ -198,7 +206,7 @@ struct BandOut<'a> {
     e_total: &'a mut [f64],
 }
 
-impl<'k, K: FaceKernel2d> FaceUpdate<'k, K> {
+impl<'k, K: FaceKernel<f64>> FaceUpdate<'k, K> {
     /// Scratch for an `nx x ny` grid (allocated here, once).
     pub fn new(kernel: &'k K, nx: usize, ny: usize) -> Self {
         let bands = (0..ny.div_ceil(BAND))
@@ -233,17 +241,16 @@ impl<'k, K: FaceKernel2d> FaceUpdate<'k, K> {
         input: &State2d,
         base: Option<&State2d>,
         out: &mut State2d,
-        dt_dx: f64,
-        dt_dy: f64,
+        step: Step2d,
         parallel: bool,
     ) -> FaceStats {
         assert_eq!((input.nx, input.ny), (self.nx, self.ny), "grid size");
         assert_eq!((out.nx, out.ny), (self.nx, self.ny), "grid size");
         match base {
-            None => self.advance_all::<false>(measure, input, input, out, dt_dx, dt_dy, parallel),
+            None => self.advance_all::<false>(measure, input, input, out, step, parallel),
             Some(b) => {
                 assert_eq!((b.nx, b.ny), (self.nx, self.ny), "grid size");
-                self.advance_all::<true>(measure, input, b, out, dt_dx, dt_dy, parallel)
+                self.advance_all::<true>(measure, input, b, out, step, parallel)
             }
         }
     }
@@ -255,8 +262,7 @@ impl<'k, K: FaceKernel2d> FaceUpdate<'k, K> {
         input: &State2d,
         base: &State2d,
         out: &mut State2d,
-        dt_dx: f64,
-        dt_dy: f64,
+        step: Step2d,
         parallel: bool,
     ) -> FaceStats {
         let (ny, stride) = (input.ny, input.stride());
@@ -285,8 +291,7 @@ impl<'k, K: FaceKernel2d> FaceUpdate<'k, K> {
                 input,
                 base,
                 b * BAND,
-                dt_dx,
-                dt_dy,
+                step,
                 out,
                 scratch,
             )
@@ -362,7 +367,7 @@ fn load_row(s: &State2d, js: usize, gamma_minus_1: f64, out: &mut PrimRow) {
 /// Kernel data along y of the interior cells of the row `here`, with the rows
 /// `below` and `above`; returns the number of fallbacks.
 #[inline(always)]
-fn y_data_row<K: FaceKernel2d>(
+fn y_data_row<K: FaceKernel<f64>>(
     kernel: &K,
     below: &PrimRow,
     here: &PrimRow,
@@ -377,7 +382,7 @@ fn y_data_row<K: FaceKernel2d>(
         above.view(GHOSTS, n),
     );
     for (i, d) in out.iter_mut().enumerate() {
-        let stencil = Stencil2d {
+        let stencil = Stencil {
             left: below.normal_y(i),
             centre: here.normal_y(i),
             right: above.normal_y(i),
@@ -391,25 +396,27 @@ fn y_data_row<K: FaceKernel2d>(
 
 /// Face fluxes between two rows of kernel data (`lower`, `upper`), column by column.
 #[inline(always)]
-fn y_faces_row<K: FaceKernel2d>(
+fn y_faces_row<K: FaceKernel<f64>>(
     kernel: &K,
     lower: &[K::Data],
     upper: &[K::Data],
-    out: &mut [NormalFlux],
+    dt: f64,
+    out: &mut [FaceFlux<f64>],
 ) {
     for ((f, l), u) in out.iter_mut().zip(lower).zip(upper) {
-        *f = kernel.face(l, u);
+        *f = kernel.face(l, u, dt);
     }
 }
 
 /// Kernel data along x of cells `-1 ..= nx` of a row and the `nx + 1` x-face
 /// fluxes; returns the fallbacks of the interior cells.
 #[inline(always)]
-fn x_faces_row<K: FaceKernel2d>(
+fn x_faces_row<K: FaceKernel<f64>>(
     kernel: &K,
     row: &PrimRow,
     data: &mut [K::Data],
-    faces: &mut [NormalFlux],
+    dt: f64,
+    faces: &mut [FaceFlux<f64>],
 ) -> u64 {
     let n = data.len();
     let mut fell_back = 0u64;
@@ -420,7 +427,7 @@ fn x_faces_row<K: FaceKernel2d>(
         row.view(GHOSTS, n),
     );
     for (b, d) in data.iter_mut().enumerate() {
-        let stencil = Stencil2d {
+        let stencil = Stencil {
             left: left.normal_x(b),
             centre: centre.normal_x(b),
             right: right.normal_x(b),
@@ -430,7 +437,7 @@ fn x_faces_row<K: FaceKernel2d>(
         fell_back += (f & (b >= 1) & (b + 1 < n)) as u64;
     }
     for (f, pair) in faces.iter_mut().zip(data.windows(2)) {
-        *f = kernel.face(&pair[0], &pair[1]);
+        *f = kernel.face(&pair[0], &pair[1], dt);
     }
     fell_back
 }
@@ -444,9 +451,9 @@ fn update_row<const BLEND: bool>(
     measure: &Measure2d,
     dt_dx: f64,
     dt_dy: f64,
-    x_faces: &[NormalFlux],
-    g_lo: &[NormalFlux],
-    g_hi: &[NormalFlux],
+    x_faces: &[FaceFlux<f64>],
+    g_lo: &[FaceFlux<f64>],
+    g_hi: &[FaceFlux<f64>],
     input: [&[f64]; 4],
     base: [&[f64]; 4],
     rho_out: &mut [f64],
@@ -470,12 +477,10 @@ fn update_row<const BLEND: bool>(
         let (gy_lo, gy_hi) = (&g_lo[i], &g_hi[i]);
         let mut rho =
             rho_in[i] - (dt_dx * (f_hi.mass - f_lo.mass) + dt_dy * (gy_hi.mass - gy_lo.mass));
-        let mut mom_x = mom_x_in[i]
-            - (dt_dx * (f_hi.mom_normal - f_lo.mom_normal)
-                + dt_dy * (gy_hi.mom_tangential - gy_lo.mom_tangential));
-        let mut mom_y = mom_y_in[i]
-            - (dt_dx * (f_hi.mom_tangential - f_lo.mom_tangential)
-                + dt_dy * (gy_hi.mom_normal - gy_lo.mom_normal));
+        let mut mom_x =
+            mom_x_in[i] - (dt_dx * (f_hi.mom_n - f_lo.mom_n) + dt_dy * (gy_hi.mom_t - gy_lo.mom_t));
+        let mut mom_y =
+            mom_y_in[i] - (dt_dx * (f_hi.mom_t - f_lo.mom_t) + dt_dy * (gy_hi.mom_n - gy_lo.mom_n));
         let mut e =
             e_in[i] - (dt_dx * (f_hi.energy - f_lo.energy) + dt_dy * (gy_hi.energy - gy_lo.energy));
         if BLEND {
@@ -503,20 +508,17 @@ macro_rules! simd_variant {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         #[allow(clippy::too_many_arguments)]
-        unsafe fn $name<K: FaceKernel2d, const BLEND: bool>(
+        unsafe fn $name<K: FaceKernel<f64>, const BLEND: bool>(
             kernel: &K,
             measure: &Measure2d,
             input: &State2d,
             base: &State2d,
             j0: usize,
-            dt_dx: f64,
-            dt_dy: f64,
+            step: Step2d,
             out: BandOut<'_>,
             scratch: &mut BandScratch<K::Data>,
         ) -> FaceStats {
-            advance_band_body::<K, BLEND>(
-                kernel, measure, input, base, j0, dt_dx, dt_dy, out, scratch,
-            )
+            advance_band_body::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
         }
     };
 }
@@ -525,35 +527,30 @@ simd_variant!(advance_band_avx512, "avx512f,avx2,fma");
 simd_variant!(advance_band_avx2, "avx2,fma");
 
 #[allow(clippy::too_many_arguments)]
-fn advance_band<K: FaceKernel2d, const BLEND: bool>(
+fn advance_band<K: FaceKernel<f64>, const BLEND: bool>(
     variant: Variant,
     kernel: &K,
     measure: &Measure2d,
     input: &State2d,
     base: &State2d,
     j0: usize,
-    dt_dx: f64,
-    dt_dy: f64,
+    step: Step2d,
     out: BandOut<'_>,
     scratch: &mut BandScratch<K::Data>,
 ) -> FaceStats {
     match variant {
-        Variant::Portable => advance_band_body::<K, BLEND>(
-            kernel, measure, input, base, j0, dt_dx, dt_dy, out, scratch,
-        ),
+        Variant::Portable => {
+            advance_band_body::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
+        }
         // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
         #[cfg(target_arch = "x86_64")]
         Variant::Avx2 => unsafe {
-            advance_band_avx2::<K, BLEND>(
-                kernel, measure, input, base, j0, dt_dx, dt_dy, out, scratch,
-            )
+            advance_band_avx2::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
         },
         // SAFETY: as above.
         #[cfg(target_arch = "x86_64")]
         Variant::Avx512 => unsafe {
-            advance_band_avx512::<K, BLEND>(
-                kernel, measure, input, base, j0, dt_dx, dt_dy, out, scratch,
-            )
+            advance_band_avx512::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
         },
     }
 }
@@ -561,17 +558,17 @@ fn advance_band<K: FaceKernel2d, const BLEND: bool>(
 /// Advance the rows of the band starting at interior row `j0`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn advance_band_body<K: FaceKernel2d, const BLEND: bool>(
+fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
     kernel: &K,
     measure: &Measure2d,
     input: &State2d,
     base: &State2d,
     j0: usize,
-    dt_dx: f64,
-    dt_dy: f64,
+    step: Step2d,
     out: BandOut<'_>,
     scratch: &mut BandScratch<K::Data>,
 ) -> FaceStats {
+    let Step2d { dt, dt_dx, dt_dy } = step;
     let (nx, stride) = (input.nx, input.stride());
     let rows = out.rho.len() / stride;
     let gamma_minus_1 = measure.gamma_minus_1;
@@ -594,7 +591,7 @@ fn advance_band_body<K: FaceKernel2d, const BLEND: bool>(
     let mut fallbacks = y_data_row(kernel, &prims[1], &prims[2], &prims[0], &mut y_data[1]);
     {
         let [lower, upper] = &*y_data;
-        y_faces_row(kernel, lower, upper, &mut y_faces[0]);
+        y_faces_row(kernel, lower, upper, dt, &mut y_faces[0]);
     }
     // Slots: prims of rows j, j + 1 and a free one; y data of rows j, j + 1;
     // y faces j - 1/2 and j + 1/2.
@@ -618,9 +615,9 @@ fn advance_band_body<K: FaceKernel2d, const BLEND: bool>(
         }
         {
             let (lower, upper) = (&y_data[data_here], &y_data[data_up]);
-            y_faces_row(kernel, lower, upper, &mut y_faces[face_hi]);
+            y_faces_row(kernel, lower, upper, dt, &mut y_faces[face_hi]);
         }
-        fallbacks += x_faces_row(kernel, &prims[here], x_data, x_faces);
+        fallbacks += x_faces_row(kernel, &prims[here], x_data, dt, x_faces);
         let (g_lo, g_hi) = (&y_faces[face_lo], &y_faces[face_hi]);
         let k0 = js * stride + GHOSTS;
         let o0 = r * stride + GHOSTS;

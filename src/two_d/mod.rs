@@ -45,7 +45,6 @@ pub mod faces;
 pub mod field;
 pub mod grid;
 pub mod image;
-pub mod kernels;
 pub mod observe;
 pub mod output;
 pub mod particles;

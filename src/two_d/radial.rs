@@ -24,8 +24,8 @@
 //! the face at `r = 0` has zero area (no flux, no singular `1/r`).
 //!
 //! Second order: MUSCL reconstruction of the primitive variables with van Leer's
-//! limiter ([`crate::scheme::limiter`]), the HLLC flux ([`hllc`]) or the
-//! exact-solver Godunov flux ([`crate::flux::Godunov`]) on the faces
+//! limiter ([`crate::scheme::limiter`]), the HLLC flux ([`Hllc`]) or the
+//! exact-solver Godunov flux ([`Godunov`]) on the faces
 //! ([`RadialFlux`]), Heun's two-stage SSP Runge-Kutta in
 //! time (Shu & Osher 1988), `dt = CFL dr / max(|u| + c)`. Mirror ghosts at
 //! `r = 0` (the axis is a wall for the radial velocity), copies of the last
@@ -35,7 +35,7 @@
 //! scheme, so it has to be much finer than what it judges).
 
 use crate::error::{KfvsError, Result};
-use crate::flux::Godunov;
+use crate::flux::{flux_1d, Godunov, Hllc, InterfaceFlux};
 use crate::gas::{Conserved, Gas, Primitive};
 use crate::scheme::limiter::{Limiter, VanLeer};
 
@@ -64,9 +64,9 @@ impl Geometry {
 /// The face flux of the radial scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RadialFlux {
-    /// [`hllc`]: the default, several times cheaper than the exact solver.
+    /// [`Hllc`]: the default, several times cheaper than the exact solver.
     Hllc,
-    /// [`Godunov::face_flux`], the exact Riemann solver on each face.
+    /// [`Godunov`], the exact Riemann solver on each face.
     Exact,
 }
 
@@ -154,13 +154,13 @@ pub fn solve_radial(
     initial: impl Fn(f64) -> Primitive,
 ) -> Result<RadialSolution> {
     match params.flux {
-        RadialFlux::Hllc => solve_with(gas, params, initial, hllc),
-        RadialFlux::Exact => solve_with(gas, params, initial, Godunov::face_flux),
+        RadialFlux::Hllc => solve_with(gas, params, initial, Hllc::new(gas)),
+        RadialFlux::Exact => solve_with(gas, params, initial, Godunov::new(gas)),
     }
 }
 
 /// [`solve_radial`] with the face flux `flux`, monomorphized.
-fn solve_with<F: Fn(Gas, &Primitive, &Primitive) -> Conserved>(
+fn solve_with<F: InterfaceFlux>(
     gas: Gas,
     params: &RadialParams,
     initial: impl Fn(f64) -> Primitive,
@@ -291,13 +291,7 @@ impl Work {
     }
 
     /// `rate = L(u)`, the right-hand side of the module's semi-discrete form.
-    fn rate<F: Fn(Gas, &Primitive, &Primitive) -> Conserved>(
-        &mut self,
-        gas: Gas,
-        cells: &Cells,
-        u: &[Conserved],
-        flux: &F,
-    ) {
+    fn rate<F: InterfaceFlux>(&mut self, gas: Gas, cells: &Cells, u: &[Conserved], flux: &F) {
         let n = u.len();
         let g = GHOSTS;
         for (w, c) in self.w[g..g + n].iter_mut().zip(u) {
@@ -323,7 +317,7 @@ impl Work {
             let (wr, sr) = (self.w[k + 1], self.slope[k + 1]);
             let left = Primitive::new(wl.rho + 0.5 * sl.rho, wl.u + 0.5 * sl.u, wl.p + 0.5 * sl.p);
             let right = Primitive::new(wr.rho - 0.5 * sr.rho, wr.u - 0.5 * sr.u, wr.p - 0.5 * sr.p);
-            self.flux[i] = flux(gas, &left, &right);
+            self.flux[i] = flux_1d(flux, &left, &right);
         }
         for i in 0..n {
             let (a_l, a_r) = (cells.area[i], cells.area[i + 1]);
@@ -337,43 +331,4 @@ impl Work {
             );
         }
     }
-}
-
-/// The HLLC flux of Toro, Spruce & Speares (Shock Waves 4, 1994; Toro sec.
-/// 10.4): the HLL fan split at the contact speed
-/// `S* = (p_R - p_L + rho_L u_L (S_L - u_L) - rho_R u_R (S_R - u_R)) / (rho_L (S_L - u_L) - rho_R (S_R - u_R))`,
-/// star states `U*_K = rho_K (S_K - u_K)/(S_K - S*) (1, S*, E_K/rho_K + (S* - u_K)(S* + p_K/(rho_K (S_K - u_K))))`
-/// and fluxes `F*_K = F_K + S_K (U*_K - U_K)`; wave speeds of Davis (SIAM J. Sci.
-/// Stat. Comput. 9, 1988), `S_L = min(u_L - c_L, u_R - c_R)`, `S_R = max(u_L + c_L, u_R + c_R)`.
-/// Needs admissible states (checked once per stage by the caller).
-pub fn hllc(gas: Gas, left: &Primitive, right: &Primitive) -> Conserved {
-    let (c_l, c_r) = (gas.sound_speed(left), gas.sound_speed(right));
-    let s_l = (left.u - c_l).min(right.u - c_r);
-    let s_r = (left.u + c_l).max(right.u + c_r);
-    if s_l >= 0.0 {
-        return gas.flux(left);
-    }
-    if s_r <= 0.0 {
-        return gas.flux(right);
-    }
-    let (m_l, m_r) = (left.rho * (s_l - left.u), right.rho * (s_r - right.u));
-    let s_star = (right.p - left.p + left.u * m_l - right.u * m_r) / (m_l - m_r);
-    let (w, s_k, m_k) = if s_star >= 0.0 {
-        (left, s_l, m_l)
-    } else {
-        (right, s_r, m_r)
-    };
-    let u_k = gas.conserved(w);
-    let scale = m_k / (s_k - s_star);
-    let star = Conserved::new(
-        scale,
-        scale * s_star,
-        scale * (u_k.e_total / w.rho + (s_star - w.u) * (s_star + w.p / m_k)),
-    );
-    let f = gas.flux(w);
-    Conserved::new(
-        f.rho + s_k * (star.rho - u_k.rho),
-        f.mom + s_k * (star.mom - u_k.mom),
-        f.e_total + s_k * (star.e_total - u_k.e_total),
-    )
 }

@@ -22,7 +22,6 @@ use super::grid::{Grid2d, Primitive2d, State2d};
 use super::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
 use super::solver::{run2d, RunParams2d};
 use crate::error::{KfvsError, Result};
-use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::riemann::ExactRiemann;
 
@@ -366,10 +365,3 @@ pub fn odd_even_history(
     }
     Ok(history)
 }
-
-/// The flux names of the kinetic splittings (all 2D fluxes but Godunov).
-pub const KINETIC_2D: [FluxName; 3] = [
-    FluxName::Kaniel,
-    FluxName::Maxwell,
-    FluxName::SandersPrendergast,
-];

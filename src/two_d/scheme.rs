@@ -6,7 +6,7 @@
 //! ```
 //!
 //! with `F±` the split fluxes normal to x (`u` split, `v` carried) and `G±`
-//! normal to y (`v` split, `u` carried), both from [`split_flux_2d`] (KINETIC.md).
+//! normal to y (`v` split, `u` carried), both from [`split_flux`] (KINETIC.md).
 //! It is the 1D three-point scheme of each direction added in one step
 //! (unsplit), valid while no molecule crosses more than one cell in a step in
 //! the sense of the time step of [`crate::two_d::solver`].
@@ -40,7 +40,8 @@ use crate::simd::Variant;
 use rayon::prelude::*;
 
 use super::grid::{State2d, GHOSTS};
-use crate::flux::{split_flux_2d, NormalFlux, SplitConstants, Splitting};
+use crate::equations::FaceFlux;
+use crate::flux::{split_flux, SplitConstants, Splitting};
 
 /// Columns per tile, a multiple of every SIMD width used (the row loops of a
 /// full tile have no scalar remainder). Tiles as wide as a 1000-cell row read
@@ -61,33 +62,33 @@ const ROW: usize = BLOCK + 2;
 #[derive(Clone)]
 struct Flux4<const N: usize> {
     mass: [f64; N],
-    mom_normal: [f64; N],
-    mom_tangential: [f64; N],
+    mom_n: [f64; N],
+    mom_t: [f64; N],
     energy: [f64; N],
 }
 
 impl<const N: usize> Flux4<N> {
     const ZERO: Self = Self {
         mass: [0.0; N],
-        mom_normal: [0.0; N],
-        mom_tangential: [0.0; N],
+        mom_n: [0.0; N],
+        mom_t: [0.0; N],
         energy: [0.0; N],
     };
 
     #[inline(always)]
-    fn set(&mut self, b: usize, f: NormalFlux) {
+    fn set(&mut self, b: usize, f: FaceFlux<f64>) {
         self.mass[b] = f.mass;
-        self.mom_normal[b] = f.mom_normal;
-        self.mom_tangential[b] = f.mom_tangential;
+        self.mom_n[b] = f.mom_n;
+        self.mom_t[b] = f.mom_t;
         self.energy[b] = f.energy;
     }
 
     #[inline(always)]
-    fn at(&self, b: usize) -> NormalFlux {
-        NormalFlux {
+    fn at(&self, b: usize) -> FaceFlux<f64> {
+        FaceFlux {
             mass: self.mass[b],
-            mom_normal: self.mom_normal[b],
-            mom_tangential: self.mom_tangential[b],
+            mom_n: self.mom_n[b],
+            mom_t: self.mom_t[b],
             energy: self.energy[b],
         }
     }
@@ -216,7 +217,7 @@ fn neighbour_columns<S: Splitting>(
     let (rho, mom_x, mom_y, e_total) = (&rho[..n], &mom_x[..n], &mom_y[..n], &e_total[..n]);
     for q in 0..n {
         let [rho, u, v, t] = primitive(gamma_minus_1, rho[q], mom_x[q], mom_y[q], e_total[q]);
-        let x = split_flux_2d::<S>(c, rho, u, v, t);
+        let x = split_flux::<S, f64>(c, rho, u, v, t);
         plus.set(q, x.plus);
         minus.set(q, x.minus);
     }
@@ -246,11 +247,11 @@ fn read_row<S: Splitting, const X: bool>(
         let [rho, u, v, t] = primitive(gamma_minus_1, rho[i], mom_x[i], mom_y[i], e_total[i]);
         // One sqrt(T) for both: the same expression, so the compiler shares it.
         if X {
-            let x = split_flux_2d::<S>(c, rho, u, v, t);
+            let x = split_flux::<S, f64>(c, rho, u, v, t);
             x_plus.set(b, x.plus);
             x_minus.set(b, x.minus);
         }
-        let y = split_flux_2d::<S>(c, rho, v, u, t);
+        let y = split_flux::<S, f64>(c, rho, v, u, t);
         y_face_hi.set(b, y_plus.at(b) + y.minus);
         y_plus.set(b, y.plus);
     }
@@ -288,10 +289,8 @@ fn update_row(
         let fx = x_increment.at(b);
         let (g_lo, g_hi) = (y_face_lo.at(b), y_face_hi.at(b));
         let rho = rho_old[i] - (fx.mass + dt_dy * (g_hi.mass - g_lo.mass));
-        let mom_x =
-            mom_x_old[i] - (fx.mom_normal + dt_dy * (g_hi.mom_tangential - g_lo.mom_tangential));
-        let mom_y =
-            mom_y_old[i] - (fx.mom_tangential + dt_dy * (g_hi.mom_normal - g_lo.mom_normal));
+        let mom_x = mom_x_old[i] - (fx.mom_n + dt_dy * (g_hi.mom_t - g_lo.mom_t));
+        let mom_y = mom_y_old[i] - (fx.mom_t + dt_dy * (g_hi.mom_n - g_lo.mom_n));
         let e_total = e_old[i] - (fx.energy + dt_dy * (g_hi.energy - g_lo.energy));
         rho_out[i] = rho;
         mom_x_out[i] = mom_x;
@@ -312,10 +311,10 @@ fn x_increments(m: usize, dt_dx: f64, x_plus: &Row4, x_minus: &Row4, x_increment
         let f_hi = x_plus.at(b) + x_minus.at(b + 1);
         x_increment.set(
             b,
-            NormalFlux {
+            FaceFlux {
                 mass: dt_dx * (f_hi.mass - f_lo.mass),
-                mom_normal: dt_dx * (f_hi.mom_normal - f_lo.mom_normal),
-                mom_tangential: dt_dx * (f_hi.mom_tangential - f_lo.mom_tangential),
+                mom_n: dt_dx * (f_hi.mom_n - f_lo.mom_n),
+                mom_t: dt_dx * (f_hi.mom_t - f_lo.mom_t),
                 energy: dt_dx * (f_hi.energy - f_lo.energy),
             },
         );

@@ -40,17 +40,15 @@
 use std::time::Instant;
 
 use super::boundary::Boundaries2d;
-use super::faces::FaceUpdate;
+use super::faces::{FaceUpdate, Step2d};
 use super::grid::{Grid2d, Primitive2d, State2d};
-use super::kernels::{FaceKernel2d, GodunovKernel2d, MusclGodunovKernel2d, MusclSplitKernel2d};
 use super::observe::{Observer, Schedule};
 use super::scheme::{advance, Measure2d};
 use crate::error::{KfvsError, Result};
-use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
+use crate::flux::{FluxName, SplitConstants, Splitting};
 use crate::gas::Gas;
-use crate::scheme::limiter::{
-    Limiter, LimiterName, Minmod, MonotonizedCentral, Order, Superbee, VanLeer,
-};
+use crate::scheme::limiter::{LimiterName, Order};
+use crate::scheme::{with_kernel, FaceKernel, Kernel, KernelVisitor, Method};
 
 /// Numerical parameters of one 2D run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -240,7 +238,8 @@ impl Watch<'_> {
     }
 }
 
-/// Pick the monomorphized loop once per run: flux x order x limiter.
+/// Run the method's monomorphized loop ([`with_kernel`], the one dispatch):
+/// the band kernel for first-order splittings, the face update otherwise.
 fn by_flux(
     gas: Gas,
     grid: Grid2d,
@@ -248,107 +247,38 @@ fn by_flux(
     p: &RunParams2d,
     w: &mut Watch<'_>,
 ) -> Result<RunResult2d> {
-    match p.flux {
-        FluxName::Kaniel => by_order::<Kaniel>(gas, grid, initial, p, w),
-        FluxName::Maxwell => by_order::<Maxwell>(gas, grid, initial, p, w),
-        FluxName::SandersPrendergast => by_order::<SandersPrendergast>(gas, grid, initial, p, w),
-        FluxName::Godunov => match p.order {
-            Order::First => face_loop(&GodunovKernel2d::new(gas), gas, grid, initial, p, w),
-            Order::Second => by_limiter(GodunovFactory, gas, grid, initial, p, w),
+    struct Plane<'a, 'w> {
+        gas: Gas,
+        grid: Grid2d,
+        initial: State2d,
+        p: &'a RunParams2d,
+        w: &'a mut Watch<'w>,
+    }
+    impl KernelVisitor for Plane<'_, '_> {
+        type Output = Result<RunResult2d>;
+        fn kernel<K: Kernel>(self, kernel: &K) -> Self::Output {
+            face_loop(kernel, self.gas, self.grid, self.initial, self.p, self.w)
+        }
+        fn first_order_splitting<S: Splitting>(self, _gas: Gas) -> Self::Output {
+            time_loop::<S>(self.gas, self.grid, self.initial, self.p, self.w)
+        }
+    }
+    let method = Method {
+        flux: p.flux,
+        order: p.order,
+        limiter: p.limiter,
+    };
+    with_kernel(
+        gas,
+        method,
+        Plane {
+            gas,
+            grid,
+            initial,
+            p,
+            w,
         },
-    }
-}
-
-fn by_order<S: Splitting>(
-    gas: Gas,
-    grid: Grid2d,
-    initial: State2d,
-    p: &RunParams2d,
-    w: &mut Watch<'_>,
-) -> Result<RunResult2d> {
-    match p.order {
-        Order::First => time_loop::<S>(gas, grid, initial, p, w),
-        Order::Second => by_limiter(
-            SplitFactory::<S>(std::marker::PhantomData),
-            gas,
-            grid,
-            initial,
-            p,
-            w,
-        ),
-    }
-}
-
-/// Makes the second-order kernel of one flux for a limiter type.
-trait KernelFactory {
-    fn run<L: Limiter>(
-        &self,
-        gas: Gas,
-        grid: Grid2d,
-        initial: State2d,
-        p: &RunParams2d,
-        w: &mut Watch<'_>,
-    ) -> Result<RunResult2d>;
-}
-
-struct SplitFactory<S>(std::marker::PhantomData<S>);
-
-impl<S: Splitting> KernelFactory for SplitFactory<S> {
-    fn run<L: Limiter>(
-        &self,
-        gas: Gas,
-        grid: Grid2d,
-        initial: State2d,
-        p: &RunParams2d,
-        w: &mut Watch<'_>,
-    ) -> Result<RunResult2d> {
-        face_loop(
-            &MusclSplitKernel2d::<S, L>::new(gas),
-            gas,
-            grid,
-            initial,
-            p,
-            w,
-        )
-    }
-}
-
-struct GodunovFactory;
-
-impl KernelFactory for GodunovFactory {
-    fn run<L: Limiter>(
-        &self,
-        gas: Gas,
-        grid: Grid2d,
-        initial: State2d,
-        p: &RunParams2d,
-        w: &mut Watch<'_>,
-    ) -> Result<RunResult2d> {
-        face_loop(
-            &MusclGodunovKernel2d::<L>::new(gas),
-            gas,
-            grid,
-            initial,
-            p,
-            w,
-        )
-    }
-}
-
-fn by_limiter<F: KernelFactory>(
-    factory: F,
-    gas: Gas,
-    grid: Grid2d,
-    initial: State2d,
-    p: &RunParams2d,
-    w: &mut Watch<'_>,
-) -> Result<RunResult2d> {
-    match p.limiter {
-        LimiterName::Minmod => factory.run::<Minmod>(gas, grid, initial, p, w),
-        LimiterName::VanLeer => factory.run::<VanLeer>(gas, grid, initial, p, w),
-        LimiterName::Mc => factory.run::<MonotonizedCentral>(gas, grid, initial, p, w),
-        LimiterName::Superbee => factory.run::<Superbee>(gas, grid, initial, p, w),
-    }
+    )
 }
 
 /// The measurement of a run's states (rate of the time step, admissibility).
@@ -396,7 +326,7 @@ fn failure_at(
 
 /// The time loop of the face update with kernel `K`: forward Euler at first
 /// order, SSP-RK2 at second (ghosts of the stage filled at `t + dt`).
-fn face_loop<K: FaceKernel2d>(
+fn face_loop<K: FaceKernel<f64>>(
     kernel: &K,
     gas: Gas,
     grid: Grid2d,
@@ -421,26 +351,22 @@ fn face_loop<K: FaceKernel2d>(
     let start = Instant::now();
     while t < p.t_end && p.max_steps.is_none_or(|m| steps < m) {
         let (dt, t_new) = w.schedule.clamp(t, p.cfl / rate);
-        let (dt_dx, dt_dy) = (dt / grid.dx, dt / grid.dy);
+        let step = Step2d {
+            dt,
+            dt_dx: dt / grid.dx,
+            dt_dy: dt / grid.dy,
+        };
         let stats = match stage.as_mut() {
-            None => update.advance(&measure, &old, None, &mut new, dt_dx, dt_dy, parallel),
+            None => update.advance(&measure, &old, None, &mut new, step, parallel),
             Some(stage) => {
-                let first = update.advance(&measure, &old, None, stage, dt_dx, dt_dy, parallel);
+                let first = update.advance(&measure, &old, None, stage, step, parallel);
                 fallbacks += first.fallbacks;
                 if first.max_rate == f64::INFINITY {
                     failure = Some(failure_at(gas, &grid, &measure, stage, steps + 1, t_new));
                     break;
                 }
                 p.boundaries.fill(gas, &grid, t_new, stage);
-                update.advance(
-                    &measure,
-                    stage,
-                    Some(&old),
-                    &mut new,
-                    dt_dx,
-                    dt_dy,
-                    parallel,
-                )
+                update.advance(&measure, stage, Some(&old), &mut new, step, parallel)
             }
         };
         fallbacks += stats.fallbacks;

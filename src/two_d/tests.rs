@@ -9,34 +9,17 @@ use crate::config::DEFAULT_CFL;
 use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::grid::State;
-use crate::scheme::{self as scheme1d, LimiterName, Measure, Order, SplitKernel};
+use crate::scheme::{self as scheme1d, LimiterName, Measure, SplitKernel};
 
-/// A flux at an order (and limiter at second order).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Method {
-    pub flux: FluxName,
-    pub order: Order,
-    pub limiter: LimiterName,
+pub(super) use crate::scheme::Method;
+
+/// The 2D run parameters of a method.
+pub(super) trait MethodParams {
+    fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams2d;
 }
 
-impl Method {
-    pub const fn first(flux: FluxName) -> Self {
-        Self {
-            flux,
-            order: Order::First,
-            limiter: LimiterName::VanLeer,
-        }
-    }
-
-    pub const fn second(flux: FluxName, limiter: LimiterName) -> Self {
-        Self {
-            flux,
-            order: Order::Second,
-            limiter,
-        }
-    }
-
-    pub fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams2d {
+impl MethodParams for Method {
+    fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams2d {
         RunParams2d {
             order: self.order,
             limiter: self.limiter,
@@ -44,28 +27,6 @@ impl Method {
         }
     }
 }
-
-impl std::fmt::Display for Method {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.order {
-            Order::First => write!(f, "{} order 1", self.flux),
-            Order::Second => write!(f, "{} order 2 {}", self.flux, self.limiter),
-        }
-    }
-}
-
-/// Every flux at first order, every flux at second order with a different
-/// limiter each, and Godunov at both orders: the face path and the band kernel.
-const METHODS: [Method; 8] = [
-    Method::first(FluxName::Kaniel),
-    Method::first(FluxName::Maxwell),
-    Method::first(FluxName::SandersPrendergast),
-    Method::first(FluxName::Godunov),
-    Method::second(FluxName::Kaniel, LimiterName::VanLeer),
-    Method::second(FluxName::Maxwell, LimiterName::Minmod),
-    Method::second(FluxName::SandersPrendergast, LimiterName::Superbee),
-    Method::second(FluxName::Godunov, LimiterName::Mc),
-];
 
 /// A Sod-like profile with a moving, heated right part (not symmetric).
 pub(super) fn profile(x: f64) -> Primitive {
@@ -144,7 +105,8 @@ fn consistent_with_1d<S: Splitting>(along: Along) {
         Boundaries::both(Boundary::Transmissive).fill(&mut lane);
         boundaries.fill(gas, &grid, 0.0, &mut plane);
         let dt_dx = 0.4 / measure.state(&lane).max_speed;
-        scheme1d::advance(&kernel, &measure, &lane, None, &mut lane_new, dt_dx, 1);
+        let sizes = scheme1d::Step { dt: dt_dx, dt_dx };
+        scheme1d::advance(&kernel, &measure, &lane, None, &mut lane_new, sizes, 1);
         advance::<S>(
             &constants,
             &measure_2d,
@@ -247,7 +209,7 @@ fn mirror_images_give_mirrored_solutions_bitwise() {
         bottom: Side::Reflective,
         top: Side::Transmissive,
     };
-    for flux in METHODS {
+    for flux in Method::every() {
         let base = run(
             flux,
             grid,
@@ -327,7 +289,7 @@ fn diagonal_sod_stays_symmetric_about_the_diagonal_bitwise() {
             Primitive2d::new(0.125, 0.0, 0.0, 0.1)
         }
     };
-    for flux in METHODS {
+    for flux in Method::every() {
         let r = run(
             flux,
             grid,
@@ -362,7 +324,7 @@ fn totals_are_conserved_to_round_off_on_a_periodic_domain() {
     let (nx, ny) = (48, 36);
     let grid = Grid2d::new(nx, ny, [0.0, 1.0], [0.0, 0.75]);
     let b = Boundaries2d::all(Side::Periodic);
-    for flux in METHODS {
+    for flux in Method::every() {
         let start = State2d::from_fn(gas, &grid, lopsided);
         let before = start.totals(grid.dx, grid.dy);
         let r = run(flux, grid, start, b, 0.2, 2);
@@ -399,7 +361,7 @@ fn explosion_stays_positive_at_the_default_cfl_and_does_not_depend_on_threads() 
     let gas = Gas::new(1.4);
     let n = 100;
     let grid = Grid2d::new(n, n, [-1.0, 1.0], [-1.0, 1.0]);
-    for flux in METHODS {
+    for flux in Method::every() {
         let start = State2d::from_fn(gas, &grid, explosion);
         let b = Boundaries2d::all(Side::Transmissive);
         let one = run(flux, grid, start.clone(), b, 0.25, 1);

@@ -23,7 +23,7 @@ pub fn params(flux: FluxName, cfl: f64, t_end: f64, b: Boundary) -> RunParams {
 pub fn methods() -> Vec<(FluxName, Order)> {
     [Order::First, Order::Second]
         .into_iter()
-        .flat_map(|o| FluxName::ALL.into_iter().map(move |f| (f, o)))
+        .flat_map(|o| FluxName::ALL.iter().map(move |&f| (f, o)))
         .collect()
 }
 

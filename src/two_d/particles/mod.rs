@@ -196,11 +196,7 @@ pub fn memory_estimate(nx: usize, ny: usize, ppc: usize, threads: usize, reach: 
 /// Check what 2D particle mode supports; every refusal names the value and why.
 pub fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &ParticleParams2d) -> Result<()> {
     if !p.flux.is_kinetic() {
-        return Err(KfvsError::invalid(
-            "flux (2D particle mode)",
-            p.flux,
-            "a kinetic splitting (kaniel, maxwell, sanders-prendergast): godunov has no molecules",
-        ));
+        return Err(crate::flux::particle_refusal(p.flux.as_str()));
     }
     if !(gas.gamma > 1.0 && gas.gamma <= 2.0) {
         return Err(KfvsError::invalid(

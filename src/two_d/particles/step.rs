@@ -29,7 +29,7 @@ use super::emit::{beam_count, emit_cell, Scratch2d, StepContext2d, Target};
 use super::sampling::PointTables2d;
 use super::{validate, ParticleParams2d, ParticleRun2d};
 use crate::error::{KfvsError, Result};
-use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, Splitting};
+use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, Splitting};
 use crate::gas::Gas;
 use crate::particles::emit::EmitInfo;
 use crate::particles::sampling::lattice_multiplier;
@@ -89,23 +89,43 @@ pub(super) fn run_variant(
 ) -> Result<ParticleRun2d> {
     validate(gas, &grid, &initial, params)?;
     let schedule = Schedule::new(every, params.t_end);
-    let go = move || match params.flux {
-        FluxName::Kaniel => {
-            time_loop::<Kaniel>(gas, grid, initial, params, variant, schedule, &mut observer)
+    struct Particles<'a, 'o> {
+        gas: Gas,
+        grid: Grid2d,
+        initial: State2d,
+        params: &'a ParticleParams2d,
+        variant: Variant,
+        schedule: Schedule,
+        observer: &'a mut Option<Observer<'o>>,
+    }
+    impl FluxVisitor for Particles<'_, '_> {
+        type Output = Result<ParticleRun2d>;
+        fn splitting<S: Splitting>(self) -> Self::Output {
+            let Particles {
+                gas,
+                grid,
+                initial,
+                params,
+                variant,
+                schedule,
+                observer,
+            } = self;
+            time_loop::<S>(gas, grid, initial, params, variant, schedule, observer)
         }
-        FluxName::Maxwell => {
-            time_loop::<Maxwell>(gas, grid, initial, params, variant, schedule, &mut observer)
+        fn interface<F: InterfaceFlux>(self) -> Self::Output {
+            Err(particle_refusal(F::NAME))
         }
-        FluxName::SandersPrendergast => time_loop::<SandersPrendergast>(
+    }
+    let go = move || {
+        params.flux.visit(Particles {
             gas,
             grid,
             initial,
             params,
             variant,
             schedule,
-            &mut observer,
-        ),
-        FluxName::Godunov => unreachable!("refused by validate"),
+            observer: &mut observer,
+        })
     };
     if params.threads > 1 {
         if let Ok(pool) = rayon::ThreadPoolBuilder::new()
