@@ -223,8 +223,31 @@ impl RunConfig {
     }
 
     pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).unwrap_or_else(|e| format!("# not serialisable: {e}\n"))
+        effective_toml(self, &self.kfvs_version, &self.sources, &[])
     }
+}
+
+/// An effective configuration as a scene file that `kfvs run` takes as it is
+/// (and reproduces the run with): its keys in declaration order, the version
+/// and the layers as comments, without `omit` (keys a file leaves to its case).
+pub fn effective_toml<T: Serialize>(
+    value: &T,
+    version: &str,
+    sources: &[String],
+    omit: &[&str],
+) -> String {
+    let mut table = match toml::Table::try_from(value) {
+        Ok(t) => t,
+        Err(e) => return format!("# not serialisable: {e}\n"),
+    };
+    for key in ["kfvs_version", "sources"].iter().chain(omit) {
+        table.remove(*key);
+    }
+    let body = toml::to_string(&table).unwrap_or_else(|e| format!("# not serialisable: {e}\n"));
+    format!(
+        "# The effective configuration of a kfvs {version} run; `kfvs run` takes this file as it is.\n# Layers, lowest precedence first: {}\n{body}",
+        sources.join(" < ")
+    )
 }
 
 fn primitive(a: [f64; 3]) -> Primitive {

@@ -244,3 +244,141 @@ fn a_2d_run_that_blows_up_exits_3_names_step_time_and_cell_and_keeps_its_files()
     // The last good state is written like a finished one.
     assert!(out.join("kaniel-rho.png").is_file() && out.join("kaniel.vti").is_file());
 }
+
+/// The files of a run directory that hold numbers (VTK, CSV cuts), by name.
+fn data_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| matches!(p.extension().and_then(|x| x.to_str()), Some("vti" | "csv")))
+        .map(|p| {
+            let name = p.file_name().unwrap().to_str().unwrap().to_string();
+            (name, std::fs::read(&p).unwrap())
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+fn run_into(args: &[&str], out: &Path) {
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["--out", out.to_str().unwrap()]);
+    let o = kfvs(&all);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+}
+
+/// Lax–Liu 3 written from a background and three rectangles (no case) gives
+/// the built-in case's files bit for bit: the same point values at the cell
+/// centres, the same run.
+#[test]
+fn a_scene_from_regions_alone_reproduces_the_built_in_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let small = [
+        "--nx",
+        "32",
+        "--ny",
+        "32",
+        "--flux",
+        "kaniel,hllc",
+        "--vtk",
+        "true",
+    ];
+    let (a, b) = (dir.path().join("case"), dir.path().join("regions"));
+    let mut args = vec!["run", "runs/lax-liu-3.toml"];
+    args.extend(small);
+    run_into(&args, &a);
+    let mut args = vec!["run", "runs/lax-liu-3-regions.toml"];
+    args.extend(small);
+    run_into(&args, &b);
+    let (fa, fb) = (data_files(&a), data_files(&b));
+    assert_eq!(
+        fa.len(),
+        4,
+        "two methods, a VTK file and a cut each: {fa:?}"
+    );
+    assert!(fa == fb, "the region scene differs from the case");
+}
+
+/// `kfvs run OUT/config.toml` reproduces OUT bit for bit: for a 2D case with a
+/// split side (double Mach, whose boundaries the file leaves to the case), for
+/// a 2D scene from regions with a gamma of its own, and for a 1D scene with
+/// hybrid particle regions and a scheme preset.
+#[test]
+fn the_effective_config_reruns_to_the_same_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let regions = scene(
+        dir.path(),
+        "bubble.toml",
+        "dim = 2\ngamma = 1.3\nx_range = [-1.0, 1.0]\ny_range = [0.0, 0.5]\nnx = 24\nny = 12\nt_end = 0.05\nflux = \"godunov\"\norder = [1, 2]\ncuts = [\"diagonal\"]\nbackground = [1.0, 0.1, 0.0, 1.0]\n[[region]]\nshape = \"disc\"\ncentre = [0.0, 0.25]\nradius = 0.2\nstate = [0.1, 0.0, 0.0, 1.0]\n[[region]]\nshape = \"half-plane\"\nnormal = [1.0, 0.0]\nthrough = [0.6, 0.0]\nstate = [1.0, 0.1, 0.0, 3.0]\n",
+    );
+    let two_d = ["--t-end", "0.02", "--vtk", "true"];
+    for (name, args) in [
+        (
+            "mach",
+            vec!["run", "runs/double-mach.toml", "--nx", "48", "--ny", "12"],
+        ),
+        ("bubble", vec!["run", regions.as_str()]),
+        ("hybrid", vec!["run", "runs/seed-hybrid.toml"]),
+    ] {
+        let (first, again) = (
+            dir.path().join(name),
+            dir.path().join(format!("{name}-again")),
+        );
+        let mut with = args.clone();
+        if name != "hybrid" {
+            with.extend(two_d);
+        }
+        run_into(&with, &first);
+        let config = first.join("config.toml");
+        run_into(&["run", config.to_str().unwrap()], &again);
+        let (f1, f2) = (data_files(&first), data_files(&again));
+        assert!(!f1.is_empty(), "{name}: no data files");
+        assert!(f1 == f2, "{name}: the rerun differs");
+    }
+}
+
+#[test]
+fn region_scenes_refuse_bad_regions_and_uncovered_cells() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = "dim = 2\nt_end = 0.1\nnx = 8\nny = 8\n";
+    let cases: [(&str, &[&str]); 5] = [
+        ("", &["case", "background"]),
+        (
+            "background = [1.0, 0.0, 0.0, -1.0]\n",
+            &["background", "-1", "p > 0"],
+        ),
+        (
+            "[[region]]\nshape = \"rectangle\"\nx = [0.0, 0.5]\ny = [0.0, 1.0]\nstate = [1.0, 0.0, 0.0, 1.0]\n",
+            &["region", "cell (4, 0)", "cover every cell"],
+        ),
+        (
+            "background = [1.0, 0.0, 0.0, 1.0]\n[[region]]\nshape = \"disc\"\ncentre = [0.5, 0.5]\nradius = 0.0\nstate = [1.0, 0.0, 0.0, 1.0]\n",
+            &["region[1].radius", "> 0"],
+        ),
+        (
+            "background = [1.0, 0.0, 0.0, 1.0]\n[[region]]\nshape = \"triangle\"\nstate = [1.0, 0.0, 0.0, 1.0]\n",
+            &["triangle", "rectangle"],
+        ),
+    ];
+    for (k, (extra, needles)) in cases.iter().enumerate() {
+        let file = scene(
+            dir.path(),
+            &format!("bad{k}.toml"),
+            &format!("{base}{extra}"),
+        );
+        let out = dir.path().join(format!("o{k}"));
+        refused(&["run", &file, "--out", out.to_str().unwrap()], needles);
+        assert!(
+            !out.exists(),
+            "bad{k}: nothing is written before the scene is valid"
+        );
+    }
+    // Without a case the end time is required.
+    let file = scene(
+        dir.path(),
+        "no-t.toml",
+        "dim = 2\nbackground = [1.0, 0.0, 0.0, 1.0]\n",
+    );
+    refused(&["run", &file], &["t_end"]);
+}

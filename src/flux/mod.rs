@@ -206,17 +206,18 @@ pub fn flux_1d<F: InterfaceFlux>(flux: &F, left: &Primitive, right: &Primitive) 
     Conserved::new(f.mass, f.mom_n, f.energy)
 }
 
+/// Why the particle mode refuses a flux that has no molecules.
+pub fn particle_refusal_reason(name: &str) -> String {
+    let kinetic: Vec<&str> = FluxName::kinetic().map(FluxName::as_str).collect();
+    format!(
+        "particle mode needs a kinetic splitting ({}): {name} has no molecules",
+        kinetic.join(", ")
+    )
+}
+
 /// The refusal of a flux that has no molecules in the particle mode.
 pub fn particle_refusal(name: &str) -> crate::error::KfvsError {
-    let kinetic: Vec<&str> = FluxName::kinetic().map(FluxName::as_str).collect();
-    crate::error::KfvsError::invalid(
-        "flux (particle mode)",
-        name,
-        format!(
-            "particle mode needs a kinetic splitting ({}): {name} has no molecules",
-            kinetic.join(", ")
-        ),
-    )
+    crate::error::KfvsError::invalid("flux (particle mode)", name, particle_refusal_reason(name))
 }
 
 /// What to do with the type behind a [`FluxName`] ([`FluxName::visit`]): the

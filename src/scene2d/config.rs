@@ -21,17 +21,30 @@ use serde::{Deserialize, Serialize};
 use crate::config::{line_of, line_of_key, read_toml, FluxList, OrderList, Origin, SchemeFile};
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
+use crate::gas::Gas;
 use crate::particles::{Mode, ParticleParams, Sampling, Shape};
 use crate::scheme::{LimiterName, Order};
 use crate::two_d::cases::{self, Case2d};
 use crate::two_d::field::Field;
 use crate::two_d::output::{line_cut, Cut};
-use crate::two_d::{Boundaries2d, Primitive2d, Segment, Side};
+use crate::two_d::regions::{self, Region, StateSpec};
+use crate::two_d::{Boundaries2d, Primitive2d, Segment, Side, State2d};
 
 /// Keys that only a 1D scene has.
 pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain", "particle_regions"];
 /// Keys that only a 2D scene has.
-pub const KEYS_2D: &[&str] = &["nx", "ny", "every", "images", "vtk", "cuts"];
+pub const KEYS_2D: &[&str] = &[
+    "nx",
+    "ny",
+    "every",
+    "images",
+    "vtk",
+    "cuts",
+    "x_range",
+    "y_range",
+    "background",
+    "region",
+];
 
 /// One side in a file: `"transmissive"`, `"reflective"`, `"periodic"`, or
 /// `{ inflow = [rho, u, v, p] }`.
@@ -89,8 +102,17 @@ pub struct Scene2dFile {
     /// Must be 2.
     pub dim: Option<i64>,
     pub description: Option<String>,
-    /// Built-in 2D case (required in a file or on the command line).
+    /// Built-in 2D case; without one, `background` and `[[region]]` give the
+    /// initial data.
     pub case: Option<String>,
+    pub gamma: Option<f64>,
+    /// Domain `[x0, x1]` and `[y0, y1]`.
+    pub x_range: Option<[f64; 2]>,
+    pub y_range: Option<[f64; 2]>,
+    /// The state everywhere before the regions, `[rho, u, v, p]`.
+    pub background: Option<StateSpec>,
+    /// Regions painted over the case's data (or the background), in order.
+    pub region: Option<Vec<Region>>,
     pub scheme: Option<PathBuf>,
     pub nx: Option<usize>,
     pub ny: Option<usize>,
@@ -125,7 +147,8 @@ pub struct Scene2dFile {
 pub struct Scene2d {
     pub kfvs_version: String,
     pub dim: u8,
-    pub case: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub case: Option<String>,
     pub description: String,
     pub gamma: f64,
     pub nx: usize,
@@ -150,12 +173,20 @@ pub struct Scene2d {
     pub vtk: bool,
     pub cuts: Vec<String>,
     pub every: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub background: Option<StateSpec>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub region: Vec<Region>,
     /// Layers applied, lowest precedence first.
     pub sources: Vec<String>,
     /// The case's own boundaries, or those of the `[boundary]` table
     /// (written as `boundary`).
     #[serde(skip)]
     pub boundaries: Boundaries2d,
+    /// The boundaries are the case's own (then `config.toml` leaves them to
+    /// the case: a split side has no file form).
+    #[serde(skip)]
+    pub boundaries_from_case: bool,
 }
 
 impl Scene2d {
@@ -180,8 +211,33 @@ impl Scene2d {
         }
     }
 
+    /// The effective configuration as a scene file that `kfvs run` takes as
+    /// it is (and reproduces the run with): provenance in comments.
     pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).unwrap_or_else(|e| format!("# not serialisable: {e}\n"))
+        let omit: &[&str] = if self.boundaries_from_case {
+            &["boundary"]
+        } else {
+            &[]
+        };
+        crate::config::effective_toml(self, &self.kfvs_version, &self.sources, omit)
+    }
+
+    /// The name of the scene's initial data: its case, or `custom`.
+    pub fn case_name(&self) -> &str {
+        self.case.as_deref().unwrap_or("custom")
+    }
+
+    /// The initial state on `grid`: the case's data with the regions painted
+    /// over it, or the background and regions alone.
+    pub fn initial_state(&self, gas: Gas, grid: &crate::two_d::Grid2d) -> Result<State2d> {
+        match self.case.as_deref().and_then(cases::case2d) {
+            Some(case) => {
+                let mut state = case.initial.state(gas, grid);
+                regions::paint_over(gas, grid, &self.region, &mut state);
+                Ok(state)
+            }
+            None => regions::state_of(gas, grid, self.background.as_ref(), &self.region),
+        }
     }
 }
 
@@ -376,39 +432,72 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             .find(|(l, _)| has(l))
             .map(|(_, o)| o.name(key))
     };
-    let case_name = layers
-        .iter()
-        .rev()
-        .find_map(|(l, _)| l.case.clone())
-        .ok_or_else(|| {
+    let case_name = layers.iter().rev().find_map(|(l, _)| l.case.clone());
+    let case: Option<Case2d> = match &case_name {
+        Some(name) => Some(cases::case2d(name).ok_or_else(|| {
             KfvsError::invalid(
-                "case",
-                "missing",
-                format!(
-                    "a 2D scene names its case: one of {}",
-                    cases::CASES_2D.join(", ")
-                ),
+                origin_of("case", &|l| l.case.is_some()).unwrap_or("case".into()),
+                format!("{name:?}"),
+                format!("valid 2D cases are {}", cases::CASES_2D.join(", ")),
             )
-        })?;
-    let case: Case2d = cases::case2d(&case_name).ok_or_else(|| {
-        KfvsError::invalid(
-            origin_of("case", &|l| l.case.is_some()).unwrap_or("case".into()),
-            format!("{case_name:?}"),
-            format!("valid 2D cases are {}", cases::CASES_2D.join(", ")),
-        )
-    })?;
+        })?),
+        None => {
+            let given = layers
+                .iter()
+                .any(|(l, _)| l.background.is_some() || l.region.is_some());
+            if !given {
+                return Err(KfvsError::invalid(
+                    "case",
+                    "missing",
+                    format!(
+                        "a 2D scene names its case (one of {}) or gives its initial data: background = [rho, u, v, p] and [[region]] tables",
+                        cases::CASES_2D.join(", ")
+                    ),
+                ));
+            }
+            if !layers.iter().any(|(l, _)| l.t_end.is_some()) {
+                return Err(KfvsError::invalid(
+                    "t_end",
+                    "missing",
+                    "a 2D scene without a case gives its end time, t_end = T (finite, > 0)",
+                ));
+            }
+            None
+        }
+    };
+    // What a scene without a case starts from: gamma 1.4 on the unit square,
+    // 100 x 100 cells, transmissive sides.
+    let custom = Case2d {
+        name: "custom",
+        description: "initial data from the scene's background and regions",
+        gamma: 1.4,
+        x: [0.0, 1.0],
+        y: [0.0, 1.0],
+        nx: 100,
+        ny: 100,
+        t_end: f64::NAN,
+        cfl: None,
+        boundaries: Boundaries2d::all(Side::Transmissive),
+        initial: crate::two_d::Initial2d::Disc {
+            centre: [0.0, 0.0],
+            radius: 0.0,
+            inside: Primitive2d::new(1.0, 0.0, 0.0, 1.0),
+            outside: Primitive2d::new(1.0, 0.0, 0.0, 1.0),
+        },
+    };
+    let base = case.unwrap_or(custom);
     let mut s = Scene2d {
         kfvs_version: env!("CARGO_PKG_VERSION").to_string(),
         dim: 2,
-        case: case.name.to_string(),
-        description: case.description.to_string(),
-        gamma: case.gamma,
-        nx: case.nx,
-        ny: case.ny,
-        x_range: case.x,
-        y_range: case.y,
-        t_end: case.t_end,
-        cfl: case.cfl.unwrap_or(DEFAULT_CFL_2D),
+        case: case.map(|c| c.name.to_string()),
+        description: base.description.to_string(),
+        gamma: base.gamma,
+        nx: base.nx,
+        ny: base.ny,
+        x_range: base.x,
+        y_range: base.y,
+        t_end: base.t_end,
+        cfl: base.cfl.unwrap_or(DEFAULT_CFL_2D),
         flux: vec![FluxName::Kaniel],
         order: vec![1],
         limiter: LimiterName::VanLeer,
@@ -428,8 +517,14 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
         vtk: true,
         cuts: Vec::new(),
         every: None,
-        sources: vec![format!("case {}", case.name)],
-        boundaries: case.boundaries,
+        background: None,
+        region: Vec::new(),
+        sources: vec![match case {
+            Some(c) => format!("case {}", c.name),
+            None => "defaults of a scene without a case".to_string(),
+        }],
+        boundaries: base.boundaries,
+        boundaries_from_case: case.is_some(),
     };
     for (l, origin) in layers {
         let name = |key: &str| origin.name(key);
@@ -440,6 +535,37 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
         }
         if let Some(d) = &l.description {
             s.description = d.clone();
+        }
+        if let Some(g) = l.gamma {
+            if !(g.is_finite() && g > 1.0) {
+                return Err(KfvsError::invalid(name("gamma"), g, "a finite number > 1"));
+            }
+            s.gamma = g;
+        }
+        for (key, range, target) in [
+            ("x_range", l.x_range, &mut s.x_range),
+            ("y_range", l.y_range, &mut s.y_range),
+        ] {
+            if let Some(r) = range {
+                if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
+                    return Err(KfvsError::invalid(
+                        name(key),
+                        format!("{r:?}"),
+                        "a range [lo, hi] of finite numbers with lo < hi",
+                    ));
+                }
+                *target = r;
+            }
+        }
+        if let Some(b) = &l.background {
+            regions::check_state(&name("background"), b)?;
+            s.background = Some(*b);
+        }
+        if let Some(list) = &l.region {
+            for (k, r) in list.iter().enumerate() {
+                r.validate(&format!("{}[{}]", name("region"), k + 1))?;
+            }
+            s.region = list.clone();
         }
         if let Some(n) = l.nx {
             s.nx = n;
@@ -515,6 +641,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
                 top: side("top", &b.top)?,
             };
             s.boundaries.validate()?;
+            s.boundaries_from_case = false;
         }
         if let Some(t) = l.threads {
             if !(1..=1024).contains(&t) {
@@ -579,9 +706,25 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
     }
     // Cross checks on the merged values.
     let what = |key: &str, has: &dyn Fn(&Scene2dFile) -> bool| {
-        origin_of(key, has).unwrap_or_else(|| format!("{key} (from case {})", s.case))
+        origin_of(key, has).unwrap_or_else(|| format!("{key} (from case {})", s.case_name()))
     };
     let grid = crate::two_d::Grid2d::new(s.nx, s.ny, s.x_range, s.y_range);
+    if s.case.is_none() {
+        let base = s
+            .background
+            .map(|b| Primitive2d::new(b[0], b[1], b[2], b[3]));
+        if let Some((i, j)) = regions::first_uncovered(&grid, base, &s.region) {
+            return Err(KfvsError::invalid(
+                what("region", &|l| l.region.is_some()),
+                format!(
+                    "nothing at cell ({i}, {j}), (x, y) = ({:.6}, {:.6})",
+                    grid.x(i),
+                    grid.y(j)
+                ),
+                "a background = [rho, u, v, p], or regions that cover every cell, when the scene names no case",
+            ));
+        }
+    }
     for cut in &s.cuts {
         let named = |e: KfvsError| {
             KfvsError::invalid(
@@ -603,7 +746,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             return Err(KfvsError::invalid(
                 what("flux", &|l| l.flux.is_some()),
                 f,
-                "particle mode needs a kinetic splitting (kaniel, maxwell, sanders-prendergast): godunov has no molecules",
+                crate::flux::particle_refusal_reason(f.as_str()),
             ));
         }
         if s.order.iter().any(|&o| o != 1) {

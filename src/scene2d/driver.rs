@@ -22,7 +22,6 @@ use crate::gas::Gas;
 use crate::output::{prepare_dir, write_text};
 use crate::particles::Mode;
 use crate::scheme::Order;
-use crate::two_d::cases;
 use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
 use crate::two_d::{image, Event2d, Grid2d, ParticleParams2d, RunParams2d, State2d};
 
@@ -70,7 +69,12 @@ impl Report2d {
         let s = &self.scene;
         let mut t = format!(
             "{} {} x {} cfl = {} t_end = {} gamma = {}\n",
-            s.case, s.nx, s.ny, s.cfl, s.t_end, s.gamma
+            s.case_name(),
+            s.nx,
+            s.ny,
+            s.cfl,
+            s.t_end,
+            s.gamma
         );
         t += &format!(
             "{:<26} {:>7} {:>10} {:>12} {:>12} {:>12} {:>12}  status\n",
@@ -112,11 +116,12 @@ pub fn method_label_2d(flux: FluxName, order: Order, mode: Mode) -> String {
 pub fn execute(scene: &Scene2d) -> Result<Report2d> {
     prepare_dir(&scene.out)?;
     write_text(&scene.out.join("config.toml"), &scene.to_toml())?;
-    let case = cases::case2d(&scene.case).expect("checked in resolve");
+    let gas = Gas::new(scene.gamma);
+    let grid = Grid2d::new(scene.nx, scene.ny, scene.x_range, scene.y_range);
     let mut runs = Vec::new();
     for &flux in &scene.flux {
         for order in scene.orders() {
-            let (gas, grid, initial, _) = case.build(scene.nx, scene.ny)?;
+            let initial = scene.initial_state(gas, &grid)?;
             let summary = run_method(scene, gas, grid, initial, flux, order)?;
             runs.push(summary);
             write_summary(scene, &runs)?;
@@ -290,7 +295,7 @@ fn run_method(
     write_state(scene, &scene.out, &method, gas, &grid, state, result.t)?;
     for field in scene.fields() {
         let title = image::field_title(
-            &format!("{} {method} {} x {}", scene.case, grid.nx, grid.ny),
+            &format!("{} {method} {} x {}", scene.case_name(), grid.nx, grid.ny),
             field,
             result.t,
         );

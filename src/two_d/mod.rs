@@ -50,6 +50,7 @@ pub mod output;
 pub mod particles;
 pub mod radial;
 pub mod reference;
+pub mod regions;
 pub mod scheme;
 pub mod solver;
 pub mod vortex;
