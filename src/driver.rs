@@ -179,10 +179,14 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
                 steps: result.steps,
                 t: result.t,
                 wall_seconds: result.wall_seconds,
-                cells_per_second: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
+                cells_per_s: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
                 l1: (exact_is_reference && result.failure.is_none())
                     .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
-                conservation_change: [change.rho, change.mom, change.e_total],
+                totals_change: crate::output::TotalsChange {
+                    mass: change.rho,
+                    momentum: vec![change.mom],
+                    energy: change.e_total,
+                },
                 failure: result.failure.map(|f| f.to_string()),
                 particles: particle_stats,
             });

@@ -66,12 +66,13 @@ pub struct FluxSummary {
     /// Time reached (the end time, or the last good step's).
     pub t: f64,
     pub wall_seconds: f64,
-    pub cells_per_second: f64,
+    /// Cell updates per second of wall time (`n steps / wall`).
+    pub cells_per_s: f64,
     /// L1 errors against the exact solution (absent when it is not a valid
     /// reference: a wave reached a non-transmissive boundary).
     pub l1: Option<L1Errors>,
-    /// Total mass, momentum and energy change over the run (`sum U dx`).
-    pub conservation_change: [f64; 3],
+    /// Change of the totals over the run (`sum U dx`).
+    pub totals_change: TotalsChange,
     pub failure: Option<String>,
     /// Particle runs: particle cells, particles moved, empty (vacuum) cells.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -159,4 +160,24 @@ pub fn write_figures(
         draw_png(&fig, &dir.join(format!("{file}.png")), 1000, 700)?;
     }
     Ok(())
+}
+
+/// Change of the totals `sum U dV` over a run, by name: round-off on a
+/// periodic domain, the boundary fluxes otherwise. `momentum` has one
+/// component per dimension (`[x]` in 1D, `[x, y]` in 2D).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TotalsChange {
+    pub mass: f64,
+    pub momentum: Vec<f64>,
+    pub energy: f64,
+}
+
+impl TotalsChange {
+    /// Mass, the momentum components, energy, in that order.
+    pub fn components(&self) -> Vec<f64> {
+        let mut all = vec![self.mass];
+        all.extend(&self.momentum);
+        all.push(self.energy);
+        all
+    }
 }

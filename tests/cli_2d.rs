@@ -204,7 +204,7 @@ fn a_2d_scene_runs_in_particle_mode() {
         // Walls at the ends, periodic across: mass and energy change by
         // round-off only (moment matching; the walls reverse momentum). With
         // transmissive ends the sampled in- and outflow would not cancel.
-        for k in [0, 3] {
+        for k in ["mass", "energy"] {
             let d = run["totals_change"][k].as_f64().unwrap();
             assert!(d.abs() < 1e-14, "{name}: total {k} changed by {d}");
         }

@@ -83,7 +83,7 @@ fn every_2d_scene_runs_stays_positive_and_writes_its_files() {
             // A periodic box conserves its totals to round-off (relative to
             // the mass, 100 in the vortex box; measured: below 1e-12).
             if cfg.case.as_deref() == Some("vortex") {
-                for (k, d) in r.totals_change.iter().enumerate() {
+                for (k, d) in r.totals_change.components().iter().enumerate() {
                     assert!(d.abs() < 1e-10, "{what}: total {k} changed by {d}");
                 }
             }

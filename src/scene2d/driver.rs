@@ -19,7 +19,7 @@ use crate::driver::method_label;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
-use crate::output::{prepare_dir, write_text};
+use crate::output::{prepare_dir, write_text, TotalsChange};
 use crate::particles::Mode;
 use crate::scheme::Order;
 use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
@@ -38,13 +38,13 @@ pub struct Run2dSummary {
     pub t: f64,
     pub wall_seconds: f64,
     /// Cell updates per second of wall time (`nx ny steps / wall`).
-    pub cells_per_second: f64,
+    pub cells_per_s: f64,
     /// Smallest density and pressure of the last state.
     pub min_rho: f64,
     pub min_p: f64,
     /// Change of the totals `sum U dx dy` (mass, x and y momentum, energy)
     /// over the run: round-off on periodic domains, boundary fluxes otherwise.
-    pub totals_change: [f64; 4],
+    pub totals_change: TotalsChange,
     /// Snapshots written (times).
     pub snapshots: Vec<f64>,
     pub failure: Option<String>,
@@ -86,10 +86,10 @@ impl Report2d {
                 r.method,
                 r.steps,
                 r.wall_seconds * 1e3,
-                r.cells_per_second,
+                r.cells_per_s,
                 r.min_rho,
                 r.min_p,
-                r.totals_change[0],
+                r.totals_change.mass,
                 r.failure.as_deref().unwrap_or(&r.status)
             );
         }
@@ -331,15 +331,14 @@ fn run_method(
         steps: result.steps,
         t: result.t,
         wall_seconds: wall,
-        cells_per_second: cells * result.steps as f64 / result.wall_seconds.max(1e-12),
+        cells_per_s: cells * result.steps as f64 / result.wall_seconds.max(1e-12),
         min_rho,
         min_p,
-        totals_change: [
-            totals.rho - totals0.rho,
-            totals.mom_x - totals0.mom_x,
-            totals.mom_y - totals0.mom_y,
-            totals.e_total - totals0.e_total,
-        ],
+        totals_change: TotalsChange {
+            mass: totals.rho - totals0.rho,
+            momentum: vec![totals.mom_x - totals0.mom_x, totals.mom_y - totals0.mom_y],
+            energy: totals.e_total - totals0.e_total,
+        },
         snapshots,
         failure: result.failure.map(|f| f.to_string()),
     })
