@@ -112,8 +112,7 @@ pub enum StudyCommand {
 /// Flags of `kfvs study particles`.
 #[derive(Debug, Args)]
 pub struct ParticleStudyArgs {
-    /// Kinetic fluxes (comma list).
-    #[arg(long, default_value = "kaniel")]
+    #[arg(long, default_value = "kaniel", help = FluxName::help("Kinetic fluxes (comma list)"))]
     pub flux: String,
     /// Cells of the seed case.
     #[arg(long, default_value_t = 100)]
@@ -138,8 +137,7 @@ pub struct ParticleStudyArgs {
 /// Flags of `kfvs study quirk`.
 #[derive(Debug, Args)]
 pub struct QuirkArgs {
-    /// Fluxes (comma list or all).
-    #[arg(long, default_value = "all")]
+    #[arg(long, default_value = "all", help = FluxName::help("Fluxes (comma list or all)"))]
     pub flux: String,
     /// Orders: 1, 2 or 1,2 (second order: MUSCL + SSP-RK2 with --limiter).
     #[arg(long, default_value = "1")]
@@ -167,8 +165,7 @@ pub struct QuirkArgs {
 /// Flags of `kfvs study vortex`.
 #[derive(Debug, Args)]
 pub struct VortexArgs {
-    /// Fluxes (comma list or all).
-    #[arg(long, default_value = "all")]
+    #[arg(long, default_value = "all", help = FluxName::help("Fluxes (comma list or all)"))]
     pub flux: String,
     /// Orders: 1, 2 or 1,2.
     #[arg(long, default_value = "1,2")]
@@ -201,8 +198,7 @@ pub struct VortexArgs {
 /// Flags every study takes.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Fluxes (comma list or all).
-    #[arg(long, default_value = "all")]
+    #[arg(long, default_value = "all", help = FluxName::help("Fluxes (comma list or all)"))]
     pub flux: String,
     /// Orders: 1, 2 or 1,2.
     #[arg(long, default_value = "1,2")]
@@ -296,8 +292,7 @@ pub struct ProblemArgs {
     /// CFL number against each flux's own largest signal speed (see README).
     #[arg(long, allow_hyphen_values = true)]
     pub cfl: Option<f64>,
-    /// Flux or comma-separated fluxes: kaniel, maxwell, sanders-prendergast, godunov, or all.
-    #[arg(long, value_name = "NAME[,NAME...]|all")]
+    #[arg(long, value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes"))]
     pub flux: Option<String>,
     /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
     #[arg(long, value_name = "1|2|1,2")]
@@ -451,8 +446,7 @@ impl ProblemArgs {
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// One flux.
-    #[arg(long, default_value = "kaniel")]
+    #[arg(long, default_value = "kaniel", help = FluxName::help("One flux"))]
     pub flux: String,
     /// Number of cells (per side with --dim 2).
     #[arg(long, default_value_t = 1_000_000)]
@@ -816,7 +810,7 @@ fn particle_study(
         return Err(KfvsError::invalid(
             "--flux",
             f,
-            "the particle mode needs a kinetic splitting: kaniel, maxwell, sanders-prendergast",
+            crate::flux::particle_refusal_reason(f.as_str()),
         ));
     }
     let samplings = a

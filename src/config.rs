@@ -649,8 +649,18 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
         if !cfg.flux.iter().any(|f| f.is_kinetic()) {
             return Err(KfvsError::invalid(
                 origin_of("flux", &|l| l.flux.is_some()),
-                cfg.flux.iter().map(|f| f.as_str()).collect::<Vec<_>>().join(","),
-                "particle cells need a kinetic splitting (kaniel, maxwell, sanders-prendergast): godunov has no molecules",
+                cfg.flux
+                    .iter()
+                    .map(|f| f.as_str())
+                    .collect::<Vec<_>>()
+                    .join(","),
+                crate::flux::particle_refusal_reason(
+                    &cfg.flux
+                        .iter()
+                        .map(|f| f.as_str())
+                        .collect::<Vec<_>>()
+                        .join(","),
+                ),
             ));
         }
     }
@@ -671,7 +681,8 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
                 origin_of("gamma", &|l| l.gamma.is_some()),
                 cfg.gamma,
                 format!(
-                    "the kinetic splitting {f} needs 1 < gamma <= 3 (the internal energy I = T/(gamma-1) - T/2 of a molecule would be negative); only --flux godunov takes gamma > 3"
+                    "the kinetic splitting {f} needs 1 < gamma <= 3 (the internal energy I = T/(gamma-1) - T/2 of a molecule would be negative); only the Riemann-solver fluxes ({}) take gamma > 3",
+                    FluxName::names(false)
                 ),
             ));
         }
@@ -684,8 +695,9 @@ pub fn warnings(cfg: &RunConfig) -> Vec<String> {
     let mut w = Vec::new();
     if cfg.cfl > 1.0 {
         w.push(format!(
-            "cfl = {} is above 1, the one-cell limit of every flux here (CFL is measured against |u| + xi_max sqrt(T), or |u| + c for godunov): expect oscillations or blow-up",
-            cfg.cfl
+            "cfl = {} is above 1, the one-cell limit of every flux here (CFL is measured against |u| + xi_max sqrt(T), or |u| + c for {}): expect oscillations or blow-up",
+            cfg.cfl,
+            FluxName::names(false)
         ));
     }
     if cfg.boundary != "transmissive" {

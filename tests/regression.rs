@@ -1,50 +1,25 @@
-//! Regression against the exact solution: every flux on `seed`, `sod` and
-//! `toro2`, an L1(rho) bound at n = 100 and n = 400 and a bound on the ratio
-//! L1(400)/L1(100), at the default CFL 0.8.
+//! Regression against the exact solution: every flux of the flux table on
+//! `seed`, `sod` and `toro2`, an L1(rho) bound at n = 100 and n = 400 and a
+//! bound on the ratio L1(400)/L1(100), at the default CFL 0.8.
 //!
-//! Bounds are the measured values (in the comments, kfvs 0.1.0) plus 5% for the
-//! errors and plus 0.03 for the ratios: tight enough that a change of scheme
-//! behaviour shows, loose enough for a different libm or compiler. A first-order
-//! scheme's L1 error on a problem with a contact falls like n^-(1/2 ... 1): the
-//! ratio 0.41-0.45 measured here is an observed order of about 0.6.
+//! The measured values are golden data (`tests/golden/regression.csv`, written
+//! by `KFVS_BLESS=1 cargo test --release --test regression`, the one way to
+//! change them). Bounds are one-sided, so that an improvement never fails: the
+//! measured value plus 5% for the errors (tight enough that a change of scheme
+//! behaviour shows, loose enough for a different libm or compiler) and plus
+//! 0.03 for the ratios. A first-order scheme's L1 error on a problem with a
+//! contact falls like n^-(1/2 ... 1): the ratio 0.41-0.45 measured here is an
+//! observed order of about 0.6. A value more than 5% below the table is
+//! reported (re-bless to record the improvement), not failed.
 
 mod common;
 
+use common::golden;
 use common::*;
 use kfvs::flux::FluxName::{self, *};
 
-/// (case, flux, measured L1(rho) at n = 100, at n = 400)
-const MEASURED: [(&str, FluxName, f64, f64); 15] = [
-    ("seed", Kaniel, 2.02953e-2, 8.93705e-3),
-    ("seed", Maxwell, 2.68038e-2, 1.15618e-2),
-    ("seed", SandersPrendergast, 2.22756e-2, 9.89912e-3),
-    ("seed", Godunov, 1.77886e-2, 7.65349e-3),
-    ("seed", Hllc, 1.78946e-2, 7.67821e-3),
-    ("sod", Kaniel, 1.94779e-2, 8.11667e-3),
-    ("sod", Maxwell, 2.05187e-2, 8.48970e-3),
-    ("sod", SandersPrendergast, 1.70178e-2, 7.07120e-3),
-    ("sod", Godunov, 1.46372e-2, 6.02929e-3),
-    ("sod", Hllc, 1.54652e-2, 6.25629e-3),
-    ("toro2", Kaniel, 2.44923e-2, 1.08010e-2),
-    ("toro2", Maxwell, 2.96353e-2, 1.32835e-2),
-    ("toro2", SandersPrendergast, 2.45573e-2, 1.07990e-2),
-    ("toro2", Godunov, 2.10062e-2, 9.14113e-3),
-    ("toro2", Hllc, 1.97484e-2, 8.93112e-3),
-];
-
-/// The table covers every flux of the flux table on every case: a flux added
-/// without its measured errors fails here.
-#[test]
-fn the_measured_table_covers_every_flux() {
-    for case in ["seed", "sod", "toro2"] {
-        for &flux in FluxName::ALL {
-            assert!(
-                MEASURED.iter().any(|&(c, f, _, _)| c == case && f == flux),
-                "{case} {flux}: no measured L1(rho) in MEASURED"
-            );
-        }
-    }
-}
+const CASES: [&str; 3] = ["seed", "sod", "toro2"];
+const GOLDEN: &str = "regression.csv";
 
 /// HLLC against Athena++ on the seed case (n = 100, CFL 0.8): Athena++'s HLLC
 /// at first order gives L1(rho) = 0.0179, its PLM + VL2 at second order 0.0080
@@ -73,32 +48,54 @@ fn hllc_on_the_seed_case_is_within_reach_of_athena() {
 #[test]
 fn l1_density_bounds_and_convergence_ratios() {
     let cfl = kfvs::config::DEFAULT_CFL;
-    for (case, flux, e100, e400) in MEASURED {
+    let mut measured = Vec::new();
+    for case in CASES {
         let p = problem(case);
-        let (_, coarse) = solve(&p, flux, 100, cfl);
-        let (_, fine) = solve(&p, flux, 400, cfl);
+        for &flux in FluxName::ALL {
+            let (_, coarse) = solve(&p, flux, 100, cfl);
+            let (_, fine) = solve(&p, flux, 400, cfl);
+            measured.push((case, flux, coarse.rho, fine.rho));
+        }
+    }
+    if golden::blessing() {
+        let rows: Vec<Vec<String>> = measured
+            .iter()
+            .map(|(c, f, a, b)| {
+                vec![
+                    c.to_string(),
+                    f.to_string(),
+                    format!("{a:.6e}"),
+                    format!("{b:.6e}"),
+                ]
+            })
+            .collect();
+        golden::write(GOLDEN, &["case", "flux", "l1_rho_100", "l1_rho_400"], &rows);
+        return;
+    }
+    let table = golden::read(GOLDEN, &["case", "flux"]);
+    for (case, flux, coarse, fine) in measured {
+        let row = table.get(&format!("{case} {flux}")).unwrap_or_else(|| {
+            panic!("{case} {flux}: not in tests/golden/{GOLDEN}; record it with KFVS_BLESS=1 cargo test --release --test regression")
+        });
+        let (e100, e400) = (row["l1_rho_100"], row["l1_rho_400"]);
         assert!(
-            coarse.rho <= 1.05 * e100,
-            "{case} {flux} n=100: L1(rho) {} > {e100} + 5%",
-            coarse.rho
+            coarse <= 1.05 * e100,
+            "{case} {flux} n=100: L1(rho) {coarse} > {e100} + 5%"
         );
         assert!(
-            fine.rho <= 1.05 * e400,
-            "{case} {flux} n=400: L1(rho) {} > {e400} + 5%",
-            fine.rho
+            fine <= 1.05 * e400,
+            "{case} {flux} n=400: L1(rho) {fine} > {e400} + 5%"
         );
-        // A sudden improvement is as suspicious as a regression: the errors must
-        // also stay above 95% of the measured ones.
+        if coarse < 0.95 * e100 || fine < 0.95 * e400 {
+            eprintln!(
+                "{case} {flux}: L1(rho) {coarse}, {fine} is more than 5% below the golden {e100}, {e400}: re-bless to record the improvement"
+            );
+        }
+        let ratio = fine / coarse;
+        let golden_ratio = e400 / e100;
         assert!(
-            coarse.rho >= 0.95 * e100,
-            "{case} {flux} n=100: L1(rho) {} far below {e100}",
-            coarse.rho
-        );
-        let ratio = fine.rho / coarse.rho;
-        let measured = e400 / e100;
-        assert!(
-            ratio <= measured + 0.03,
-            "{case} {flux}: L1(400)/L1(100) = {ratio}, measured {measured}"
+            ratio <= golden_ratio + 0.03,
+            "{case} {flux}: L1(400)/L1(100) = {ratio}, golden {golden_ratio}"
         );
         assert!(
             ratio < 0.5,

@@ -326,6 +326,22 @@ impl FluxName {
         format!("{}, or all", names.join(", "))
     }
 
+    /// The names of the kinetic splittings (`kinetic`) or of the other fluxes,
+    /// comma-separated.
+    pub fn names(kinetic: bool) -> String {
+        let names: Vec<&str> = Self::ALL
+            .iter()
+            .filter(|f| f.is_kinetic() == kinetic)
+            .map(|f| f.as_str())
+            .collect();
+        names.join(", ")
+    }
+
+    /// Help text of a `--flux` option: `lead`, then the accepted names.
+    pub fn help(lead: &str) -> String {
+        format!("{lead}: {}", Self::valid())
+    }
+
     /// Parse one name (or alias).
     pub fn parse(name: &str) -> Option<FluxName> {
         let name = name.trim().to_ascii_lowercase();

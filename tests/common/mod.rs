@@ -1,6 +1,8 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
+pub mod golden;
+
 use kfvs::analysis::{l1_errors, L1Errors};
 use kfvs::boundary::{Boundaries, Boundary};
 use kfvs::cases::{self, RiemannProblem};
