@@ -505,6 +505,7 @@ fn advance_lane<K: FaceKernel<()>, const BLEND: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::equations::{FaceFlux, Tangent};
     use crate::gas::{Gas, Primitive};
 
     const STEP: Step = Step {
@@ -586,6 +587,84 @@ mod tests {
                     limiter,
                 };
                 with_kernel(gas, method, SameBits(gas));
+            }
+        }
+    }
+
+    /// Consistency between dimensions at the kernel level, for every method
+    /// of the tables: the same kernel on 3D faces with tangential velocities
+    /// `(v, 0)` and `(0, v)` gives the 2D fluxes with `v` bit for bit, and on 2D
+    /// faces with `v = 0` the 1D fluxes bit for bit (the design admits D = 3
+    /// with no new kernel; adding `+ 0.5 * 0 * 0` to a non-zero total is exact).
+    struct AcrossDimensions(String);
+    impl KernelVisitor for AcrossDimensions {
+        type Output = ();
+        fn kernel<K: Kernel>(self, k: &K) {
+            let what = self.0;
+            let state = |rho: f64, u: f64, p: f64| (rho, u, p);
+            let cells = [
+                state(1.0, 0.3, 1.0),
+                state(0.125, -0.2, 0.1),
+                state(2.0, 1.5, 0.4),
+                state(0.9, -0.8, 2.5),
+                state(1.1, 0.0, 1.2),
+            ];
+            let tangential = [0.4, -1.1, 0.0, 2.0, -0.3];
+            fn flux<T: Tangent, K: FaceKernel<T>>(
+                k: &K,
+                cells: &[(f64, f64, f64)],
+                u_t: &[T],
+            ) -> FaceFlux<T> {
+                let s = |i: usize| {
+                    let (rho, u, p) = cells[i];
+                    FaceState::new(rho, u, u_t[i], p)
+                };
+                let stencil = |i: usize| Stencil {
+                    left: s(i - 1),
+                    centre: s(i),
+                    right: s(i + 1),
+                };
+                let (l, _) = k.cell(&stencil(1));
+                let (r, _) = k.cell(&stencil(2));
+                let _ = k.cell(&stencil(3));
+                k.face(&l, &r, 0.01)
+            }
+            let f1 = flux::<(), K>(k, &cells, &[(); 5]);
+            let f2_zero = flux::<f64, K>(k, &cells, &[0.0; 5]);
+            assert_eq!(
+                (f1.mass, f1.mom_n, f1.energy),
+                (f2_zero.mass, f2_zero.mom_n, f2_zero.energy),
+                "{what}: 2D with u_t = 0 is 1D"
+            );
+            let f2 = flux::<f64, K>(k, &cells, &tangential);
+            let first: Vec<[f64; 2]> = tangential.iter().map(|&v| [v, 0.0]).collect();
+            let second: Vec<[f64; 2]> = tangential.iter().map(|&v| [0.0, v]).collect();
+            let f3a = flux::<[f64; 2], K>(k, &cells, &first);
+            let f3b = flux::<[f64; 2], K>(k, &cells, &second);
+            for (f3, t, other) in [
+                (f3a, f3a.mom_t[0], f3a.mom_t[1]),
+                (f3b, f3b.mom_t[1], f3b.mom_t[0]),
+            ] {
+                assert_eq!(
+                    (f3.mass, f3.mom_n, t, f3.energy),
+                    (f2.mass, f2.mom_n, f2.mom_t, f2.energy),
+                    "{what}: 3D with one tangential component is 2D"
+                );
+                assert_eq!(other, 0.0, "{what}");
+            }
+        }
+    }
+
+    #[test]
+    fn kernels_agree_across_dimensions_bit_for_bit() {
+        for gamma in [1.4, 3.0] {
+            let gas = Gas::new(gamma);
+            for method in Method::every() {
+                with_kernel(
+                    gas,
+                    method,
+                    AcrossDimensions(format!("{method}, gamma {gamma}")),
+                );
             }
         }
     }
