@@ -647,20 +647,12 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
             cfg.threads,
         )?;
         if !cfg.flux.iter().any(|f| f.is_kinetic()) {
+            let given: Vec<&str> = cfg.flux.iter().map(|f| f.as_str()).collect();
+            let given = given.join(",");
             return Err(KfvsError::invalid(
                 origin_of("flux", &|l| l.flux.is_some()),
-                cfg.flux
-                    .iter()
-                    .map(|f| f.as_str())
-                    .collect::<Vec<_>>()
-                    .join(","),
-                crate::flux::particle_refusal_reason(
-                    &cfg.flux
-                        .iter()
-                        .map(|f| f.as_str())
-                        .collect::<Vec<_>>()
-                        .join(","),
-                ),
+                &given,
+                crate::flux::particle_refusal_reason(&given),
             ));
         }
     }

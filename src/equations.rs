@@ -23,16 +23,12 @@ use crate::gas::Gas;
 
 /// The velocity components along a face: none (1D), one (2D) or two (3D).
 pub trait Tangent: Copy + Default + PartialEq + std::fmt::Debug + Send + Sync + 'static {
-    /// Number of components.
-    const COUNT: usize;
     /// `f` applied to each component.
     fn map(self, f: impl Fn(f64) -> f64) -> Self;
     /// `f` applied to each pair of components.
     fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self;
     /// `f(f(init, v_1), v_2) ...`: `init` itself when there is no component.
     fn fold(self, init: f64, f: impl Fn(f64, f64) -> f64) -> f64;
-    /// The components, in order.
-    fn components(self) -> [f64; 2];
 
     /// `x + |v|^2 / 2` (`x` when there is no component).
     #[inline(always)]
@@ -54,7 +50,6 @@ pub trait Tangent: Copy + Default + PartialEq + std::fmt::Debug + Send + Sync + 
 }
 
 impl Tangent for () {
-    const COUNT: usize = 0;
     #[inline(always)]
     fn map(self, _: impl Fn(f64) -> f64) -> Self {}
     #[inline(always)]
@@ -63,14 +58,9 @@ impl Tangent for () {
     fn fold(self, init: f64, _: impl Fn(f64, f64) -> f64) -> f64 {
         init
     }
-    #[inline(always)]
-    fn components(self) -> [f64; 2] {
-        [0.0; 2]
-    }
 }
 
 impl Tangent for f64 {
-    const COUNT: usize = 1;
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         f(self)
@@ -83,14 +73,9 @@ impl Tangent for f64 {
     fn fold(self, init: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
         f(init, self)
     }
-    #[inline(always)]
-    fn components(self) -> [f64; 2] {
-        [self, 0.0]
-    }
 }
 
 impl Tangent for [f64; 2] {
-    const COUNT: usize = 2;
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         [f(self[0]), f(self[1])]
@@ -102,10 +87,6 @@ impl Tangent for [f64; 2] {
     #[inline(always)]
     fn fold(self, init: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
         f(f(init, self[0]), self[1])
-    }
-    #[inline(always)]
-    fn components(self) -> [f64; 2] {
-        self
     }
 }
 
@@ -134,17 +115,6 @@ impl<T: Tangent> FaceState<T> {
             p,
             temperature: p / rho,
         }
-    }
-
-    /// Finite with `rho > 0` and `p > 0`.
-    #[inline(always)]
-    pub fn is_admissible(&self) -> bool {
-        self.rho > 0.0
-            && self.p > 0.0
-            && self.rho.is_finite()
-            && self.p.is_finite()
-            && self.u_n.is_finite()
-            && self.u_t.fold(0.0, |a, v| a + v).is_finite()
     }
 
     /// Total energy per volume, `E = p/(gamma - 1) + rho (u_n^2 + |u_t|^2)/2`

@@ -135,4 +135,48 @@ mod tests {
         assert_eq!(c.mom, 2.0);
         assert_eq!(c.e_total, 0.0);
     }
+
+    /// The mirror identity bit for bit on 20,000 pseudo-random pairs (gamma
+    /// 1.1 to 3, densities and pressures over six decades, normal velocities
+    /// up to 5 sound speeds, tangential up to 3), including `S* = 0` exactly
+    /// (each state against its own mirror image).
+    #[test]
+    fn hllc_mirror_identity_holds_bit_for_bit_on_random_states() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move || {
+            // SplitMix64 (Steele, Lea & Flood 2014): a fixed, portable sequence.
+            x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mirror = |c: &FaceState<f64>| FaceState { u_n: -c.u_n, ..*c };
+        for _ in 0..10_000 {
+            let gas = Gas::new(1.1 + 1.9 * uniform());
+            let f = Hllc::new(gas);
+            let mut state = || {
+                let rho = 10f64.powf(6.0 * uniform() - 3.0);
+                let p = 10f64.powf(6.0 * uniform() - 3.0);
+                let c = (gas.gamma * p / rho).sqrt();
+                FaceState::new(
+                    rho,
+                    5.0 * c * (2.0 * uniform() - 1.0),
+                    3.0 * c * (2.0 * uniform() - 1.0),
+                    p,
+                )
+            };
+            let (l, r) = (state(), state());
+            for (a, b) in [(l, r), (l, mirror(&l))] {
+                let g = f.flux(&a, &b, 0.0);
+                let m = f.flux(&mirror(&b), &mirror(&a), 0.0);
+                assert_eq!(
+                    (m.mass, m.mom_n, m.mom_t, m.energy),
+                    (-g.mass, g.mom_n, -g.mom_t, -g.energy),
+                    "{a:?} | {b:?} at gamma {}",
+                    gas.gamma
+                );
+            }
+        }
+    }
 }

@@ -191,8 +191,6 @@ pub trait InterfaceFlux: Copy + Send + Sync + 'static {
     fn speed_coefficient(gas: Gas) -> f64 {
         gas.gamma.sqrt()
     }
-    /// Whether it needs `1 < gamma <= 3` (the kinetic splittings do).
-    const KINETIC: bool = false;
     /// The flux through the face between `left` and `right` (admissible,
     /// checked once per stage by the caller; a flux that cannot be evaluated
     /// returns [`FaceFlux::nan`]).
@@ -208,10 +206,9 @@ pub fn flux_1d<F: InterfaceFlux>(flux: &F, left: &Primitive, right: &Primitive) 
 
 /// Why the particle mode refuses a flux that has no molecules.
 pub fn particle_refusal_reason(name: &str) -> String {
-    let kinetic: Vec<&str> = FluxName::kinetic().map(FluxName::as_str).collect();
     format!(
         "particle mode needs a kinetic splitting ({}): {name} has no molecules",
-        kinetic.join(", ")
+        FluxName::names(true)
     )
 }
 
@@ -270,7 +267,7 @@ macro_rules! flux_table {
             pub fn is_kinetic(self) -> bool {
                 match self {
                     $(FluxName::$s_variant => true,)*
-                    $(FluxName::$i_variant => <$i_type as InterfaceFlux>::KINETIC,)*
+                    $(FluxName::$i_variant => false,)*
                 }
             }
 

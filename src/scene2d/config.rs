@@ -465,39 +465,25 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             None
         }
     };
-    // What a scene without a case starts from: gamma 1.4 on the unit square,
-    // 100 x 100 cells, transmissive sides.
-    let custom = Case2d {
-        name: "custom",
-        description: "initial data from the scene's background and regions",
-        gamma: 1.4,
-        x: [0.0, 1.0],
-        y: [0.0, 1.0],
-        nx: 100,
-        ny: 100,
-        t_end: f64::NAN,
-        cfl: None,
-        boundaries: Boundaries2d::all(Side::Transmissive),
-        initial: crate::two_d::Initial2d::Disc {
-            centre: [0.0, 0.0],
-            radius: 0.0,
-            inside: Primitive2d::new(1.0, 0.0, 0.0, 1.0),
-            outside: Primitive2d::new(1.0, 0.0, 0.0, 1.0),
-        },
-    };
-    let base = case.unwrap_or(custom);
+    // Without a case: gamma 1.4 on the unit square, 100 x 100 cells,
+    // transmissive sides; t_end is required (checked above).
     let mut s = Scene2d {
         kfvs_version: env!("CARGO_PKG_VERSION").to_string(),
         dim: 2,
         case: case.map(|c| c.name.to_string()),
-        description: base.description.to_string(),
-        gamma: base.gamma,
-        nx: base.nx,
-        ny: base.ny,
-        x_range: base.x,
-        y_range: base.y,
-        t_end: base.t_end,
-        cfl: base.cfl.unwrap_or(DEFAULT_CFL_2D),
+        description: case
+            .map_or(
+                "initial data from the scene's background and regions",
+                |c| c.description,
+            )
+            .to_string(),
+        gamma: case.map_or(1.4, |c| c.gamma),
+        nx: case.map_or(100, |c| c.nx),
+        ny: case.map_or(100, |c| c.ny),
+        x_range: case.map_or([0.0, 1.0], |c| c.x),
+        y_range: case.map_or([0.0, 1.0], |c| c.y),
+        t_end: case.map_or(f64::NAN, |c| c.t_end),
+        cfl: case.and_then(|c| c.cfl).unwrap_or(DEFAULT_CFL_2D),
         flux: vec![FluxName::Kaniel],
         order: vec![1],
         limiter: LimiterName::VanLeer,
@@ -523,7 +509,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             Some(c) => format!("case {}", c.name),
             None => "defaults of a scene without a case".to_string(),
         }],
-        boundaries: base.boundaries,
+        boundaries: case.map_or(Boundaries2d::all(Side::Transmissive), |c| c.boundaries),
         boundaries_from_case: case.is_some(),
     };
     for (l, origin) in layers {
@@ -710,20 +696,12 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
     };
     let grid = crate::two_d::Grid2d::new(s.nx, s.ny, s.x_range, s.y_range);
     if s.case.is_none() {
-        let base = s
-            .background
-            .map(|b| Primitive2d::new(b[0], b[1], b[2], b[3]));
-        if let Some((i, j)) = regions::first_uncovered(&grid, base, &s.region) {
-            return Err(KfvsError::invalid(
-                what("region", &|l| l.region.is_some()),
-                format!(
-                    "nothing at cell ({i}, {j}), (x, y) = ({:.6}, {:.6})",
-                    grid.x(i),
-                    grid.y(j)
-                ),
-                "a background = [rho, u, v, p], or regions that cover every cell, when the scene names no case",
-            ));
-        }
+        regions::check_coverage(
+            &what("region", &|l| l.region.is_some()),
+            &grid,
+            s.background.as_ref(),
+            &s.region,
+        )?;
     }
     for cut in &s.cuts {
         let named = |e: KfvsError| {

@@ -119,10 +119,11 @@ fn reconstruct<L: Limiter, T: Tangent>(s: &Stencil<T>) -> (FaceStates<T>, bool) 
     let half = |l: f64, c: f64, r: f64| 0.5 * L::slope(c - l, r - c);
     let half_rho = half(l.rho, c.rho, r.rho);
     let half_u_n = half(l.u_n, c.u_n, r.u_n);
-    let half_u_t = l
-        .u_t
-        .zip(c.u_t, |l, c| c - l)
-        .zip(r.u_t.zip(c.u_t, |r, c| r - c), |a, b| 0.5 * L::slope(a, b));
+    let (d_left, d_right) = (
+        c.u_t.zip(l.u_t, |c, l| c - l),
+        r.u_t.zip(c.u_t, |r, c| r - c),
+    );
+    let half_u_t = d_left.zip(d_right, |a, b| 0.5 * L::slope(a, b));
     let half_p = half(l.p, c.p, r.p);
     let face = |sign: f64| FaceState {
         rho: c.rho + sign * half_rho,

@@ -601,13 +601,12 @@ mod tests {
         type Output = ();
         fn kernel<K: Kernel>(self, k: &K) {
             let what = self.0;
-            let state = |rho: f64, u: f64, p: f64| (rho, u, p);
             let cells = [
-                state(1.0, 0.3, 1.0),
-                state(0.125, -0.2, 0.1),
-                state(2.0, 1.5, 0.4),
-                state(0.9, -0.8, 2.5),
-                state(1.1, 0.0, 1.2),
+                (1.0, 0.3, 1.0),
+                (0.125, -0.2, 0.1),
+                (2.0, 1.5, 0.4),
+                (0.9, -0.8, 2.5),
+                (1.1, 0.0, 1.2),
             ];
             let tangential = [0.4, -1.1, 0.0, 2.0, -0.3];
             fn flux<T: Tangent, K: FaceKernel<T>>(
@@ -626,7 +625,6 @@ mod tests {
                 };
                 let (l, _) = k.cell(&stencil(1));
                 let (r, _) = k.cell(&stencil(2));
-                let _ = k.cell(&stencil(3));
                 k.face(&l, &r, 0.01)
             }
             let f1 = flux::<(), K>(k, &cells, &[(); 5]);

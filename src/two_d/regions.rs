@@ -217,6 +217,28 @@ pub fn paint(regions: &[Region], x: f64, y: f64, base: Option<Primitive2d>) -> O
     regions.iter().rev().find_map(|r| r.at(x, y)).or(base)
 }
 
+/// Refuse (as `what`) initial data without a case that leave a cell of
+/// `grid` uncovered.
+pub fn check_coverage(
+    what: &str,
+    grid: &Grid2d,
+    background: Option<&StateSpec>,
+    regions: &[Region],
+) -> Result<()> {
+    match first_uncovered(grid, background.map(primitive), regions) {
+        None => Ok(()),
+        Some((i, j)) => Err(KfvsError::invalid(
+            what,
+            format!(
+                "nothing at cell ({i}, {j}), (x, y) = ({:.6}, {:.6})",
+                grid.x(i),
+                grid.y(j)
+            ),
+            "a background = [rho, u, v, p], or regions that cover every cell, when the scene names no case",
+        )),
+    }
+}
+
 /// The state of `grid` from `background` and `regions` alone (no case):
 /// every cell must be covered.
 pub fn state_of(
@@ -225,18 +247,8 @@ pub fn state_of(
     background: Option<&StateSpec>,
     regions: &[Region],
 ) -> Result<State2d> {
+    check_coverage("initial state", grid, background, regions)?;
     let base = background.map(primitive);
-    if let Some((i, j)) = first_uncovered(grid, base, regions) {
-        return Err(KfvsError::invalid(
-            "initial state",
-            format!(
-                "nothing at cell ({i}, {j}), (x, y) = ({:.6}, {:.6})",
-                grid.x(i),
-                grid.y(j)
-            ),
-            "a background = [rho, u, v, p], or regions that cover every cell, when the scene names no case",
-        ));
-    }
     Ok(State2d::from_fn(gas, grid, |x, y| {
         paint(regions, x, y, base).expect("covered: checked above")
     }))
