@@ -11,7 +11,7 @@
 //! per cell (ghost layers included); `--mode particles` runs the 2D particle
 //! mode and adds `particles_per_s`.
 
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::cases;
 use crate::config::MAX_CELLS;
 use crate::error::{KfvsError, Result};
@@ -19,7 +19,8 @@ use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::grid::Grid;
 use crate::scheme::{LimiterName, Order};
-use crate::solver::{self, RunParams};
+use crate::solver;
+use crate::time_loop::RunParams;
 
 #[derive(Debug, Clone, Copy)]
 pub struct BenchParams {
@@ -49,9 +50,9 @@ pub fn bytes_per_cell_2d(n: usize) -> f64 {
 /// The 2D benchmark: cell-update rates (sorted), steps, and particle-update
 /// rates (sorted; empty for the finite-volume scheme).
 pub fn run_bench_2d(p: &BenchParams) -> Result<(Vec<f64>, usize, Vec<f64>)> {
+    use crate::boundary::Side;
     use crate::two_d::{
-        run2d, run_particles2d, Boundaries2d, Grid2d, ParticleParams2d, Primitive2d, RunParams2d,
-        Side, State2d,
+        run2d, run_particles2d, Boundaries2d, Grid2d, ParticleParams2d, Primitive2d, State2d,
     };
     let bytes = bytes_per_cell_2d(p.n.max(1)) * (p.n as f64).powi(2);
     if p.n < 2 || bytes > MAX_BYTES_2D {
@@ -78,12 +79,12 @@ pub fn run_bench_2d(p: &BenchParams) -> Result<(Vec<f64>, usize, Vec<f64>)> {
             Primitive2d::new(0.125, 0.0, 0.0, 0.1)
         }
     });
-    let params = RunParams2d {
+    let params = RunParams {
         order: p.order,
         limiter: p.limiter,
         threads: p.threads,
         max_steps: Some(p.steps),
-        ..RunParams2d::new(
+        ..RunParams::new(
             p.flux,
             0.8,
             f64::INFINITY,
@@ -167,7 +168,7 @@ pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize, Vec<f64>)> {
             p.flux,
             0.8,
             f64::INFINITY,
-            Boundaries::both(Boundary::Transmissive),
+            Boundaries::both(Side::Transmissive),
         )
     };
     let mut rates = Vec::with_capacity(p.repeats);

@@ -300,7 +300,7 @@ pub struct ProblemArgs {
     /// Slope limiter at second order: minmod, van-leer, mc, superbee.
     #[arg(long)]
     pub limiter: Option<String>,
-    /// Boundary: transmissive, reflective, periodic, or LEFT,RIGHT.
+    /// Side<Primitive>: transmissive, reflective, periodic, or LEFT,RIGHT.
     #[arg(long)]
     pub boundary: Option<String>,
     /// Scheme preset file (schemes/*.toml).
@@ -429,7 +429,10 @@ impl ProblemArgs {
             flux: self.flux.clone().map(FluxList::One),
             order: self.order.clone().map(OrderList::Text),
             limiter: self.limiter.clone(),
-            boundary: self.boundary.clone(),
+            boundary: self
+                .boundary
+                .clone()
+                .map(crate::boundary::BoundarySpec::Name),
             threads: self.threads,
             out: self.out.clone(),
             description: None,

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::boundary::Boundaries;
+use crate::boundary::{Boundaries, BoundarySpec, Side};
 use crate::cases::{self, RiemannProblem};
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
@@ -123,7 +123,9 @@ pub struct Layer {
     pub order: Option<OrderList>,
     /// Slope limiter of second order.
     pub limiter: Option<String>,
-    pub boundary: Option<String>,
+    /// A name, `LEFT,RIGHT`, or a table `{ left = ..., right = ... }` whose
+    /// sides may be `{ inflow = [rho, u, p] }`.
+    pub boundary: Option<BoundarySpec>,
     pub threads: Option<usize>,
     /// Output folder (relative to the working directory).
     pub out: Option<PathBuf>,
@@ -170,7 +172,7 @@ pub struct RunConfig {
     pub flux: Vec<FluxName>,
     pub order: Vec<u8>,
     pub limiter: LimiterName,
-    pub boundary: String,
+    pub boundary: BoundarySpec,
     pub threads: usize,
     pub out: PathBuf,
     pub mode: Mode,
@@ -204,7 +206,7 @@ impl RunConfig {
     }
 
     pub fn boundaries(&self) -> Boundaries {
-        Boundaries::parse(&self.boundary).expect("validated in resolve")
+        Boundaries::of_spec(&self.boundary, "boundary").expect("validated in resolve")
     }
 
     /// Whether any cell runs as particles.
@@ -478,7 +480,7 @@ impl SourcedLayer {
             }
         }
         if let Some(b) = &layer.boundary {
-            Boundaries::parse(b).map_err(|msg| KfvsError::invalid(name("boundary"), b, msg))?;
+            Boundaries::of_spec(b, &name("boundary"))?;
         }
         let orders = match &layer.order {
             Some(list) => Some(
@@ -569,7 +571,7 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
         flux: FluxName::ALL.to_vec(),
         order: vec![1],
         limiter: LimiterName::VanLeer,
-        boundary: "transmissive".into(),
+        boundary: Boundaries::both(Side::Transmissive).spec(),
         threads: DEFAULT_THREADS,
         out: PathBuf::new(),
         mode: Mode::Fv,
@@ -692,10 +694,11 @@ pub fn warnings(cfg: &RunConfig) -> Vec<String> {
             FluxName::names(false)
         ));
     }
-    if cfg.boundary != "transmissive" {
+    let boundaries = cfg.boundaries();
+    if !boundaries.is_transmissive() {
         w.push(format!(
             "boundary {}: the exact solution is only a reference until the first wave reaches the boundary",
-            cfg.boundary
+            boundaries.describe()
         ));
     }
     w

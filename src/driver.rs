@@ -3,7 +3,7 @@
 //! Prints nothing; the caller gets a [`Report`].
 
 use crate::analysis::{l1_errors, L1Errors};
-use crate::boundary::Boundary;
+use crate::boundary::Side;
 use crate::config::RunConfig;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
@@ -13,7 +13,8 @@ use crate::output::{self, FluxSummary, Profile, Summary};
 use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
 use crate::scheme::Order;
-use crate::solver::{run, RunParams};
+use crate::solver::run;
+use crate::time_loop::RunParams;
 
 /// The name of a method in file names, tables and CSV: the flux at first
 /// order, `<flux>-o2` at second order.
@@ -98,9 +99,8 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
     let (s_min, s_max) = exact.wave_speeds();
     let inside = problem.x0 + s_min * problem.t_end >= grid.x_min
         && problem.x0 + s_max * problem.t_end <= grid.x_max;
-    let exact_is_reference = inside
-        || (boundaries.left == Boundary::Transmissive
-            && boundaries.right == Boundary::Transmissive);
+    let exact_is_reference =
+        inside || (boundaries.left == Side::Transmissive && boundaries.right == Side::Transmissive);
 
     let mut results: Vec<Drawn> = Vec::new();
     let mut runs = Vec::new();

@@ -6,8 +6,10 @@
 //! - [`flux`]: the splittings (half-range moments) behind one trait, the
 //!   shared F+/F- assembly, and the Godunov reference flux;
 //! - [`riemann`]: exact Riemann solver (Toro ch. 4);
+//! - [`time_loop`]: the one time loop of every dimension (time step, stages,
+//!   admissibility, [`time_loop::NonPhysical`], snapshots and progress);
 //! - [`grid`], [`boundary`], [`scheme`] (the three-point lane kernel),
-//!   [`solver`] (time loop);
+//!   [`solver`] (the lane scheme as a stepper of the time loop);
 //! - [`cases`] (built-in problems), [`analysis`] (errors, orders);
 //! - [`config`] (layered TOML/CLI configuration), [`output`] and [`plot`]
 //!   (CSV, JSON, PNG), [`driver`] (a configured run end to end);
@@ -38,4 +40,5 @@ pub mod simd;
 pub mod solver;
 pub mod special;
 pub mod study;
+pub mod time_loop;
 pub mod two_d;

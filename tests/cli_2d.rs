@@ -99,26 +99,35 @@ fn bad_2d_input_exits_2_naming_the_value() {
     // A 1D scene with a 2D key.
     let mixed = scene(d, "m1.toml", "case = \"sod\"\nnx = 100\n");
     refused(&["run", &mixed], &["m1.toml:2", "nx is a 2D key"]);
-    // A 1D boundary string in a 2D scene, a side table in a 1D scene.
+    // A 1D pair in a 2D scene, a 2D side in a 1D scene's table.
     let b = scene(
         d,
         "b.toml",
-        "dim = 2\ncase = \"explosion\"\nboundary = \"reflective\"\n",
+        "dim = 2\ncase = \"explosion\"\nboundary = \"reflective,transmissive\"\n",
     );
-    refused(&["run", &b], &["b.toml:3", "[boundary] table"]);
+    refused(
+        &["run", &b],
+        &[
+            "\"reflective,transmissive\"",
+            "for all four sides, or a table",
+        ],
+    );
     let b = scene(
         d,
         "b1.toml",
-        "case = \"sod\"\n[boundary]\nleft = \"reflective\"\n",
+        "case = \"sod\"\n[boundary]\nleft = \"reflective\"\nright = \"reflective\"\nbottom = \"reflective\"\n",
     );
-    refused(&["run", &b], &["b1.toml:2", "dim = 2"]);
+    refused(&["run", &b], &["boundary.bottom", "left, right"]);
     // Missing sides.
     let sides = scene(
         d,
         "s.toml",
         "dim = 2\ncase = \"explosion\"\n[boundary]\nleft = \"reflective\"\nright = \"reflective\"\n",
     );
-    refused(&["run", &sides], &["bottom, top", "all four sides"]);
+    refused(
+        &["run", &sides],
+        &["without bottom, top", "left, right, bottom, top"],
+    );
     // A bad side, a bad inflow, periodic on one side only.
     let side = scene(
         d,
@@ -302,18 +311,25 @@ fn a_scene_from_regions_alone_reproduces_the_built_in_case() {
 
 /// `kfvs run OUT/config.toml` reproduces OUT bit for bit: for a 2D case with a
 /// split side (double Mach, whose boundaries the file leaves to the case), for
-/// a 2D scene from regions with a gamma of its own, and for a 1D scene with
-/// hybrid particle regions and a scheme preset.
+/// a 2D scene from regions with a gamma of its own and one boundary for all
+/// sides, for a 1D scene with hybrid particle regions and a scheme preset, and
+/// for a 1D scene with an inflow end.
 #[test]
 fn the_effective_config_reruns_to_the_same_bits() {
     let dir = tempfile::tempdir().unwrap();
     let regions = scene(
         dir.path(),
         "bubble.toml",
-        "dim = 2\ngamma = 1.3\nx_range = [-1.0, 1.0]\ny_range = [0.0, 0.5]\nnx = 24\nny = 12\nt_end = 0.05\nflux = \"godunov\"\norder = [1, 2]\ncuts = [\"diagonal\"]\nbackground = [1.0, 0.1, 0.0, 1.0]\n[[region]]\nshape = \"disc\"\ncentre = [0.0, 0.25]\nradius = 0.2\nstate = [0.1, 0.0, 0.0, 1.0]\n[[region]]\nshape = \"half-plane\"\nnormal = [1.0, 0.0]\nthrough = [0.6, 0.0]\nstate = [1.0, 0.1, 0.0, 3.0]\n",
+        "dim = 2\ngamma = 1.3\nx_range = [-1.0, 1.0]\ny_range = [0.0, 0.5]\nnx = 24\nny = 12\nt_end = 0.05\nboundary = \"periodic\"\nflux = \"godunov\"\norder = [1, 2]\ncuts = [\"diagonal\"]\nbackground = [1.0, 0.1, 0.0, 1.0]\n[[region]]\nshape = \"disc\"\ncentre = [0.0, 0.25]\nradius = 0.2\nstate = [0.1, 0.0, 0.0, 1.0]\n[[region]]\nshape = \"half-plane\"\nnormal = [1.0, 0.0]\nthrough = [0.6, 0.0]\nstate = [1.0, 0.1, 0.0, 3.0]\n",
+    );
+    let inflow = scene(
+        dir.path(),
+        "inflow.toml",
+        "case = \"sod\"\nn = 60\nflux = [\"hllc\", \"kaniel\"]\norder = [1, 2]\nboundary = { left = { inflow = [1.0, 0.75, 1.0] }, right = \"reflective\" }\n",
     );
     let two_d = ["--t-end", "0.02", "--vtk", "true"];
     for (name, args) in [
+        ("inflow", vec!["run", inflow.as_str()]),
         (
             "mach",
             vec!["run", "runs/double-mach.toml", "--nx", "48", "--ny", "12"],
@@ -326,7 +342,7 @@ fn the_effective_config_reruns_to_the_same_bits() {
             dir.path().join(format!("{name}-again")),
         );
         let mut with = args.clone();
-        if name != "hybrid" {
+        if !["hybrid", "inflow"].contains(&name) {
             with.extend(two_d);
         }
         run_into(&with, &first);

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use kfvs::boundary::Boundary;
+use kfvs::boundary::Side;
 use kfvs::flux::FluxName;
 use kfvs::gas::Gas;
 use kfvs::grid::{Grid, State};
@@ -17,12 +17,7 @@ fn conservation_to_round_off_on_a_periodic_domain() {
         for &flux in FluxName::ALL {
             let (grid, cells) = periodic_data(200);
             let start = State::from_primitive(gas, &cells).totals(grid.dx);
-            let r = run(
-                gas,
-                grid,
-                &cells,
-                &params(flux, 0.8, 0.3, Boundary::Periodic),
-            );
+            let r = run(gas, grid, &cells, &params(flux, 0.8, 0.3, Side::Periodic));
             assert!(r.failure.is_none(), "{flux}: {:?}", r.failure);
             assert!(r.steps > 50);
             let end = r.state.totals(grid.dx);
@@ -48,7 +43,7 @@ fn a_uniform_state_stays_uniform() {
     for (flux, order) in methods() {
         for (gamma, w) in [(1.4, prim(1.3, 0.7, 2.1)), (3.0, prim(0.2, -3.0, 0.05))] {
             let gas = Gas::new(gamma);
-            for b in [Boundary::Transmissive, Boundary::Periodic] {
+            for b in [Side::Transmissive, Side::Periodic] {
                 let grid = Grid::new(64, 0.0, 1.0);
                 let r = run(
                     gas,
@@ -155,7 +150,7 @@ fn thread_count_does_not_change_a_bit() {
     let grid = Grid::new(5000, 0.0, 1.0);
     let cells = p.initial_cells(&grid);
     for (flux, order) in methods() {
-        let mut one = method_params(flux, order, 0.8, 0.02, Boundary::Transmissive);
+        let mut one = method_params(flux, order, 0.8, 0.02, Side::Transmissive);
         let a = run(gas, grid, &cells, &one);
         one.threads = 2;
         let b = run(gas, grid, &cells, &one);
@@ -189,12 +184,12 @@ fn a_blow_up_stops_with_step_time_and_cell_and_keeps_the_last_good_state() {
             FluxName::SandersPrendergast,
             3.0,
             p.t_end,
-            Boundary::Transmissive,
+            Side::Transmissive,
         ),
     );
     let f = r.failure.expect("CFL 3 must fail");
     assert_eq!(f.step, r.steps + 1);
-    assert!(f.t > r.t && f.cell < 100);
+    assert!(f.t > r.t && f.cell[0] < 100);
     assert!(
         r.primitives().iter().all(|w| w.is_admissible()),
         "the kept state is the last good one"

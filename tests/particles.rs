@@ -5,14 +5,15 @@
 mod common;
 
 use common::*;
-use kfvs::boundary::{Boundaries, Boundary};
+use kfvs::boundary::{Boundaries, Side};
 use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::grid::{Grid, State};
 use kfvs::particles::study::SeedReference;
 use kfvs::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
-use kfvs::solver::{run, RunParams};
+use kfvs::solver::run;
 use kfvs::study::fitted_rate;
+use kfvs::time_loop::RunParams;
 
 fn pp(ppc: usize, sampling: Sampling, seed: u64, conserve: bool) -> ParticleParams {
     ParticleParams {
@@ -24,7 +25,7 @@ fn pp(ppc: usize, sampling: Sampling, seed: u64, conserve: bool) -> ParticlePara
     }
 }
 
-fn steps_params(flux: FluxName, steps: usize, b: Boundary) -> RunParams {
+fn steps_params(flux: FluxName, steps: usize, b: Side<Primitive>) -> RunParams<Boundaries> {
     RunParams {
         max_steps: Some(steps),
         ..RunParams::new(flux, 0.8, f64::INFINITY, Boundaries::both(b))
@@ -48,7 +49,7 @@ fn conservation_after_100_steps_on_a_periodic_domain() {
                         gas,
                         grid,
                         &cells,
-                        &steps_params(flux, 100, Boundary::Periodic),
+                        &steps_params(flux, 100, Side::Periodic),
                         &pp(100, sampling, 3, conserve),
                         &CellKinds::all(100, true),
                     )
@@ -89,7 +90,7 @@ fn hybrid_conserves_to_round_off_and_matches_the_finite_volume_run() {
     assert_eq!(kinds.count(), 40);
     // Conservation: periodic ends (nothing leaves), particles at both interfaces.
     let start = State::from_primitive(gas, &init).totals(grid.dx);
-    let periodic = params(FluxName::Kaniel, 0.8, p.t_end, Boundary::Periodic);
+    let periodic = params(FluxName::Kaniel, 0.8, p.t_end, Side::Periodic);
     let r = run_particles(
         gas,
         grid,
@@ -112,7 +113,7 @@ fn hybrid_conserves_to_round_off_and_matches_the_finite_volume_run() {
     // the finite-volume run is below that of the all-particle run at the same
     // ppc (fewer noisy cells, and its particle cells sit where the flow is
     // quiet), and that is itself the noise measured in the study.
-    let transmissive = params(FluxName::Kaniel, 0.8, p.t_end, Boundary::Transmissive);
+    let transmissive = params(FluxName::Kaniel, 0.8, p.t_end, Side::Transmissive);
     let fv = run(gas, grid, &init, &transmissive).primitives();
     let distance = |cells: &[Primitive]| -> f64 {
         cells
@@ -155,11 +156,7 @@ fn a_hybrid_without_particle_cells_is_the_three_point_scheme() {
     let gas = Gas::new(p.gamma);
     let grid = Grid::new(200, 0.0, 1.0);
     let init = p.initial_cells(&grid);
-    for b in [
-        Boundary::Transmissive,
-        Boundary::Reflective,
-        Boundary::Periodic,
-    ] {
+    for b in [Side::Transmissive, Side::Reflective, Side::Periodic] {
         let prm = params(FluxName::Maxwell, 0.8, p.t_end, b);
         let fv = run(gas, grid, &init, &prm);
         let h = run_particles(
@@ -253,7 +250,7 @@ fn same_seed_same_bits_for_any_thread_count_and_different_seeds_differ() {
         let go = |threads, seed| {
             let prm = RunParams {
                 threads,
-                ..params(FluxName::Maxwell, 0.8, p.t_end, Boundary::Transmissive)
+                ..params(FluxName::Maxwell, 0.8, p.t_end, Side::Transmissive)
             };
             run_particles(
                 gas,
@@ -282,7 +279,7 @@ fn same_seed_same_bits_for_any_thread_count_and_different_seeds_differ() {
             gas,
             grid,
             &init,
-            &params(FluxName::Maxwell, 0.8, p.t_end, Boundary::Transmissive),
+            &params(FluxName::Maxwell, 0.8, p.t_end, Side::Transmissive),
         )
         .state;
         let l1 = |x: &State, y: &State| {
@@ -315,7 +312,7 @@ fn vacuum_cells_are_reported_never_nan() {
             }
         })
         .collect();
-    for b in [Boundary::Transmissive, Boundary::Reflective] {
+    for b in [Side::Transmissive, Side::Reflective] {
         let r = run_particles(
             gas,
             grid,
@@ -341,7 +338,7 @@ fn vacuum_cells_are_reported_never_nan() {
         Gas::new(p.gamma),
         grid,
         &p.initial_cells(&grid),
-        &params(FluxName::Maxwell, 0.8, p.t_end, Boundary::Transmissive),
+        &params(FluxName::Maxwell, 0.8, p.t_end, Side::Transmissive),
         &pp(100, Sampling::Optimal, 1, true),
         &CellKinds::all(100, true),
     )

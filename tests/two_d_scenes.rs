@@ -13,15 +13,15 @@ use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::riemann::ExactRiemann;
 use kfvs::scheme::limiter::LimiterName;
+use kfvs::time_loop::{RunParams, RunResult};
 use kfvs::two_d::cases::{double_mach_shock_x, post_shock};
 use kfvs::two_d::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
 use kfvs::two_d::reference::{
     diagonal_asymmetry, front_x, l1_rho_to_finer, min_rho_p, odd_even, odd_even_history,
     planar_l1_rho, radial_l1_rho, radial_reference,
 };
-use kfvs::two_d::{
-    case2d, run2d, Case2d, Grid2d, Initial2d, Primitive2d, RunParams2d, RunResult2d, CASES_2D,
-};
+use kfvs::two_d::Boundaries2d;
+use kfvs::two_d::{case2d, run2d, Case2d, Grid2d, Initial2d, Primitive2d, CASES_2D};
 
 fn case(name: &str) -> Case2d {
     case2d(name).unwrap_or_else(|| panic!("case {name}"))
@@ -29,7 +29,12 @@ fn case(name: &str) -> Case2d {
 
 /// Run `case` with `flux` on `nx x ny` at its CFL and end time; a failed
 /// step fails the test.
-fn run(case: &Case2d, params: RunParams2d, nx: usize, ny: usize) -> (Gas, Grid2d, RunResult2d) {
+fn run(
+    case: &Case2d,
+    params: RunParams<Boundaries2d>,
+    nx: usize,
+    ny: usize,
+) -> (Gas, Grid2d, RunResult<Grid2d>) {
     let (gas, grid, state, _) = case.build(nx, ny).unwrap();
     let r = run2d(gas, grid, state, &params).unwrap();
     if let Some(f) = r.failure {
@@ -336,11 +341,11 @@ fn double_mach_stays_positive_and_its_incident_shock_is_where_the_exact_one_is()
 #[test]
 fn double_mach_does_not_depend_on_the_thread_count() {
     let c = case("double-mach");
-    let one = RunParams2d {
+    let one = RunParams {
         t_end: 0.05,
         ..c.params(FluxName::Maxwell)
     };
-    let two = RunParams2d { threads: 2, ..one };
+    let two = RunParams { threads: 2, ..one };
     let (_, _, a) = run(&c, one, 120, 30);
     let (_, _, b) = run(&c, two, 120, 30);
     assert_eq!(a.state, b.state);
@@ -504,7 +509,7 @@ fn vortex_data_are_isentropic_and_a_run_stays_positive() {
     let centre = c.initial.at(0.0, 0.0);
     assert_eq!((centre.u, centre.v), (1.0, 1.0));
     assert!(centre.rho < 0.5, "the core is rarefied: {centre:?}");
-    let params = RunParams2d {
+    let params = RunParams {
         t_end: 1.0,
         ..c.params(FluxName::Kaniel)
     };

@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::error::{KfvsError, Result};
 use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
@@ -30,12 +30,12 @@ use crate::grid::{Grid, State};
 use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
 use crate::particles::sampling::PointTables;
 use crate::particles::{CellKinds, ParticleParams, ParticleStats};
-use crate::solver::{Failure, RunParams, RunResult};
+use crate::time_loop::{Mesh, RunParams, RunResult};
 
 /// A finished particle or hybrid run.
 #[derive(Debug, Clone)]
 pub struct ParticleRun {
-    pub result: RunResult,
+    pub result: RunResult<Grid>,
     pub stats: ParticleStats,
 }
 
@@ -66,18 +66,32 @@ pub fn run_particles(
     gas: Gas,
     grid: Grid,
     initial: &[Primitive],
-    params: &RunParams,
+    params: &RunParams<Boundaries>,
     particles: &ParticleParams,
     kinds: &CellKinds,
 ) -> Result<ParticleRun> {
     if particles.ppc < 1 {
         return Err(KfvsError::invalid("ppc", particles.ppc, "at least 1"));
     }
+    params.boundaries.validate()?;
+    if let Some(side) = [params.boundaries.left, params.boundaries.right]
+        .into_iter()
+        .find(|side| side.name().is_none())
+    {
+        return Err(KfvsError::invalid(
+            "boundary",
+            side.spec().to_string(),
+            format!(
+                "{} for particle cells in 1D (inflow ends are finite-volume only)",
+                Side::<Primitive>::NAMES
+            ),
+        ));
+    }
     struct Particles<'a> {
         gas: Gas,
         grid: Grid,
         initial: &'a [Primitive],
-        params: &'a RunParams,
+        params: &'a RunParams<Boundaries>,
         particles: &'a ParticleParams,
         kinds: &'a CellKinds,
     }
@@ -164,21 +178,23 @@ fn fold(mut t: i64, n: i64, b: Boundaries) -> Option<(usize, f64)> {
     loop {
         if t < 0 {
             match b.left {
-                Boundary::Transmissive => return None,
-                Boundary::Periodic => t += n,
-                Boundary::Reflective => {
+                Side::Transmissive => return None,
+                Side::Periodic => t += n,
+                Side::Reflective => {
                     t = -1 - t;
                     sign = -sign;
                 }
+                Side::Inflow(_) | Side::Split(_) => unreachable!("refused by run_particles"),
             }
         } else if t >= n {
             match b.right {
-                Boundary::Transmissive => return None,
-                Boundary::Periodic => t -= n,
-                Boundary::Reflective => {
+                Side::Transmissive => return None,
+                Side::Periodic => t -= n,
+                Side::Reflective => {
                     t = 2 * n - 1 - t;
                     sign = -sign;
                 }
+                Side::Inflow(_) | Side::Split(_) => unreachable!("refused by run_particles"),
             }
         } else {
             return Some((t as usize, sign));
@@ -232,12 +248,12 @@ fn step<S: Splitting>(
         bins.fill(0.0);
         let j = s as i64 - r as i64;
         let inside = if j < 0 {
-            if boundaries.left != Boundary::Transmissive {
+            if boundaries.left != Side::Transmissive {
                 return EmitInfo::default();
             }
             0
         } else if j >= n as i64 {
-            if boundaries.right != Boundary::Transmissive {
+            if boundaries.right != Side::Transmissive {
                 return EmitInfo::default();
             }
             n - 1
@@ -316,7 +332,7 @@ fn time_loop<S: Splitting>(
     gas: Gas,
     grid: Grid,
     initial: &[Primitive],
-    params: &RunParams,
+    params: &RunParams<Boundaries>,
     particles: &ParticleParams,
     kinds: &CellKinds,
 ) -> ParticleRun {
@@ -343,7 +359,7 @@ fn time_loop<S: Splitting>(
     let mut measured = measure(&old, gas, kinds, speed_coefficient);
     let mut failure = measured
         .bad_cell
-        .map(|c| Failure::at(&old, gas, grid, c, 0, 0.0));
+        .map(|c| grid.non_physical(gas, &old, [c], 0, 0.0));
     while failure.is_none() && t < params.t_end && steps < max_steps {
         if measured.max_speed <= 0.0 {
             // Everything is vacuum or at rest and cold: nothing moves any more.
@@ -384,7 +400,7 @@ fn time_loop<S: Splitting>(
         let t_new = if last { params.t_end } else { t + dt };
         measured = measure(&new, gas, kinds, speed_coefficient);
         if let Some(c) = measured.bad_cell {
-            failure = Some(Failure::at(&new, gas, grid, c, steps + 1, t_new));
+            failure = Some(grid.non_physical(gas, &new, [c], steps + 1, t_new));
             break;
         }
         stats.empty_cell_events += measured.empty as u64;
@@ -417,14 +433,14 @@ mod tests {
     #[test]
     fn folding_of_each_boundary() {
         let b = |l, r| Boundaries { left: l, right: r };
-        let p = b(Boundary::Periodic, Boundary::Periodic);
+        let p = b(Side::Periodic, Side::Periodic);
         assert_eq!(fold(-1, 10, p), Some((9, 1.0)));
         assert_eq!(fold(11, 10, p), Some((1, 1.0)));
-        let w = b(Boundary::Reflective, Boundary::Reflective);
+        let w = b(Side::Reflective, Side::Reflective);
         assert_eq!(fold(-1, 10, w), Some((0, -1.0)));
         assert_eq!(fold(-3, 10, w), Some((2, -1.0)));
         assert_eq!(fold(12, 10, w), Some((7, -1.0)));
-        let o = b(Boundary::Transmissive, Boundary::Reflective);
+        let o = b(Side::Transmissive, Side::Reflective);
         assert_eq!(fold(-1, 10, o), None);
         assert_eq!(fold(5, 10, o), Some((5, 1.0)));
     }

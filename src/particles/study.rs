@@ -10,7 +10,7 @@
 //! `cargo test --release -- --ignored particle_noise_table --nocapture`.
 
 use crate::analysis::l1_errors;
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::cases;
 use crate::error::Result;
 use crate::flux::FluxName;
@@ -18,8 +18,9 @@ use crate::gas::Gas;
 use crate::grid::Grid;
 use crate::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
 use crate::riemann::ExactRiemann;
-use crate::solver::{run, RunParams};
+use crate::solver::run;
 use crate::study::fitted_rate;
+use crate::time_loop::RunParams;
 
 /// One point of the study.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -42,7 +43,7 @@ pub struct SeedReference {
     pub fv_to_exact: f64,
     exact: Vec<crate::gas::Primitive>,
     initial: Vec<crate::gas::Primitive>,
-    params: RunParams,
+    params: RunParams<Boundaries>,
 }
 
 impl SeedReference {
@@ -55,7 +56,7 @@ impl SeedReference {
             flux,
             cfl,
             problem.t_end,
-            Boundaries::both(Boundary::Transmissive),
+            Boundaries::both(Side::Transmissive),
         );
         let fv = run(gas, grid, &initial, &params).primitives();
         let exact = ExactRiemann::new(gas, problem.left, problem.right)

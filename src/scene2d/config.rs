@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::boundary::{BoundarySpec, Side, SidesSpec};
 use crate::config::{line_of, line_of_key, read_toml, FluxList, OrderList, Origin, SchemeFile};
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
@@ -28,7 +29,7 @@ use crate::two_d::cases::{self, Case2d};
 use crate::two_d::field::Field;
 use crate::two_d::output::{line_cut, Cut};
 use crate::two_d::regions::{self, Region, StateSpec};
-use crate::two_d::{Boundaries2d, Primitive2d, Segment, Side, State2d};
+use crate::two_d::{Boundaries2d, State2d};
 
 /// Keys that only a 1D scene has.
 pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain", "particle_regions"];
@@ -45,55 +46,6 @@ pub const KEYS_2D: &[&str] = &[
     "background",
     "region",
 ];
-
-/// One side in a file: `"transmissive"`, `"reflective"`, `"periodic"`, or
-/// `{ inflow = [rho, u, v, p] }`.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(untagged)]
-pub enum SideSpec {
-    Name(String),
-    Inflow { inflow: [f64; 4] },
-}
-
-impl SideSpec {
-    fn side(&self, what: &str) -> Result<Side> {
-        match self {
-            SideSpec::Name(n) => match n.trim().to_ascii_lowercase().as_str() {
-                "transmissive" | "outflow" => Ok(Side::Transmissive),
-                "reflective" | "wall" => Ok(Side::Reflective),
-                "periodic" => Ok(Side::Periodic),
-                _ => Err(KfvsError::invalid(
-                    what,
-                    format!("{n:?}"),
-                    "transmissive, reflective, periodic, or { inflow = [rho, u, v, p] }",
-                )),
-            },
-            SideSpec::Inflow {
-                inflow: [rho, u, v, p],
-            } => {
-                let ok = rho.is_finite() && *rho > 0.0 && p.is_finite() && *p > 0.0;
-                if !(ok && u.is_finite() && v.is_finite()) {
-                    return Err(KfvsError::invalid(
-                        what,
-                        format!("inflow = [{rho}, {u}, {v}, {p}]"),
-                        "an inflow state [rho, u, v, p] with finite values, rho > 0 and p > 0",
-                    ));
-                }
-                Ok(Side::Inflow(Primitive2d::new(*rho, *u, *v, *p)))
-            }
-        }
-    }
-}
-
-/// The `[boundary]` table of a 2D scene: all four sides or none.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct SidesSpec {
-    pub left: Option<SideSpec>,
-    pub right: Option<SideSpec>,
-    pub bottom: Option<SideSpec>,
-    pub top: Option<SideSpec>,
-}
 
 /// The keys of a 2D scene file.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -121,7 +73,7 @@ pub struct Scene2dFile {
     pub flux: Option<FluxList>,
     pub order: Option<OrderList>,
     pub limiter: Option<String>,
-    pub boundary: Option<SidesSpec>,
+    pub boundary: Option<BoundarySpec>,
     pub threads: Option<usize>,
     pub out: Option<PathBuf>,
     pub mode: Option<String>,
@@ -160,7 +112,7 @@ pub struct Scene2d {
     pub flux: Vec<FluxName>,
     pub order: Vec<u8>,
     pub limiter: LimiterName,
-    pub boundary: SidesSpec,
+    pub boundary: BoundarySpec,
     pub threads: usize,
     pub out: PathBuf,
     pub mode: Mode,
@@ -287,19 +239,11 @@ pub fn scene_dim(path: &Path) -> Result<u8> {
             ))
         }
     };
-    let boundary_is_table = matches!(table.get("boundary"), Some(toml::Value::Table(_)));
-    let boundary_is_text = matches!(table.get("boundary"), Some(toml::Value::String(_)));
     if dim == 2 {
         if let Some(k) = KEYS_1D.iter().find(|k| table.contains_key(**k)) {
             return Err(with(
                 k,
-                format!("{k} is a 1D key and this scene has dim = 2: a 2D scene takes nx, ny, a [boundary] table of left, right, bottom, top, and a 2D case ({})", cases::CASES_2D.join(", ")),
-            ));
-        }
-        if boundary_is_text {
-            return Err(with(
-                "boundary",
-                "boundary = \"...\" is the 1D form and this scene has dim = 2: give a [boundary] table with left, right, bottom and top".into(),
+                format!("{k} is a 1D key and this scene has dim = 2: a 2D scene takes nx, ny, a boundary for all sides or a [boundary] table of left, right, bottom, top, and a 2D case ({})", cases::CASES_2D.join(", ")),
             ));
         }
     } else {
@@ -307,12 +251,6 @@ pub fn scene_dim(path: &Path) -> Result<u8> {
             return Err(with(
                 k,
                 format!("{k} is a 2D key and this scene is 1D: add dim = 2 (with a 2D case) or remove {k}"),
-            ));
-        }
-        if boundary_is_table {
-            return Err(with(
-                "boundary",
-                "a [boundary] table of sides is the 2D form and this scene is 1D: add dim = 2 or write boundary = \"transmissive\" (or LEFT,RIGHT)".into(),
             ));
         }
     }
@@ -487,7 +425,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
         flux: vec![FluxName::Kaniel],
         order: vec![1],
         limiter: LimiterName::VanLeer,
-        boundary: SidesSpec::default(),
+        boundary: BoundarySpec::Sides(SidesSpec::default()),
         threads: DEFAULT_THREADS_2D,
         out: default_out.to_path_buf(),
         mode: Mode::Fv,
@@ -598,35 +536,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
                 .ok_or_else(|| KfvsError::invalid(name("limiter"), lim, LimiterName::VALID))?;
         }
         if let Some(b) = &l.boundary {
-            let missing: Vec<&str> = [
-                ("left", &b.left),
-                ("right", &b.right),
-                ("bottom", &b.bottom),
-                ("top", &b.top),
-            ]
-            .iter()
-            .filter(|(_, v)| v.is_none())
-            .map(|(k, _)| *k)
-            .collect();
-            if !missing.is_empty() {
-                return Err(KfvsError::invalid(
-                    name("boundary"),
-                    format!("a table without {}", missing.join(", ")),
-                    "all four sides: left, right, bottom and top (transmissive, reflective, periodic or { inflow = [rho, u, v, p] })",
-                ));
-            }
-            let side = |k: &str, v: &Option<SideSpec>| {
-                v.as_ref()
-                    .expect("checked above")
-                    .side(&format!("{}.{k}", name("boundary")))
-            };
-            s.boundaries = Boundaries2d {
-                left: side("left", &b.left)?,
-                right: side("right", &b.right)?,
-                bottom: side("bottom", &b.bottom)?,
-                top: side("top", &b.top)?,
-            };
-            s.boundaries.validate()?;
+            s.boundaries = Boundaries2d::of_spec(b, &name("boundary"))?;
             s.boundaries_from_case = false;
         }
         if let Some(t) = l.threads {
@@ -744,47 +654,8 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             ));
         }
     }
-    s.boundary = SidesSpec::of(&s.boundaries);
+    s.boundary = s.boundaries.spec();
     Ok(s)
-}
-
-impl SideSpec {
-    /// How `side` is written in `config.toml` (a split side, which only
-    /// cases define, as a description).
-    fn of(side: Side) -> Self {
-        let segment = |g: Segment| match g {
-            Segment::Transmissive => "transmissive".to_string(),
-            Segment::Reflective => "reflective".to_string(),
-            Segment::Inflow(w) => format!("inflow [{}, {}, {}, {}]", w.rho, w.u, w.v, w.p),
-        };
-        match side {
-            Side::Transmissive => SideSpec::Name("transmissive".into()),
-            Side::Reflective => SideSpec::Name("reflective".into()),
-            Side::Periodic => SideSpec::Name("periodic".into()),
-            Side::Inflow(w) => SideSpec::Inflow {
-                inflow: [w.rho, w.u, w.v, w.p],
-            },
-            Side::Split(split) => SideSpec::Name(format!(
-                "split at {} + {} t: {} before, {} after",
-                split.at,
-                split.speed,
-                segment(split.before),
-                segment(split.after)
-            )),
-        }
-    }
-}
-
-impl SidesSpec {
-    /// The effective sides, for `config.toml`.
-    fn of(b: &Boundaries2d) -> Self {
-        Self {
-            left: Some(SideSpec::of(b.left)),
-            right: Some(SideSpec::of(b.right)),
-            bottom: Some(SideSpec::of(b.bottom)),
-            top: Some(SideSpec::of(b.top)),
-        }
-    }
 }
 
 /// Memory available to this process: `MemAvailable` of /proc/meminfo, or

@@ -22,8 +22,9 @@ use crate::gas::Gas;
 use crate::output::{prepare_dir, write_text, TotalsChange};
 use crate::particles::Mode;
 use crate::scheme::Order;
+use crate::time_loop::{Event, RunParams};
 use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
-use crate::two_d::{image, Event2d, Grid2d, ParticleParams2d, RunParams2d, State2d};
+use crate::two_d::{image, Grid2d, ParticleParams2d, State2d};
 
 /// The record of one method's 2D run in `summary.json`.
 #[derive(Debug, Clone, Serialize)]
@@ -242,21 +243,21 @@ fn run_method(
     let mut snapshots = Vec::new();
     let mut vti_files: Vec<(f64, String)> = Vec::new();
     let mut progress = Progress::new(&method, scene.t_end, cells);
-    let mut params = RunParams2d {
+    let mut params = RunParams {
         threads: scene.threads,
-        ..RunParams2d::new(flux, scene.cfl, scene.t_end, scene.boundaries)
+        ..RunParams::new(flux, scene.cfl, scene.t_end, scene.boundaries)
     };
     if order == Order::Second {
         params = params.second_order(scene.limiter);
     }
-    let mut on_event = |e: Event2d<'_>| -> Result<()> {
+    let mut on_event = |e: Event<'_, State2d>| -> Result<()> {
         match e {
-            Event2d::Progress {
+            Event::Progress {
                 steps,
                 t,
                 wall_seconds,
             } => progress.update(steps, t, wall_seconds),
-            Event2d::Snapshot { index, t, state } => {
+            Event::Snapshot { index, t, state } => {
                 let stem = format!("{method}-{index:04}");
                 write_state(scene, &snapshot_dir, &stem, gas, &grid, state, t)?;
                 snapshots.push(t);

@@ -528,7 +528,7 @@ mod tests {
             })
             .collect();
         let mut old = State::from_primitive(gas, &cells);
-        crate::boundary::Boundaries::both(crate::boundary::Boundary::Transmissive).fill(&mut old);
+        crate::boundary::Boundaries::both(crate::boundary::Side::Transmissive).fill(gas, &mut old);
         let measure = Measure {
             gamma_minus_1: gas.gamma - 1.0,
             speed_coefficient: 3.0,

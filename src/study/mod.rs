@@ -18,10 +18,13 @@ pub mod vortex2d;
 pub use scenario::Scenario;
 
 use crate::analysis::{l1_errors, L1Errors};
+use crate::boundary::Boundaries;
 use crate::driver::method_label;
 use crate::flux::FluxName;
+use crate::grid::Grid;
 use crate::scheme::{LimiterName, Order};
-use crate::solver::{self, RunParams, RunResult};
+use crate::solver;
+use crate::time_loop::{RunParams, RunResult};
 
 /// A numerical method: flux, order and (at second order) limiter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,7 +40,7 @@ impl Method {
         method_label(self.flux, self.order)
     }
 
-    pub fn params(&self, s: &Scenario, cfl: f64) -> RunParams {
+    pub fn params(&self, s: &Scenario, cfl: f64) -> RunParams<Boundaries> {
         RunParams {
             order: self.order,
             limiter: self.limiter,
@@ -79,7 +82,12 @@ pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
 
 /// One run of a method on a scenario, with its errors against the exact
 /// solution when it is known and the run succeeded.
-pub fn run_once(s: &Scenario, m: &Method, n: usize, cfl: f64) -> (RunResult, Option<L1Errors>) {
+pub fn run_once(
+    s: &Scenario,
+    m: &Method,
+    n: usize,
+    cfl: f64,
+) -> (RunResult<Grid>, Option<L1Errors>) {
     let grid = s.grid(n);
     let r = solver::run(s.gas(), grid, &s.initial_cells(&grid), &m.params(s, cfl));
     let errors = match (&r.failure, s.exact(&grid)) {

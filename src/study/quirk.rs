@@ -24,8 +24,10 @@ use crate::error::{KfvsError, Result};
 use crate::output::prepare_dir;
 use crate::plot::{draw_png, Figure, Series, Style};
 use crate::scheme::Order;
+use crate::time_loop::RunParams;
 use crate::two_d::reference::{odd_even_history, OddEven};
-use crate::two_d::{Case2d, RunParams2d};
+use crate::two_d::Boundaries2d;
+use crate::two_d::Case2d;
 
 /// One sample of one method: a row of `quirk.csv`.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -57,8 +59,8 @@ impl QuirkRun {
 }
 
 /// The run parameters of `method` on `case` at `cfl`.
-pub fn params(case: &Case2d, method: &Method, cfl: f64) -> RunParams2d {
-    let p = RunParams2d {
+pub fn params(case: &Case2d, method: &Method, cfl: f64) -> RunParams<Boundaries2d> {
+    let p = RunParams {
         cfl,
         ..case.params(method.flux)
     };

@@ -26,12 +26,13 @@
 //!   slowly moving shock of Jin & Liu, J. Comput. Phys. 126, 1996), x0 = 0.2,
 //!   t = 4.
 
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::cases::{self, RiemannProblem};
 use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
 use crate::riemann::ExactRiemann;
-use crate::solver::{self, RunParams};
+use crate::solver;
+use crate::time_loop::RunParams;
 
 /// How the initial data are given.
 #[derive(Debug, Clone, Copy)]
@@ -106,7 +107,7 @@ fn riemann(name: &str, p: RiemannProblem) -> Scenario {
         gamma: p.gamma,
         domain: p.domain,
         t_end: p.t_end,
-        boundaries: Boundaries::both(Boundary::Transmissive),
+        boundaries: Boundaries::both(Side::Transmissive),
         initial: Initial::Riemann(p),
     }
 }
@@ -118,7 +119,7 @@ fn wave(name: &str, w: Wave) -> Scenario {
         gamma,
         domain: [0.0, 1.0],
         t_end: 1.0 / w.speed(gamma),
-        boundaries: Boundaries::both(Boundary::Periodic),
+        boundaries: Boundaries::both(Side::Periodic),
         initial: Initial::Wave(w),
     }
 }
@@ -209,7 +210,7 @@ pub fn find(name: &str) -> Option<Scenario> {
             gamma,
             domain: [0.0, 1.0],
             t_end: 0.038,
-            boundaries: Boundaries::both(Boundary::Reflective),
+            boundaries: Boundaries::both(Side::Reflective),
             initial: Initial::ThreeStates {
                 states: [
                     Primitive::new(1.0, 0.0, 1000.0),

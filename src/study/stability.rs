@@ -44,7 +44,7 @@ pub struct StabilityRow {
     pub status: Status,
     /// Steps completed.
     pub steps: usize,
-    /// Failure: the step and time that produced the bad state, and its cell.
+    /// NonPhysical<Grid>: the step and time that produced the bad state, and its cell.
     pub fail_step: Option<usize>,
     pub fail_t: Option<f64>,
     pub fail_cell: Option<usize>,
@@ -105,7 +105,7 @@ pub fn run(
                     overshoot_cell: None,
                 };
                 if let Some(f) = r.failure {
-                    let finite = f.rho.is_finite() && f.u.is_finite() && f.p.is_finite();
+                    let finite = f.rho.is_finite() && f.velocity[0].is_finite() && f.p.is_finite();
                     row.status = if finite {
                         Status::Negative
                     } else {
@@ -113,7 +113,7 @@ pub fn run(
                     };
                     row.fail_step = Some(f.step);
                     row.fail_t = Some(f.t);
-                    row.fail_cell = Some(f.cell);
+                    row.fail_cell = Some(f.cell[0]);
                 } else {
                     let cells = r.primitives();
                     let (o_rho, c_rho) = overshoot(cells.iter().map(|w| w.rho), rho_lo, rho_hi);

@@ -29,7 +29,8 @@ use crate::error::{KfvsError, Result};
 use crate::output::prepare_dir;
 use crate::plot::{draw_png, Figure, Series, Style};
 use crate::scheme::Order;
-use crate::two_d::{run2d, Case2d, Initial2d, RunParams2d};
+use crate::time_loop::RunParams;
+use crate::two_d::{run2d, Case2d, Initial2d};
 
 /// The default end time of `order` (module doc).
 pub fn default_t_end(order: Order) -> f64 {
@@ -80,7 +81,7 @@ pub fn run(
     let mut done = 0;
     for m in methods {
         let t_end = t_end.unwrap_or_else(|| default_t_end(m.order));
-        let mut params = RunParams2d {
+        let mut params = RunParams {
             cfl,
             t_end,
             ..case.params(m.flux)

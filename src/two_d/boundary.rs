@@ -1,102 +1,44 @@
-//! Boundary conditions of the 2D grid, one per side, applied by filling the
-//! two ghost layers before each step (as in 1D, Toro sec. 6.3.3):
-//!
-//! - `Transmissive`: ghost = nearest interior cell of its row or column;
-//! - `Reflective`: ghost at distance `d` mirrors interior cell `d - 1` with the
-//!   momentum normal to the wall reversed (a solid wall);
-//! - `Periodic`: ghosts wrap around; must be chosen on both opposite sides;
-//! - `Inflow`: ghosts hold a fixed primitive state (supersonic inflow);
-//! - `Split`: one kind of boundary before a point of the side and another
-//!   after it, the point moving at a fixed speed (Woodward and Colella's double
-//!   Mach reflection, J. Comput. Phys. 54, 1984: the bottom is post-shock inflow
-//!   for `x < 1/6` and a wall beyond; the top follows the incident shock,
-//!   `x_s(t) = 1/6 + (1 + 20 t)/sqrt(3)`). A ghost takes the segment of its own
-//!   centre's coordinate along the side.
+//! The ghost layers of a 2D grid from one [`Side`] per side (the kinds and
+//! their rules in [`crate::boundary`], shared with 1D).
 //!
 //! The x ghost columns are filled for the interior rows first, then the y ghost
 //! rows over the whole stored width, so corners are defined (the unsplit
-//! first-order update does not read them).
+//! first-order update does not read them). A split side gives each ghost the
+//! segment of its own centre's coordinate along the side.
 
 use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d, GHOSTS};
+use crate::boundary::{check_periodic_pair, BoundarySpec, InflowState, Side, SidesSpec};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Side {
-    Transmissive,
-    Reflective,
-    Periodic,
-    Inflow(Primitive2d),
-    Split(Split),
-}
-
-/// A boundary that is one [`Segment`] before the point `at + speed t` of its
-/// side (coordinate x on the bottom and top, y on the left and right) and
-/// another after it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Split {
-    pub at: f64,
-    pub speed: f64,
-    pub before: Segment,
-    pub after: Segment,
-}
-
-/// The kinds of boundary a [`Split`] side is made of.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Segment {
-    Transmissive,
-    Reflective,
-    Inflow(Primitive2d),
-}
-
-impl Segment {
-    fn side(self) -> Side {
-        match self {
-            Segment::Transmissive => Side::Transmissive,
-            Segment::Reflective => Side::Reflective,
-            Segment::Inflow(w) => Side::Inflow(w),
+impl InflowState for Primitive2d {
+    const LAYOUT: &'static str = "[rho, u, v, p]";
+    fn from_values(values: &[f64]) -> Option<Self> {
+        match values {
+            &[rho, u, v, p] => Some(Primitive2d::new(rho, u, v, p)),
+            _ => None,
         }
     }
-}
-
-impl Side {
-    /// The plain boundary that applies at coordinate `s` along the side at time `t`.
-    #[inline]
-    fn at(self, s: f64, t: f64) -> Side {
-        match self {
-            Side::Split(split) if s < split.at + split.speed * t => split.before.side(),
-            Side::Split(split) => split.after.side(),
-            plain => plain,
-        }
+    fn values(&self) -> Vec<f64> {
+        vec![self.rho, self.u, self.v, self.p]
     }
-
-    /// Inflow states of this side.
-    fn inflows(self) -> Vec<Primitive2d> {
-        match self {
-            Side::Inflow(w) => vec![w],
-            Side::Split(split) => [split.before, split.after]
-                .into_iter()
-                .filter_map(|seg| match seg {
-                    Segment::Inflow(w) => Some(w),
-                    _ => None,
-                })
-                .collect(),
-            _ => vec![],
-        }
+    fn is_admissible(&self) -> bool {
+        let finite = self.rho.is_finite() && self.p.is_finite();
+        finite && self.rho > 0.0 && self.p > 0.0 && self.u.is_finite() && self.v.is_finite()
     }
 }
 
 /// The boundaries of the four sides.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Boundaries2d {
-    pub left: Side,
-    pub right: Side,
-    pub bottom: Side,
-    pub top: Side,
+    pub left: Side<Primitive2d>,
+    pub right: Side<Primitive2d>,
+    pub bottom: Side<Primitive2d>,
+    pub top: Side<Primitive2d>,
 }
 
 impl Boundaries2d {
-    pub const fn all(side: Side) -> Self {
+    pub const fn all(side: Side<Primitive2d>) -> Self {
         Self {
             left: side,
             right: side,
@@ -105,43 +47,57 @@ impl Boundaries2d {
         }
     }
 
-    /// Periodic sides come in opposite pairs; inflow states must be admissible.
+    /// Periodic sides come in opposite pairs; split points are finite and
+    /// inflow states admissible.
     pub fn validate(&self) -> Result<()> {
-        let periodic = |s: Side| s == Side::Periodic;
-        for (name, a, b) in [
-            ("left/right", self.left, self.right),
-            ("bottom/top", self.bottom, self.top),
-        ] {
-            if periodic(a) != periodic(b) {
-                return Err(KfvsError::invalid(
-                    format!("{name} boundaries"),
-                    format!("{a:?}/{b:?}"),
-                    "periodic on both opposite sides or on neither",
-                ));
-            }
-        }
+        check_periodic_pair("left/right", self.left, self.right)?;
+        check_periodic_pair("bottom/top", self.bottom, self.top)?;
         for side in [self.left, self.right, self.bottom, self.top] {
-            if let Side::Split(split) = side {
-                if !(split.at.is_finite() && split.speed.is_finite()) {
-                    return Err(KfvsError::invalid(
-                        "split boundary",
-                        format!("at = {}, speed = {}", split.at, split.speed),
-                        "finite numbers",
-                    ));
-                }
-            }
-            for w in side.inflows() {
-                let ok = w.rho > 0.0 && w.p > 0.0 && w.u.is_finite() && w.v.is_finite();
-                if !ok || !w.rho.is_finite() || !w.p.is_finite() {
-                    return Err(KfvsError::invalid(
-                        "inflow state",
-                        format!("{w:?}"),
-                        "finite with rho > 0 and p > 0",
-                    ));
-                }
-            }
+            side.validate()?;
         }
         Ok(())
+    }
+
+    /// The boundaries of a scene's `boundary` key: one name for all four
+    /// sides, or a table of all four (see [`BoundarySpec`]).
+    pub fn of_spec(spec: &BoundarySpec, what: &str) -> Result<Self> {
+        let b = match spec {
+            BoundarySpec::Name(text) => match Side::parse(text) {
+                Some(side) => Self::all(side),
+                None => {
+                    return Err(KfvsError::invalid(
+                        what,
+                        format!("{text:?}"),
+                        format!(
+                        "one of {} for all four sides, or a table of left, right, bottom and top",
+                        Side::<Primitive2d>::NAMES
+                    ),
+                    ))
+                }
+            },
+            BoundarySpec::Sides(sides) => {
+                let s = sides.sides(what, &["left", "right", "bottom", "top"])?;
+                Self {
+                    left: s[0],
+                    right: s[1],
+                    bottom: s[2],
+                    top: s[3],
+                }
+            }
+        };
+        b.validate()?;
+        Ok(b)
+    }
+
+    /// How the boundaries are written in `config.toml`: the table of all
+    /// four sides.
+    pub fn spec(&self) -> BoundarySpec {
+        BoundarySpec::Sides(SidesSpec {
+            left: Some(self.left.spec()),
+            right: Some(self.right.spec()),
+            bottom: Some(self.bottom.spec()),
+            top: Some(self.top.spec()),
+        })
     }
 
     /// Fill the ghost layers of `s` (on `grid`) at time `t`.
@@ -221,7 +177,7 @@ impl Boundaries2d {
 fn side_fill(
     gas: Gas,
     s: &mut State2d,
-    side: Side,
+    side: Side<Primitive2d>,
     ghost: usize,
     periodic_src: usize,
     nearest: usize,

@@ -18,14 +18,17 @@
 //! Wendroff, SIAM J. Sci. Comput. 25, 2003), quadrants numbered
 //! counter-clockwise from the upper right around `(1/2, 1/2)` on `[0, 1]^2`.
 
-use super::boundary::{Boundaries2d, Segment, Side, Split};
+use super::boundary::Boundaries2d;
+
 use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
-use super::solver::RunParams2d;
+use crate::boundary::{Segment, Side, Split};
+
 use super::vortex::IsentropicVortex;
 use crate::config::DEFAULT_CFL;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
+use crate::time_loop::RunParams;
 
 /// The names of the built-in 2D cases, in catalogue order.
 pub const CASES_2D: &[&str] = &[
@@ -246,8 +249,8 @@ impl Case2d {
 
     /// First-order parameters of a run of this case with `flux` at the case's
     /// CFL number and end time (one thread).
-    pub fn params(&self, flux: FluxName) -> RunParams2d {
-        RunParams2d::new(flux, self.cfl(), self.t_end, self.boundaries)
+    pub fn params(&self, flux: FluxName) -> RunParams<Boundaries2d> {
+        RunParams::new(flux, self.cfl(), self.t_end, self.boundaries)
     }
 }
 

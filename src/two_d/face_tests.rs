@@ -9,7 +9,7 @@ use super::scheme::{advance, Measure2d};
 use super::tests::{assert_rows_are_the_lane, lopsided, profile, Along, Method, MethodParams};
 use super::vortex::IsentropicVortex;
 use super::*;
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::grid::State;
@@ -64,7 +64,7 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
             top: along_side,
         },
     };
-    let lane_b = Boundaries::both(Boundary::Transmissive);
+    let lane_b = Boundaries::both(Side::Transmissive);
     let measure = Measure {
         gamma_minus_1: gas.gamma - 1.0,
         speed_coefficient: 3.0,
@@ -81,7 +81,7 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
     let mut fallbacks = (0u64, 0u64);
     for step in 0..30 {
         let parallel = step % 2 == 0;
-        lane_b.fill(&mut lane);
+        lane_b.fill(gas, &mut lane);
         boundaries.fill(gas, &grid, 0.0, &mut plane);
         let dt_dx = 0.4 / measure.state(&lane).max_speed;
         // dt = dt_dx (dx = 1/120 would do as well: no flux here uses dt).
@@ -95,7 +95,7 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
         );
         if second {
             let a = scheme1d::advance(k1, &measure, &lane, None, &mut lane_stage, step1, 1);
-            lane_b.fill(&mut lane_stage);
+            lane_b.fill(gas, &mut lane_stage);
             let b = scheme1d::advance(
                 k1,
                 &measure,

@@ -10,9 +10,8 @@
 //!   kinetic and Godunov, first order and MUSCL second order;
 //! - [`faces`]: the face-based unsplit update generic over a face kernel
 //!   (second order with SSP-RK2, the Godunov flux);
-//! - [`solver`]: the time loops (time step, admissibility once per step or
-//!   stage, clean stop on a non-physical state);
-//! - [`observe`]: snapshots at fixed times and progress events of a running loop;
+//! - [`solver`]: the band kernel and the face update as steppers of the one
+//!   time loop ([`crate::time_loop`]), and what a 2D run validates;
 //! - [`particles`]: particle mode in 2D (the kinetic scheme as free-flying
 //!   particles, as the 1D particle mode);
 //! - [`field`]: the written quantities (`rho`, `u`, `v`, `p`, `T`, `mach`,
@@ -45,7 +44,6 @@ pub mod faces;
 pub mod field;
 pub mod grid;
 pub mod image;
-pub mod observe;
 pub mod output;
 pub mod particles;
 pub mod radial;
@@ -55,13 +53,12 @@ pub mod scheme;
 pub mod solver;
 pub mod vortex;
 
-pub use boundary::{Boundaries2d, Segment, Side, Split};
+pub use boundary::Boundaries2d;
 pub use cases::{case2d, Case2d, Initial2d, CASES_2D};
 pub use field::Field;
 pub use grid::{Grid2d, Primitive2d, State2d};
-pub use observe::{Event2d, Observer};
 pub use particles::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
-pub use solver::{run2d, run2d_observed, Failure2d, RunParams2d, RunResult2d};
+pub use solver::{run2d, run2d_observed};
 pub use vortex::{isentropic_vortex, IsentropicVortex};
 
 #[cfg(test)]

@@ -16,14 +16,17 @@
 //! All L1 measures are absolute (`sum |q - q_ref| * cell size`), as in
 //! [`crate::analysis`].
 
-use super::boundary::Side;
+use super::boundary::Boundaries2d;
+
 use super::cases::{Case2d, Initial2d};
 use super::grid::{Grid2d, Primitive2d, State2d};
 use super::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
-use super::solver::{run2d, RunParams2d};
+use super::solver::run2d;
+use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
 use crate::riemann::ExactRiemann;
+use crate::time_loop::RunParams;
 
 /// The cells of a line cut along the normal of a planar problem: for each,
 /// its signed distance `s` from the diaphragm along the normal and its
@@ -322,7 +325,7 @@ pub fn odd_even(gas: Gas, state: &State2d) -> OddEven {
 /// that stopped on a non-physical state.
 pub fn odd_even_history(
     case: &Case2d,
-    params: RunParams2d,
+    params: RunParams<Boundaries2d>,
     nx: usize,
     ny: usize,
     samples: usize,
@@ -348,7 +351,7 @@ pub fn odd_even_history(
     for k in 1..=samples {
         let t_end = case.t_end * k as f64 / samples as f64;
         let t_start = history.last().map_or(0.0, |h| h.0);
-        let piece = RunParams2d {
+        let piece = RunParams {
             t_end: t_end - t_start,
             ..params
         };

@@ -639,9 +639,10 @@ fn advance_with<S: Splitting>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::boundary::Side;
     use crate::flux::{Kaniel, Maxwell, SandersPrendergast};
     use crate::gas::Gas;
-    use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, Side};
+    use crate::two_d::{Boundaries2d, Grid2d, Primitive2d};
 
     /// Every compiled variant gives the same bits on a lopsided 2D state
     /// whose sizes cross the tile and band edges.

@@ -1,6 +1,5 @@
-//! The time loop of a 2D run: ghosts, time step, unsplit update,
-//! admissibility once per step (or stage), and a clean stop on a non-physical
-//! state.
+//! 2D runs: the unsplit updates as [`Stepper`]s of the one time loop
+//! ([`crate::time_loop`]), and what a 2D run validates before it starts.
 //!
 //! Time step (unsplit, so both directions share one CFL number):
 //! `dt = CFL / max_ij ( (|u| + k sqrt(T)) / dx + (|v| + k sqrt(T)) / dy )`
@@ -27,119 +26,56 @@
 //! same time step, as 1D does: SSP-RK2 has SSP coefficient 1, each stage is a
 //! forward-Euler step under the same condition. No positivity bound is claimed
 //! for the MUSCL stages beyond this; a face value that is not admissible falls
-//! back to zero slope (counted in [`RunResult2d::fallbacks`]), and a bad cell
+//! back to zero slope (counted in [`RunResult::fallbacks`]), and a bad cell
 //! after any stage stops the run cleanly.
 //!
 //! Which update runs (one `match` per run, monomorphized over flux x order x
 //! limiter): first-order kinetic splittings use the band kernel of
 //! [`super::scheme`] (the fast path); Godunov (either order) and second order
-//! use the face update of [`super::faces`] with a kernel of [`super::kernels`].
-//! Ghosts are filled at the step's time before the first stage and at `t + dt`
-//! before the second.
-
-use std::time::Instant;
+//! use the face update of [`super::faces`] with a kernel of [`crate::scheme::kernels`].
+//!
 
 use super::boundary::Boundaries2d;
 use super::faces::{FaceUpdate, Step2d};
-use super::grid::{Grid2d, Primitive2d, State2d};
-use super::observe::{Observer, Schedule};
+use super::grid::{Grid2d, State2d};
 use super::scheme::{advance, Measure2d};
 use crate::error::{KfvsError, Result};
-use crate::flux::{FluxName, SplitConstants, Splitting};
+use crate::flux::{SplitConstants, Splitting};
 use crate::gas::Gas;
-use crate::scheme::limiter::{LimiterName, Order};
 use crate::scheme::{with_kernel, FaceKernel, Kernel, KernelVisitor, Method};
+use crate::time_loop::{
+    self, Controls, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper,
+};
 
-/// Numerical parameters of one 2D run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunParams2d {
-    pub flux: FluxName,
-    pub cfl: f64,
-    pub t_end: f64,
-    pub boundaries: Boundaries2d,
-    /// First order (three-point) or second order (MUSCL + SSP-RK2).
-    pub order: Order,
-    /// Slope limiter of the second-order reconstruction.
-    pub limiter: LimiterName,
-    /// Threads for the update (1: no rayon at all).
-    pub threads: usize,
-    /// Stop after this many steps even before `t_end` (benchmarks).
-    pub max_steps: Option<usize>,
-}
+impl Mesh for Grid2d {
+    type State = State2d;
+    type Index = [usize; 2];
+    type Point = [f64; 2];
 
-impl RunParams2d {
-    /// First order, one thread, no step limit.
-    pub fn new(flux: FluxName, cfl: f64, t_end: f64, boundaries: Boundaries2d) -> Self {
-        Self {
-            flux,
-            cfl,
-            t_end,
-            boundaries,
-            order: Order::First,
-            limiter: LimiterName::VanLeer,
-            threads: 1,
-            max_steps: None,
+    fn non_physical(
+        &self,
+        gas: Gas,
+        s: &State2d,
+        [i, j]: [usize; 2],
+        step: usize,
+        t: f64,
+    ) -> NonPhysical<Grid2d> {
+        let w = s.get(i, j).primitive(gas);
+        NonPhysical {
+            step,
+            t,
+            cell: [i, j],
+            centre: [self.x(i), self.y(j)],
+            rho: w.rho,
+            velocity: [w.u, w.v],
+            p: w.p,
         }
     }
 }
 
-impl RunParams2d {
-    /// The same at second order with `limiter`.
-    pub fn second_order(self, limiter: LimiterName) -> Self {
-        Self {
-            order: Order::Second,
-            limiter,
-            ..self
-        }
-    }
-}
-
-/// Where and how a 2D run stopped on a non-physical state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Failure2d {
-    /// The step that produced the bad state (1-based).
-    pub step: usize,
-    /// Time the failed step would have reached.
-    pub t: f64,
-    /// First bad cell (row by row) and its centre.
-    pub i: usize,
-    pub j: usize,
-    pub x: f64,
-    pub y: f64,
-    /// Its (bad) primitive state.
-    pub state: Primitive2d,
-}
-
-impl std::fmt::Display for Failure2d {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let w = &self.state;
-        write!(
-            f,
-            "non-physical state at step {} (t = {:.6e}) in cell ({}, {}) (x = {:.6}, y = {:.6}): rho = {:.6e}, u = {:.6e}, v = {:.6e}, p = {:.6e}",
-            self.step, self.t, self.i, self.j, self.x, self.y, w.rho, w.u, w.v, w.p
-        )
-    }
-}
-
-/// The outcome of a 2D run: the last good state and how the run went.
-#[derive(Debug, Clone)]
-pub struct RunResult2d {
-    /// Last good state (ghosts filled for it).
-    pub state: State2d,
-    /// Time of `state`.
-    pub t: f64,
-    /// Completed steps.
-    pub steps: usize,
-    /// Wall time of the time loop (setup excluded).
-    pub wall_seconds: f64,
-    /// Interior (cell, direction) pairs, summed over stages, whose
-    /// second-order reconstruction fell back to zero slope (0 at first order).
-    pub fallbacks: u64,
-    pub failure: Option<Failure2d>,
-}
-
-/// Check what the 2D solver supports.
-fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &RunParams2d) -> Result<()> {
+/// Everything a run needs, checked before it starts (an error names the
+/// value and what is valid).
+fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &RunParams<Boundaries2d>) -> Result<()> {
     if p.flux.is_kinetic() && !(gas.gamma > 1.0 && gas.gamma <= 3.0) {
         return Err(KfvsError::invalid(
             "gamma",
@@ -170,34 +106,39 @@ fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &RunParams2d) -> Resu
             format!("the grid's {} x {} cells, at least 1 x 1", grid.nx, grid.ny),
         ));
     }
-    p.boundaries.validate()
+    p.boundaries.validate()?;
+    let measure = measure_of(gas, grid, p);
+    match measure.first_bad(initial) {
+        Some((i, j)) => Err(KfvsError::invalid(
+            "initial state",
+            format!("{:?} at cell ({i}, {j})", initial.get(i, j).primitive(gas)),
+            "finite with rho > 0 and p > 0 everywhere",
+        )),
+        None => Ok(()),
+    }
 }
 
-/// Run `params.flux` from `initial` until `t_end` (or `max_steps`), on a thread
-/// pool of `params.threads` when that is above 1. Bad parameters or a bad
-/// initial state are errors; a bad state during the run stops it with a
-/// [`Failure2d`] and the last good state.
+/// Run `params.flux` from `initial` until `t_end` (or `max_steps`), on a
+/// thread pool of `params.threads` when that is above 1. Bad input is an
+/// error; a bad state during the run stops it with a [`NonPhysical`] report.
 pub fn run2d(
     gas: Gas,
     grid: Grid2d,
     initial: State2d,
-    params: &RunParams2d,
-) -> Result<RunResult2d> {
+    params: &RunParams<Boundaries2d>,
+) -> Result<RunResult<Grid2d>> {
     run2d_with(gas, grid, initial, params, None, None)
 }
 
-/// [`run2d`] that lands on every multiple of `every` in time and hands the
-/// state there, and progress events, to `observer` ([`super::observe`]).
-/// Landing on a snapshot time cuts the step before it, so the steps differ
-/// from an unobserved run's only when `every` is given.
+/// [`run2d`] with snapshots every `every` and progress handed to `observer`.
 pub fn run2d_observed(
     gas: Gas,
     grid: Grid2d,
     initial: State2d,
-    params: &RunParams2d,
+    params: &RunParams<Boundaries2d>,
     every: Option<f64>,
-    observer: Observer<'_>,
-) -> Result<RunResult2d> {
+    observer: Observer<'_, State2d>,
+) -> Result<RunResult<Grid2d>> {
     run2d_with(gas, grid, initial, params, every, Some(observer))
 }
 
@@ -205,84 +146,68 @@ fn run2d_with(
     gas: Gas,
     grid: Grid2d,
     initial: State2d,
-    params: &RunParams2d,
+    params: &RunParams<Boundaries2d>,
     every: Option<f64>,
-    observer: Option<Observer<'_>>,
-) -> Result<RunResult2d> {
+    observer: Option<Observer<'_, State2d>>,
+) -> Result<RunResult<Grid2d>> {
     validate(gas, &grid, &initial, params)?;
-    let mut w = Watch {
-        schedule: Schedule::new(every, params.t_end),
-        observer,
-    };
-    if params.threads > 1 {
-        if let Ok(pool) = rayon::ThreadPoolBuilder::new()
-            .num_threads(params.threads)
-            .build()
-        {
-            return pool.install(|| by_flux(gas, grid, initial, params, &mut w));
-        }
-    }
-    by_flux(gas, grid, initial, params, &mut w)
-}
-
-/// The snapshot schedule and the observer of one run.
-struct Watch<'a> {
-    schedule: Schedule,
-    observer: Option<Observer<'a>>,
-}
-
-impl Watch<'_> {
-    fn after_step(&mut self, steps: usize, t: f64, state: &State2d) -> Result<()> {
-        self.schedule
-            .after_step(steps, t, state, &mut self.observer)
-    }
-}
-
-/// Run the method's monomorphized loop ([`with_kernel`], the one dispatch):
-/// the band kernel for first-order splittings, the face update otherwise.
-fn by_flux(
-    gas: Gas,
-    grid: Grid2d,
-    initial: State2d,
-    p: &RunParams2d,
-    w: &mut Watch<'_>,
-) -> Result<RunResult2d> {
-    struct Plane<'a, 'w> {
+    struct Plane<'a, 'o> {
         gas: Gas,
         grid: Grid2d,
         initial: State2d,
-        p: &'a RunParams2d,
-        w: &'a mut Watch<'w>,
+        p: &'a RunParams<Boundaries2d>,
+        controls: Controls,
+        observer: Option<Observer<'o, State2d>>,
+    }
+    impl Plane<'_, '_> {
+        fn run<St: Stepper<Mesh = Grid2d>>(self, mut stepper: St) -> Result<RunResult<Grid2d>> {
+            let outcome =
+                time_loop::run(&mut stepper, self.initial, &self.controls, self.observer)?;
+            Ok(outcome.into_result(self.p.flux, self.p.order, self.grid, self.gas))
+        }
+        fn plane(&self) -> Plane2d {
+            Plane2d {
+                gas: self.gas,
+                grid: self.grid,
+                measure: measure_of(self.gas, &self.grid, self.p),
+                boundaries: self.p.boundaries,
+                parallel: self.p.threads > 1,
+            }
+        }
     }
     impl KernelVisitor for Plane<'_, '_> {
-        type Output = Result<RunResult2d>;
+        type Output = Result<RunResult<Grid2d>>;
         fn kernel<K: Kernel>(self, kernel: &K) -> Self::Output {
-            face_loop(kernel, self.gas, self.grid, self.initial, self.p, self.w)
+            let update = FaceUpdate::new(kernel, self.grid.nx, self.grid.ny);
+            let plane = self.plane();
+            self.run(FaceStepper { plane, update })
         }
-        fn first_order_splitting<S: Splitting>(self, _gas: Gas) -> Self::Output {
-            time_loop::<S>(self.gas, self.grid, self.initial, self.p, self.w)
+        fn first_order_splitting<S: Splitting>(self, gas: Gas) -> Self::Output {
+            let plane = self.plane();
+            self.run(BandStepper::<S> {
+                plane,
+                constants: SplitConstants::new(gas),
+                splitting: std::marker::PhantomData,
+            })
         }
     }
     let method = Method {
-        flux: p.flux,
-        order: p.order,
-        limiter: p.limiter,
+        flux: params.flux,
+        order: params.order,
+        limiter: params.limiter,
     };
-    with_kernel(
+    let plane = Plane {
         gas,
-        method,
-        Plane {
-            gas,
-            grid,
-            initial,
-            p,
-            w,
-        },
-    )
+        grid,
+        initial,
+        p: params,
+        controls: Controls::of(params, every),
+        observer,
+    };
+    time_loop::with_threads(params.threads, || with_kernel(gas, method, plane))
 }
 
-/// The measurement of a run's states (rate of the time step, admissibility).
-fn measure_of(gas: Gas, grid: &Grid2d, p: &RunParams2d) -> Measure2d {
+fn measure_of(gas: Gas, grid: &Grid2d, p: &RunParams<Boundaries2d>) -> Measure2d {
     Measure2d {
         gamma_minus_1: gas.gamma - 1.0,
         speed_coefficient: p.flux.speed_coefficient(gas),
@@ -291,152 +216,98 @@ fn measure_of(gas: Gas, grid: &Grid2d, p: &RunParams2d) -> Measure2d {
     }
 }
 
-/// The initial state must be admissible everywhere.
-fn check_initial(gas: Gas, measure: &Measure2d, s: &State2d) -> Result<()> {
-    match measure.first_bad(s) {
-        Some((i, j)) => Err(KfvsError::invalid(
-            "initial state",
-            format!("{:?} at cell ({i}, {j})", s.get(i, j).primitive(gas)),
-            "finite with rho > 0 and p > 0 everywhere",
-        )),
-        None => Ok(()),
-    }
-}
-
-/// The failure report of the first bad cell of `s` (the slow path).
-fn failure_at(
-    gas: Gas,
-    grid: &Grid2d,
-    measure: &Measure2d,
-    s: &State2d,
-    step: usize,
-    t: f64,
-) -> Failure2d {
-    let (i, j) = measure.first_bad(s).expect("an inadmissible cell");
-    Failure2d {
-        step,
-        t,
-        i,
-        j,
-        x: grid.x(i),
-        y: grid.y(j),
-        state: s.get(i, j).primitive(gas),
-    }
-}
-
-/// The time loop of the face update with kernel `K`: forward Euler at first
-/// order, SSP-RK2 at second (ghosts of the stage filled at `t + dt`).
-fn face_loop<K: FaceKernel<f64>>(
-    kernel: &K,
+/// What both 2D steppers share: the grid, its boundaries and the measure.
+struct Plane2d {
     gas: Gas,
     grid: Grid2d,
-    initial: State2d,
-    p: &RunParams2d,
-    w: &mut Watch<'_>,
-) -> Result<RunResult2d> {
-    let measure = measure_of(gas, &grid, p);
-    check_initial(gas, &measure, &initial)?;
-    let mut old = initial;
-    p.boundaries.fill(gas, &grid, 0.0, &mut old);
-    let mut new = old.clone();
-    // The first stage of SSP-RK2; not allocated at first order.
-    let mut stage = match p.order {
-        Order::First => None,
-        Order::Second => Some(old.clone()),
+    measure: Measure2d,
+    boundaries: Boundaries2d,
+    parallel: bool,
+}
+
+/// The face update with kernel `K` (any flux, either order).
+struct FaceStepper<'k, K: FaceKernel<f64>> {
+    plane: Plane2d,
+    update: FaceUpdate<'k, K>,
+}
+
+/// The first-order band kernel of splitting `S` (the fast path).
+struct BandStepper<S> {
+    plane: Plane2d,
+    constants: SplitConstants,
+    splitting: std::marker::PhantomData<S>,
+}
+
+/// The parts of [`Stepper`] that do not depend on the update.
+macro_rules! plane_stepper {
+    () => {
+        type Mesh = Grid2d;
+        fn fill(&self, t: f64, s: &mut State2d) {
+            let p = &self.plane;
+            p.boundaries.fill(p.gas, &p.grid, t, s);
+        }
+        fn measure(&self, s: &State2d) -> f64 {
+            self.plane.measure.state(s)
+        }
+        fn time_step(&self, cfl: f64, rate: f64) -> f64 {
+            cfl / rate
+        }
+        fn non_physical(&self, s: &State2d, step: usize, t: f64) -> NonPhysical<Grid2d> {
+            let p = &self.plane;
+            let (i, j) = p.measure.first_bad(s).expect("an inadmissible cell");
+            p.grid.non_physical(p.gas, s, [i, j], step, t)
+        }
     };
-    let mut update = FaceUpdate::new(kernel, grid.nx, grid.ny);
-    let mut rate = measure.state(&old);
-    let (mut t, mut steps, mut fallbacks, mut failure) = (0.0f64, 0usize, 0u64, None);
-    let parallel = p.threads > 1;
-    let start = Instant::now();
-    while t < p.t_end && p.max_steps.is_none_or(|m| steps < m) {
-        let (dt, t_new) = w.schedule.clamp(t, p.cfl / rate);
+}
+
+impl<K: FaceKernel<f64>> Stepper for FaceStepper<'_, K> {
+    plane_stepper!();
+    fn stage(
+        &mut self,
+        input: &State2d,
+        base: Option<&State2d>,
+        out: &mut State2d,
+        dt: f64,
+    ) -> Stage {
+        let p = &self.plane;
         let step = Step2d {
             dt,
-            dt_dx: dt / grid.dx,
-            dt_dy: dt / grid.dy,
+            dt_dx: dt / p.grid.dx,
+            dt_dy: dt / p.grid.dy,
         };
-        let stats = match stage.as_mut() {
-            None => update.advance(&measure, &old, None, &mut new, step, parallel),
-            Some(stage) => {
-                let first = update.advance(&measure, &old, None, stage, step, parallel);
-                fallbacks += first.fallbacks;
-                if first.max_rate == f64::INFINITY {
-                    failure = Some(failure_at(gas, &grid, &measure, stage, steps + 1, t_new));
-                    break;
-                }
-                p.boundaries.fill(gas, &grid, t_new, stage);
-                update.advance(&measure, stage, Some(&old), &mut new, step, parallel)
-            }
-        };
-        fallbacks += stats.fallbacks;
-        if stats.max_rate == f64::INFINITY {
-            failure = Some(failure_at(gas, &grid, &measure, &new, steps + 1, t_new));
-            break;
+        let stats = self
+            .update
+            .advance(&p.measure, input, base, out, step, p.parallel);
+        Stage {
+            speed: stats.max_rate,
+            fallbacks: stats.fallbacks,
         }
-        std::mem::swap(&mut old, &mut new);
-        t = t_new;
-        p.boundaries.fill(gas, &grid, t, &mut old);
-        steps += 1;
-        rate = stats.max_rate;
-        w.after_step(steps, t, &old)?;
     }
-    Ok(RunResult2d {
-        state: old,
-        t,
-        steps,
-        wall_seconds: start.elapsed().as_secs_f64(),
-        fallbacks,
-        failure,
-    })
 }
 
-/// The first-order kinetic time loop on the band kernel (the fast path).
-fn time_loop<S: Splitting>(
-    gas: Gas,
-    grid: Grid2d,
-    initial: State2d,
-    p: &RunParams2d,
-    w: &mut Watch<'_>,
-) -> Result<RunResult2d> {
-    let constants = SplitConstants::new(gas);
-    let measure = measure_of(gas, &grid, p);
-    check_initial(gas, &measure, &initial)?;
-    let mut old = initial;
-    p.boundaries.fill(gas, &grid, 0.0, &mut old);
-    let mut new = old.clone();
-    let mut rate = measure.state(&old);
-    let (mut t, mut steps, mut failure) = (0.0f64, 0usize, None);
-    let parallel = p.threads > 1;
-    let start = Instant::now();
-    while t < p.t_end && p.max_steps.is_none_or(|m| steps < m) {
-        let (dt, t_new) = w.schedule.clamp(t, p.cfl / rate);
-        let new_rate = advance::<S>(
-            &constants,
-            &measure,
-            &old,
-            &mut new,
-            dt / grid.dx,
-            dt / grid.dy,
-            parallel,
+impl<S: Splitting> Stepper for BandStepper<S> {
+    plane_stepper!();
+    fn stage(
+        &mut self,
+        input: &State2d,
+        base: Option<&State2d>,
+        out: &mut State2d,
+        dt: f64,
+    ) -> Stage {
+        assert!(base.is_none(), "the band kernel is first order");
+        let p = &self.plane;
+        let rate = advance::<S>(
+            &self.constants,
+            &p.measure,
+            input,
+            out,
+            dt / p.grid.dx,
+            dt / p.grid.dy,
+            p.parallel,
         );
-        if new_rate == f64::INFINITY {
-            failure = Some(failure_at(gas, &grid, &measure, &new, steps + 1, t_new));
-            break;
+        Stage {
+            speed: rate,
+            fallbacks: 0,
         }
-        std::mem::swap(&mut old, &mut new);
-        t = t_new;
-        p.boundaries.fill(gas, &grid, t, &mut old);
-        steps += 1;
-        rate = new_rate;
-        w.after_step(steps, t, &old)?;
     }
-    Ok(RunResult2d {
-        state: old,
-        t,
-        steps,
-        wall_seconds: start.elapsed().as_secs_f64(),
-        fallbacks: 0,
-        failure,
-    })
 }

@@ -4,26 +4,27 @@
 use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
 use super::scheme::{advance, Measure2d};
 use super::*;
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::config::DEFAULT_CFL;
 use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::grid::State;
 use crate::scheme::{self as scheme1d, LimiterName, Measure, SplitKernel};
+use crate::time_loop::{RunParams, RunResult};
 
 pub(super) use crate::scheme::Method;
 
 /// The 2D run parameters of a method.
 pub(super) trait MethodParams {
-    fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams2d;
+    fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams<Boundaries2d>;
 }
 
 impl MethodParams for Method {
-    fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams2d {
-        RunParams2d {
+    fn params(self, cfl: f64, t_end: f64, b: Boundaries2d) -> RunParams<Boundaries2d> {
+        RunParams {
             order: self.order,
             limiter: self.limiter,
-            ..RunParams2d::new(self.flux, cfl, t_end, b)
+            ..RunParams::new(self.flux, cfl, t_end, b)
         }
     }
 }
@@ -102,7 +103,7 @@ fn consistent_with_1d<S: Splitting>(along: Along) {
     let mut lane_new = lane.clone();
     let mut plane_new = plane.clone();
     for step in 0..40 {
-        Boundaries::both(Boundary::Transmissive).fill(&mut lane);
+        Boundaries::both(Side::Transmissive).fill(gas, &mut lane);
         boundaries.fill(gas, &grid, 0.0, &mut plane);
         let dt_dx = 0.4 / measure.state(&lane).max_speed;
         let sizes = scheme1d::Step { dt: dt_dx, dt_dx };
@@ -188,8 +189,8 @@ fn run(
     b: Boundaries2d,
     t_end: f64,
     threads: usize,
-) -> RunResult2d {
-    let params = RunParams2d {
+) -> RunResult<Grid2d> {
+    let params = RunParams {
         threads,
         ..method.params(DEFAULT_CFL, t_end, b)
     };
@@ -405,12 +406,9 @@ fn a_failed_step_reports_its_cell_and_keeps_the_last_good_state() {
         let f = r.failure.expect("CFL 6 fails");
         assert_eq!(f.step, r.steps + 1, "{method}");
         assert!(f.t > r.t, "{method}");
-        assert!(f.i < n && f.j < n, "{method}");
+        assert!(f.cell[0] < n && f.cell[1] < n, "{method}");
         assert!(
-            !(f.state.rho > 0.0
-                && f.state.p > 0.0
-                && f.state.u.is_finite()
-                && f.state.v.is_finite()),
+            !(f.rho > 0.0 && f.p > 0.0 && f.velocity[0].is_finite() && f.velocity[1].is_finite()),
             "{method}"
         );
         let measure = Measure2d {
@@ -432,20 +430,20 @@ fn bad_input_is_refused() {
     let gas = Gas::new(1.4);
     let grid = Grid2d::new(8, 8, [0.0, 1.0], [0.0, 1.0]);
     let start = State2d::from_fn(gas, &grid, explosion);
-    let ok = RunParams2d::new(
+    let ok = RunParams::new(
         FluxName::Maxwell,
         0.8,
         0.1,
         Boundaries2d::all(Side::Transmissive),
     );
-    let one_periodic = RunParams2d {
+    let one_periodic = RunParams {
         boundaries: Boundaries2d {
             left: Side::Periodic,
             ..ok.boundaries
         },
         ..ok
     };
-    let bad_inflow = RunParams2d {
+    let bad_inflow = RunParams {
         boundaries: Boundaries2d {
             top: Side::Inflow(Primitive2d::new(1.0, 0.0, 0.0, -1.0)),
             ..ok.boundaries
@@ -534,7 +532,7 @@ fn inflow_and_reflective_sides_fill_their_ghosts() {
 /// top and bottom).
 #[test]
 fn split_sides_switch_segment_at_the_moving_point() {
-    use super::boundary::{Segment, Split};
+    use crate::boundary::{Segment, Split};
     let gas = Gas::new(1.4);
     let grid = Grid2d::new(8, 2, [0.0, 4.0], [0.0, 1.0]);
     let mut s = State2d::from_fn(gas, &grid, |x, _| {

@@ -4,20 +4,21 @@
 pub mod golden;
 
 use kfvs::analysis::{l1_errors, L1Errors};
-use kfvs::boundary::{Boundaries, Boundary};
+use kfvs::boundary::{Boundaries, Side};
 use kfvs::cases::{self, RiemannProblem};
 use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::grid::Grid;
 use kfvs::riemann::ExactRiemann;
 use kfvs::scheme::Order;
-use kfvs::solver::{run, RunParams, RunResult};
+use kfvs::solver::run;
+use kfvs::time_loop::{RunParams, RunResult};
 
 pub fn problem(case: &str) -> RiemannProblem {
     cases::find(case).expect("built-in case").problem
 }
 
-pub fn params(flux: FluxName, cfl: f64, t_end: f64, b: Boundary) -> RunParams {
+pub fn params(flux: FluxName, cfl: f64, t_end: f64, b: Side<Primitive>) -> RunParams<Boundaries> {
     RunParams::new(flux, cfl, t_end, Boundaries::both(b))
 }
 
@@ -30,7 +31,13 @@ pub fn methods() -> Vec<(FluxName, Order)> {
 }
 
 /// The run parameters of a method.
-pub fn method_params(flux: FluxName, order: Order, cfl: f64, t_end: f64, b: Boundary) -> RunParams {
+pub fn method_params(
+    flux: FluxName,
+    order: Order,
+    cfl: f64,
+    t_end: f64,
+    b: Side<Primitive>,
+) -> RunParams<Boundaries> {
     RunParams {
         order,
         ..params(flux, cfl, t_end, b)
@@ -39,7 +46,12 @@ pub fn method_params(flux: FluxName, order: Order, cfl: f64, t_end: f64, b: Boun
 
 /// Run a Riemann problem with transmissive boundaries; return the result and
 /// its L1 errors against the exact solution at the cell centres.
-pub fn solve(p: &RiemannProblem, flux: FluxName, n: usize, cfl: f64) -> (RunResult, L1Errors) {
+pub fn solve(
+    p: &RiemannProblem,
+    flux: FluxName,
+    n: usize,
+    cfl: f64,
+) -> (RunResult<Grid>, L1Errors) {
     solve_order(p, flux, Order::First, n, cfl)
 }
 
@@ -50,10 +62,10 @@ pub fn solve_order(
     order: Order,
     n: usize,
     cfl: f64,
-) -> (RunResult, L1Errors) {
+) -> (RunResult<Grid>, L1Errors) {
     let gas = Gas::new(p.gamma);
     let grid = Grid::new(n, p.domain[0], p.domain[1]);
-    let params = method_params(flux, order, cfl, p.t_end, Boundary::Transmissive);
+    let params = method_params(flux, order, cfl, p.t_end, Side::Transmissive);
     let r = run(gas, grid, &p.initial_cells(&grid), &params);
     let exact =
         ExactRiemann::new(gas, p.left, p.right)

@@ -81,11 +81,13 @@ mod tests;
 
 pub use step::{run_particles2d, run_particles2d_observed};
 
+use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::particles::{ParticleParams, ParticleStats, Sampling, Shape, MEMORY_BUDGET_BYTES};
-use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, RunParams2d, RunResult2d, Side, State2d};
+use crate::time_loop::{RunParams, RunResult};
+use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, State2d};
 
 /// Everything a 2D particle run needs; field names are the config keys
 /// (`flux`, `cfl`, `t_end`, `ppc`, `sampling`, `seed`, `conserve`, `shape`,
@@ -123,7 +125,7 @@ pub struct ParticleParams2d {
 impl ParticleParams2d {
     /// The 2D run parameters (order and limiter are not used: particle mode is
     /// the first-order kinetic scheme) with the particle keys of the 1D mode.
-    pub fn from_parts(run: &RunParams2d, particles: &ParticleParams) -> Self {
+    pub fn from_parts(run: &RunParams<Boundaries2d>, particles: &ParticleParams) -> Self {
         Self {
             flux: run.flux,
             cfl: run.cfl,
@@ -162,7 +164,7 @@ impl ParticleParams2d {
 /// wall seconds, failure) and the particle counters of the 1D mode.
 #[derive(Debug, Clone)]
 pub struct ParticleRun2d {
-    pub result: RunResult2d,
+    pub result: RunResult<Grid2d>,
     pub stats: ParticleStats,
 }
 

@@ -28,6 +28,7 @@ use rayon::prelude::*;
 use super::emit::{beam_count, emit_cell, Scratch2d, StepContext2d, Target};
 use super::sampling::PointTables2d;
 use super::{validate, ParticleParams2d, ParticleRun2d};
+use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
 use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, Splitting};
 use crate::gas::Gas;
@@ -35,9 +36,9 @@ use crate::particles::emit::EmitInfo;
 use crate::particles::sampling::lattice_multiplier;
 use crate::particles::ParticleStats;
 use crate::simd::Variant;
-use crate::two_d::grid::{Conserved2d, Grid2d, State2d};
-use crate::two_d::observe::{Observer, Schedule};
-use crate::two_d::{Boundaries2d, Failure2d, RunResult2d, Side};
+use crate::time_loop::{Mesh, Observer, RunResult, Schedule};
+use crate::two_d::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
+use crate::two_d::Boundaries2d;
 
 /// Source rows per band (the parallel task, and the unit of the fixed
 /// summation order).
@@ -45,7 +46,7 @@ pub const BAND_ROWS: usize = 8;
 
 /// Run `params.flux` in 2D particle mode from `initial` until `t_end` (or
 /// `max_steps`), on `params.threads` threads. Bad parameters are errors
-/// ([`validate`]); a bad state during the run stops it with a [`Failure2d`]
+/// ([`validate`]); a bad state during the run stops it with a [`NonPhysical<Grid2d>`]
 /// and the last good state.
 pub fn run_particles2d(
     gas: Gas,
@@ -64,7 +65,7 @@ pub fn run_particles2d_observed(
     initial: State2d,
     params: &ParticleParams2d,
     every: Option<f64>,
-    observer: Observer<'_>,
+    observer: Observer<'_, State2d>,
 ) -> Result<ParticleRun2d> {
     run_variant(
         gas,
@@ -85,7 +86,7 @@ pub(super) fn run_variant(
     params: &ParticleParams2d,
     variant: Variant,
     every: Option<f64>,
-    mut observer: Option<Observer<'_>>,
+    mut observer: Option<Observer<'_, State2d>>,
 ) -> Result<ParticleRun2d> {
     validate(gas, &grid, &initial, params)?;
     let schedule = Schedule::new(every, params.t_end);
@@ -96,7 +97,7 @@ pub(super) fn run_variant(
         params: &'a ParticleParams2d,
         variant: Variant,
         schedule: Schedule,
-        observer: &'a mut Option<Observer<'o>>,
+        observer: &'a mut Option<Observer<'o, State2d>>,
     }
     impl FluxVisitor for Particles<'_, '_> {
         type Output = Result<ParticleRun2d>;
@@ -139,13 +140,18 @@ pub(super) fn run_variant(
 }
 
 /// Whether a side has ghost source cells (it lets gas in).
-fn emits(side: Side) -> bool {
+fn emits(side: Side<Primitive2d>) -> bool {
     matches!(side, Side::Transmissive | Side::Inflow(_))
 }
 
 /// Map an unfolded index onto `0..n` along one axis: `(index, momentum
 /// sign)`, or `None` beyond a transmissive or inflow side.
-fn fold(mut t: i64, n: i64, low: Side, high: Side) -> Option<(usize, f64)> {
+fn fold(
+    mut t: i64,
+    n: i64,
+    low: Side<Primitive2d>,
+    high: Side<Primitive2d>,
+) -> Option<(usize, f64)> {
     let mut sign = 1.0;
     loop {
         let side = if t < 0 {
@@ -235,7 +241,7 @@ enum Ghosts {
 }
 
 impl Ghosts {
-    fn of(gas: Gas, side: Side) -> Self {
+    fn of(gas: Gas, side: Side<Primitive2d>) -> Self {
         match side {
             Side::Transmissive => Ghosts::Nearest,
             Side::Inflow(w) => Ghosts::Fixed(Conserved2d::of(gas, &w)),
@@ -573,7 +579,7 @@ fn time_loop<S: Splitting>(
     p: &ParticleParams2d,
     variant: Variant,
     mut schedule: Schedule,
-    observer: &mut Option<Observer<'_>>,
+    observer: &mut Option<Observer<'_, State2d>>,
 ) -> Result<ParticleRun2d> {
     let (nx, ny) = (grid.nx, grid.ny);
     let workers = p.threads.max(1);
@@ -655,15 +661,7 @@ fn time_loop<S: Splitting>(
         stats.reach_cells = stats.reach_cells.max(info.max_offset);
         measured = measure(&new, gamma_minus_1, k, inv_dx, inv_dy);
         if let Some((i, j)) = measured.bad_cell {
-            failure = Some(Failure2d {
-                step: steps + 1,
-                t: t_new,
-                i,
-                j,
-                x: grid.x(i),
-                y: grid.y(j),
-                state: new.get(i, j).primitive(gas),
-            });
+            failure = Some(grid.non_physical(gas, &new, [i, j], steps + 1, t_new));
             break;
         }
         stats.empty_cell_events += measured.empty as u64;
@@ -676,7 +674,11 @@ fn time_loop<S: Splitting>(
     stats.empty_cells_final = measure(&old, gamma_minus_1, k, inv_dx, inv_dy).empty;
     p.boundaries.fill(gas, &grid, t, &mut old);
     Ok(ParticleRun2d {
-        result: RunResult2d {
+        result: RunResult {
+            flux: p.flux,
+            order: crate::scheme::Order::First,
+            grid,
+            gas,
             state: old,
             t,
             steps,

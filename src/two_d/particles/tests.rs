@@ -6,13 +6,14 @@
 
 use super::*;
 use crate::analysis::l1_errors;
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::{Boundaries, Side};
 use crate::flux::{FluxName, SandersPrendergast, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::particles::{run_particles, CellKinds, ParticleParams};
 use crate::riemann::ExactRiemann;
-use crate::solver::RunParams;
-use crate::two_d::{run2d, Primitive2d, RunParams2d};
+
+use crate::time_loop::RunParams;
+use crate::two_d::{run2d, Primitive2d};
 
 const KINETIC: [FluxName; 3] = [
     FluxName::Kaniel,
@@ -186,9 +187,9 @@ fn three_delta_rectangles_are_the_finite_volume_step_plus_the_corner_term() {
     };
     let particles = run(gas, grid, start.clone(), &p);
     assert_eq!(particles.stats.reach_cells, 1);
-    let fv_params = RunParams2d {
+    let fv_params = RunParams {
         max_steps: Some(1),
-        ..RunParams2d::new(FluxName::SandersPrendergast, 0.8, f64::INFINITY, b)
+        ..RunParams::new(FluxName::SandersPrendergast, 0.8, f64::INFINITY, b)
     };
     let fv = run2d(gas, grid, start.clone(), &fv_params).unwrap();
     // Same time-step rule and expression: the same dt to the bit.
@@ -260,7 +261,7 @@ fn data_along_x_give_the_finite_volume_run_and_the_1d_particle_rows() {
         gas,
         grid,
         along_x(gas, &grid),
-        &RunParams2d::new(FluxName::SandersPrendergast, 0.8, 0.1, b),
+        &RunParams::new(FluxName::SandersPrendergast, 0.8, 0.1, b),
     )
     .unwrap();
     assert_eq!(particles.result.steps, fv.steps);
@@ -281,7 +282,7 @@ fn data_along_x_give_the_finite_volume_run_and_the_1d_particle_rows() {
             FluxName::SandersPrendergast,
             0.8,
             t_end,
-            Boundaries::both(Boundary::Transmissive),
+            Boundaries::both(Side::Transmissive),
         ),
         &ParticleParams {
             ppc: 9,
@@ -636,11 +637,11 @@ fn bad_input_is_refused_with_the_reason() {
         10,
         Sampling::Random,
     );
-    let split = Side::Split(crate::two_d::Split {
+    let split = Side::Split(crate::boundary::Split {
         at: 0.5,
         speed: 1.0,
-        before: crate::two_d::Segment::Transmissive,
-        after: crate::two_d::Segment::Reflective,
+        before: crate::boundary::Segment::Transmissive,
+        after: crate::boundary::Segment::Reflective,
     });
     let cases: [(Gas, ParticleParams2d, &str); 5] = [
         (Gas::new(2.5), ok, "gamma <= 2"),
@@ -691,10 +692,10 @@ fn bad_input_is_refused_with_the_reason() {
     )
     .is_ok());
     // from_parts carries every key.
-    let run = RunParams2d {
+    let run = RunParams {
         threads: 2,
         max_steps: Some(7),
-        ..RunParams2d::new(
+        ..RunParams::new(
             FluxName::Kaniel,
             0.5,
             0.3,
@@ -734,7 +735,7 @@ fn particles_approach_the_finite_volume_run_as_ppc_grows() {
         gas,
         grid,
         sod(gas, &grid),
-        &RunParams2d::new(FluxName::Kaniel, 0.8, t_end, b),
+        &RunParams::new(FluxName::Kaniel, 0.8, t_end, b),
     )
     .unwrap();
     let ppcs = [25.0, 100.0, 400.0];

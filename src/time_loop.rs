@@ -1,0 +1,468 @@
+//! The one time loop of the finite-volume runs, for every dimension: the time
+//! step from the CFL number, forward Euler or SSP-RK2 stages, admissibility
+//! after every stage, a structured stop on a non-physical state
+//! ([`NonPhysical`]), and observers for snapshots at fixed times and progress.
+//!
+//! A dimension supplies a [`Mesh`] (its grid, with the state, boundary and
+//! cell-index types) and a [`Stepper`]: one monomorphized scheme on that mesh
+//! (ghost filling, one forward-Euler stage, the speed measure and the time
+//! step it allows). The loop itself is written once:
+//!
+//! - time step `dt = stepper.time_step(CFL, s)` from the speed measure `s` of
+//!   the last state (1D: `CFL dx / max (|u| + k sqrt(T))`; 2D: `CFL / max ((|u|
+//!   + k sqrt(T))/dx + (|v| + k sqrt(T))/dy)`, `k` the flux's speed
+//!   coefficient, see [`crate::flux::FluxName::speed_coefficient`]);
+//! - the step before a snapshot time and the last step are cut so that the run
+//!   lands exactly on them ([`Schedule`]);
+//! - second order is SSP-RK2 (Shu and Osher 1988; Gottlieb, Shu and Tadmor,
+//!   SIAM Rev. 43, 2001, eq. 3.1): `U1 = E(U^n)`, `U^{n+1} = (U^n + E(U1))/2`,
+//!   the ghosts of `U1` filled at `t + dt`; its SSP coefficient is 1, so it
+//!   takes the forward-Euler time step;
+//! - a stage whose new state has a cell that is not finite with `rho > 0` and
+//!   `p > 0` stops the run: the result keeps the last good state and names the
+//!   step, the time it would have reached, the first bad cell and its state.
+//!
+//! Limits: the time step is explicit and global (no local time stepping); the
+//! observers are called once per step, never per cell.
+
+use std::time::Instant;
+
+use crate::error::Result;
+use crate::flux::FluxName;
+use crate::gas::Gas;
+use crate::scheme::limiter::{LimiterName, Order};
+
+/// A grid of one dimension and the types that live on it.
+pub trait Mesh: Copy + std::fmt::Debug + PartialEq + Send + Sync {
+    /// The conservative state on the grid, ghost cells included.
+    type State: Clone + Send + Sync + std::fmt::Debug;
+    /// A cell's index, one entry per direction (`[usize; D]`).
+    type Index: Copy + std::fmt::Debug + PartialEq + AsRef<[usize]>;
+    /// A point or a velocity, one entry per direction (`[f64; D]`).
+    type Point: Copy + std::fmt::Debug + PartialEq + AsRef<[f64]>;
+    /// The report of `cell` of state `s` at `step`, time `t`.
+    fn non_physical(
+        &self,
+        gas: Gas,
+        s: &Self::State,
+        cell: Self::Index,
+        step: usize,
+        t: f64,
+    ) -> NonPhysical<Self>;
+}
+
+/// Numerical parameters of one finite-volume run with boundaries `B` (one
+/// per side of the mesh).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunParams<B> {
+    pub flux: FluxName,
+    /// First order, or second order (MUSCL + SSP-RK2).
+    pub order: Order,
+    /// Slope limiter of the second-order reconstruction.
+    pub limiter: LimiterName,
+    pub cfl: f64,
+    pub t_end: f64,
+    pub boundaries: B,
+    /// Threads for the update (1: no rayon at all).
+    pub threads: usize,
+    /// Stop after this many steps even before `t_end` (benchmarks).
+    pub max_steps: Option<usize>,
+}
+
+impl<B> RunParams<B> {
+    /// First order (van Leer's limiter if raised to second), one thread, no
+    /// step limit.
+    pub fn new(flux: FluxName, cfl: f64, t_end: f64, boundaries: B) -> Self {
+        Self {
+            flux,
+            order: Order::First,
+            limiter: LimiterName::VanLeer,
+            cfl,
+            t_end,
+            boundaries,
+            threads: 1,
+            max_steps: None,
+        }
+    }
+
+    pub fn second_order(self, limiter: LimiterName) -> Self {
+        Self {
+            order: Order::Second,
+            limiter,
+            ..self
+        }
+    }
+}
+
+/// Where and how a run stopped on a non-physical state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonPhysical<M: Mesh> {
+    /// The step that produced the bad state (1-based; 0: the initial state).
+    pub step: usize,
+    /// The time the failed step would have reached.
+    pub t: f64,
+    /// The first bad cell (0-based, row by row in 2D) and its centre.
+    pub cell: M::Index,
+    pub centre: M::Point,
+    /// Its primitive state.
+    pub rho: f64,
+    pub velocity: M::Point,
+    pub p: f64,
+}
+
+impl<M: Mesh> std::fmt::Display for NonPhysical<M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let list = |values: &[usize]| -> String {
+            let items: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+            match items.as_slice() {
+                [one] => one.clone(),
+                many => format!("({})", many.join(", ")),
+            }
+        };
+        let named = |names: [&str; 3], values: &[f64], precision: usize, exp: bool| -> String {
+            let items: Vec<String> = names
+                .iter()
+                .zip(values)
+                .map(|(name, v)| match exp {
+                    true => format!("{name} = {v:.precision$e}"),
+                    false => format!("{name} = {v:.precision$}"),
+                })
+                .collect();
+            items.join(", ")
+        };
+        write!(
+            f,
+            "non-physical state at step {} (t = {:.6e}) in cell {} ({}): rho = {:.6e}, {}, p = {:.6e}",
+            self.step,
+            self.t,
+            list(self.cell.as_ref()),
+            named(["x", "y", "z"], self.centre.as_ref(), 6, false),
+            self.rho,
+            named(["u", "v", "w"], self.velocity.as_ref(), 6, true),
+            self.p
+        )
+    }
+}
+
+/// The outcome of a run: the last good state and how the run went.
+#[derive(Debug, Clone)]
+pub struct RunResult<M: Mesh> {
+    pub flux: FluxName,
+    pub order: Order,
+    pub grid: M,
+    pub gas: Gas,
+    /// Last good state (ghosts included and filled).
+    pub state: M::State,
+    /// Time of `state`.
+    pub t: f64,
+    /// Completed steps.
+    pub steps: usize,
+    /// Wall time of the loop (not of setting it up).
+    pub wall_seconds: f64,
+    /// Cell-stages (2D: cell, direction and stage) whose reconstruction fell
+    /// back to first order, the failed step's included.
+    pub fallbacks: u64,
+    pub failure: Option<NonPhysical<M>>,
+}
+
+/// What one forward-Euler stage learnt about its new state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// The speed measure of the new state ([`Stepper::measure`]): `+inf` if a
+    /// cell is not admissible.
+    pub speed: f64,
+    /// Reconstructions that fell back to first order.
+    pub fallbacks: u64,
+}
+
+/// One scheme on one mesh, monomorphized: what the time loop calls.
+pub trait Stepper {
+    type Mesh: Mesh;
+    /// Fill the ghost cells of `s` for time `t`.
+    fn fill(&self, t: f64, s: &mut <Self::Mesh as Mesh>::State);
+    /// The speed measure of the interior of `s`: positive, `+inf` if a cell is
+    /// not admissible.
+    fn measure(&self, s: &<Self::Mesh as Mesh>::State) -> f64;
+    /// One forward-Euler stage `out = E(input)` of length `dt` (ghosts of
+    /// `input` filled), or with `base`, the SSP-RK2 completion
+    /// `out = (base + E(input)) / 2`.
+    fn stage(
+        &mut self,
+        input: &<Self::Mesh as Mesh>::State,
+        base: Option<&<Self::Mesh as Mesh>::State>,
+        out: &mut <Self::Mesh as Mesh>::State,
+        dt: f64,
+    ) -> Stage;
+    /// The time step `cfl` allows after a state of measure `speed`.
+    fn time_step(&self, cfl: f64, speed: f64) -> f64;
+    /// The report of the first bad cell of `s` (the slow path after a failure).
+    fn non_physical(
+        &self,
+        s: &<Self::Mesh as Mesh>::State,
+        step: usize,
+        t: f64,
+    ) -> NonPhysical<Self::Mesh>;
+}
+
+/// What a loop is asked to do beside the scheme.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Controls {
+    pub order: Order,
+    pub cfl: f64,
+    pub t_end: f64,
+    pub max_steps: Option<usize>,
+    /// Snapshot interval (none: no snapshots).
+    pub every: Option<f64>,
+}
+
+impl Controls {
+    pub fn of<B>(p: &RunParams<B>, every: Option<f64>) -> Self {
+        Self {
+            order: p.order,
+            cfl: p.cfl,
+            t_end: p.t_end,
+            max_steps: p.max_steps,
+            every,
+        }
+    }
+}
+
+/// The loop's part of a [`RunResult`].
+pub struct Outcome<M: Mesh> {
+    pub state: M::State,
+    pub t: f64,
+    pub steps: usize,
+    pub wall_seconds: f64,
+    pub fallbacks: u64,
+    pub failure: Option<NonPhysical<M>>,
+}
+
+impl<M: Mesh> Outcome<M> {
+    pub fn into_result(self, flux: FluxName, order: Order, grid: M, gas: Gas) -> RunResult<M> {
+        RunResult {
+            flux,
+            order,
+            grid,
+            gas,
+            state: self.state,
+            t: self.t,
+            steps: self.steps,
+            wall_seconds: self.wall_seconds,
+            fallbacks: self.fallbacks,
+            failure: self.failure,
+        }
+    }
+}
+
+#[inline]
+fn admissible(speed: f64) -> bool {
+    speed > 0.0 && speed < f64::INFINITY
+}
+
+/// Run `stepper` from `start` as `controls` say (see the module doc). An
+/// observer's error (a snapshot that cannot be written) stops the run with it;
+/// a non-physical state does not: it is reported in the outcome.
+pub fn run<St: Stepper>(
+    stepper: &mut St,
+    start: <St::Mesh as Mesh>::State,
+    controls: &Controls,
+    mut observer: Option<Observer<'_, <St::Mesh as Mesh>::State>>,
+) -> Result<Outcome<St::Mesh>> {
+    let mut schedule = Schedule::new(controls.every, controls.t_end);
+    let mut old = start;
+    stepper.fill(0.0, &mut old);
+    let mut new = old.clone();
+    // The first stage of SSP-RK2; not allocated at first order.
+    let mut stage = match controls.order {
+        Order::First => None,
+        Order::Second => Some(old.clone()),
+    };
+    let mut speed = stepper.measure(&old);
+    let (mut t, mut steps, mut fallbacks) = (0.0f64, 0usize, 0u64);
+    let mut failure = (!admissible(speed)).then(|| stepper.non_physical(&old, 0, 0.0));
+    let max_steps = controls.max_steps.unwrap_or(usize::MAX);
+    let clock = Instant::now();
+    while failure.is_none() && t < controls.t_end && steps < max_steps {
+        let (dt, t_new) = schedule.clamp(t, stepper.time_step(controls.cfl, speed));
+        let last = match stage.as_mut() {
+            None => stepper.stage(&old, None, &mut new, dt),
+            Some(stage) => {
+                let first = stepper.stage(&old, None, stage, dt);
+                fallbacks += first.fallbacks;
+                if !admissible(first.speed) {
+                    failure = Some(stepper.non_physical(stage, steps + 1, t_new));
+                    break;
+                }
+                stepper.fill(t_new, stage);
+                stepper.stage(stage, Some(&old), &mut new, dt)
+            }
+        };
+        fallbacks += last.fallbacks;
+        if !admissible(last.speed) {
+            failure = Some(stepper.non_physical(&new, steps + 1, t_new));
+            break;
+        }
+        std::mem::swap(&mut old, &mut new);
+        t = t_new;
+        stepper.fill(t, &mut old);
+        steps += 1;
+        speed = last.speed;
+        schedule.after_step(steps, t, &old, &mut observer)?;
+    }
+    Ok(Outcome {
+        state: old,
+        t,
+        steps,
+        wall_seconds: clock.elapsed().as_secs_f64(),
+        fallbacks,
+        failure,
+    })
+}
+
+/// Run `f` on a rayon pool of `threads` threads when that is above 1 (on the
+/// current thread if the OS refuses threads: the results are bitwise the same
+/// for any thread count).
+pub fn with_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    if threads > 1 {
+        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            return pool.install(f);
+        }
+    }
+    f()
+}
+
+/// Seconds of wall time between progress events.
+pub const PROGRESS_SECONDS: f64 = 0.25;
+
+/// An event of a running loop.
+#[derive(Debug)]
+pub enum Event<'a, S> {
+    /// Steps done, time reached, wall seconds of the loop so far.
+    Progress {
+        steps: usize,
+        t: f64,
+        wall_seconds: f64,
+    },
+    /// The state at `t = index * every` (`index` from 1).
+    Snapshot { index: usize, t: f64, state: &'a S },
+}
+
+/// The observer of a run: a callback that may fail (a snapshot that cannot be
+/// written stops the run with that error). Called once per step at most.
+pub type Observer<'a, S> = &'a mut (dyn FnMut(Event<'_, S>) -> Result<()> + Send);
+
+/// Snapshot times and progress pacing of one run: the loop lands exactly on
+/// each snapshot time `k every` (the step before is cut, as the last step is
+/// cut to land on `t_end`), hands the state to the observer, and goes on; the
+/// final state at `t_end` is the caller's, not a snapshot. Progress events come
+/// at most every [`PROGRESS_SECONDS`] of wall time (and after the last step).
+pub struct Schedule {
+    every: Option<f64>,
+    t_end: f64,
+    /// Index of the next snapshot (from 1).
+    next: usize,
+    start: Instant,
+    last_progress: f64,
+}
+
+impl Schedule {
+    pub fn new(every: Option<f64>, t_end: f64) -> Self {
+        Self {
+            every: every.filter(|e| *e > 0.0 && e.is_finite()),
+            t_end,
+            next: 1,
+            start: Instant::now(),
+            last_progress: 0.0,
+        }
+    }
+
+    /// The time the next step must not pass: the next snapshot time, or `t_end`.
+    pub fn stop(&self) -> f64 {
+        match self.every {
+            Some(e) => (self.next as f64 * e).min(self.t_end),
+            None => self.t_end,
+        }
+    }
+
+    /// After a step that reached `t` (exactly [`Self::stop`] when it was cut
+    /// to land there): the snapshot to write, if `t` is a snapshot time before
+    /// the end.
+    pub fn snapshot_at(&mut self, t: f64) -> Option<usize> {
+        let e = self.every?;
+        let due = self.next as f64 * e;
+        if t >= due && due < self.t_end {
+            let index = self.next;
+            self.next += 1;
+            Some(index)
+        } else {
+            None
+        }
+    }
+
+    /// The step from `t` of at most `dt` that does not pass the next stop,
+    /// and the time it reaches (exactly the stop when cut).
+    pub fn clamp(&self, t: f64, dt: f64) -> (f64, f64) {
+        let stop = self.stop();
+        if t + dt >= stop {
+            (stop - t, stop)
+        } else {
+            (dt, t + dt)
+        }
+    }
+
+    /// After a step that reached `t` with `state`: the snapshot due at `t`
+    /// and a progress event when one is due.
+    pub fn after_step<S>(
+        &mut self,
+        steps: usize,
+        t: f64,
+        state: &S,
+        observer: &mut Option<Observer<'_, S>>,
+    ) -> Result<()> {
+        let Some(observe) = observer else {
+            return Ok(());
+        };
+        if let Some(index) = self.snapshot_at(t) {
+            observe(Event::Snapshot { index, t, state })?;
+        }
+        if let Some(wall_seconds) = self.progress_due(t >= self.t_end) {
+            observe(Event::Progress {
+                steps,
+                t,
+                wall_seconds,
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Whether a progress event is due (or `force`d, after the last step).
+    pub fn progress_due(&mut self, force: bool) -> Option<f64> {
+        let wall = self.start.elapsed().as_secs_f64();
+        if force || wall - self.last_progress >= PROGRESS_SECONDS {
+            self.last_progress = wall;
+            Some(wall)
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stops_land_on_every_multiple_and_not_on_the_end() {
+        let mut s = Schedule::new(Some(0.1), 0.25);
+        assert_eq!(s.stop(), 0.1);
+        assert_eq!(s.snapshot_at(0.05), None);
+        assert_eq!(s.snapshot_at(0.1), Some(1));
+        assert_eq!(s.stop(), 0.2);
+        assert_eq!(s.snapshot_at(0.2), Some(2));
+        assert_eq!(s.stop(), 0.25);
+        assert_eq!(s.snapshot_at(0.25), None, "the end is the final output");
+        let mut none = Schedule::new(None, 1.0);
+        assert_eq!(none.stop(), 1.0);
+        assert_eq!(none.snapshot_at(1.0), None);
+    }
+}

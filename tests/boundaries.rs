@@ -1,0 +1,96 @@
+//! The boundary kinds of the one side type, tried where an exact answer is
+//! known: a supersonic inflow in 1D is the Riemann problem of the inflow
+//! state against the initial state, started at the inflow end, as long as
+//! every wave of that problem moves into the domain.
+
+mod common;
+
+use kfvs::analysis::l1_errors;
+use kfvs::boundary::{Boundaries, Side};
+use kfvs::flux::FluxName;
+use kfvs::gas::{Gas, Primitive};
+use kfvs::grid::Grid;
+use kfvs::riemann::ExactRiemann;
+use kfvs::scheme::{LimiterName, Order};
+use kfvs::solver::run;
+use kfvs::time_loop::RunParams;
+
+/// L1(rho) of a 1D run on [0, 1] with `inflow` at the left end and gas at rest
+/// inside, against the exact solution of `inflow | rest` at x = 0.
+fn inflow_error(flux: FluxName, order: Order, n: usize) -> f64 {
+    let gas = Gas::new(1.4);
+    let inflow = Primitive::new(2.0, 3.0, 1.0);
+    let rest = Primitive::new(1.0, 0.0, 1.0);
+    let exact = ExactRiemann::new(gas, inflow, rest).expect("a solvable problem");
+    // The premise: the slowest wave moves into the domain, so the exact
+    // solution on [0, 1] does not depend on what is left of x = 0.
+    let (slowest, _) = exact.left_wave_speeds();
+    assert!(slowest > 0.0, "every wave enters the domain: {slowest}");
+    let grid = Grid::new(n, 0.0, 1.0);
+    let t_end = 0.15;
+    let boundaries = Boundaries {
+        left: Side::Inflow(inflow),
+        right: Side::Transmissive,
+    };
+    let mut params = RunParams::new(flux, 0.8, t_end, boundaries);
+    if order == Order::Second {
+        params = params.second_order(LimiterName::VanLeer);
+    }
+    let r = run(gas, grid, &vec![rest; n], &params);
+    assert!(r.failure.is_none(), "{flux:?} {order:?}: {:?}", r.failure);
+    let centres = grid.centres();
+    l1_errors(
+        grid.dx,
+        &r.primitives(),
+        &exact.sample_at(&centres, 0.0, t_end),
+    )
+    .rho
+}
+
+#[test]
+fn supersonic_inflow_is_the_riemann_problem_at_the_inflow_end() {
+    for flux in FluxName::ALL.iter().copied() {
+        for order in [Order::First, Order::Second] {
+            let coarse = inflow_error(flux, order, 100);
+            let fine = inflow_error(flux, order, 400);
+            // A strong shock and a contact: the L1 error falls at least like
+            // h^(1/2) (first order smears the contact over ~ sqrt(n) cells),
+            // so four times the cells must at least halve it (measured: 0.43
+            // at first order, 0.33 at second, for every flux). The bounds on
+            // the fine grid are about 1.4 times the largest errors measured
+            // (0.073 and 0.028, maxwell); a ghost that did not hold the inflow
+            // state would leave the gas at rest, an error of order 1.
+            let bound = match order {
+                Order::First => 0.1,
+                Order::Second => 0.04,
+            };
+            assert!(
+                fine < 0.5 * coarse,
+                "{flux:?} {order:?}: {coarse} -> {fine}"
+            );
+            assert!(fine < bound, "{flux:?} {order:?}: L1(rho) {fine}");
+        }
+    }
+}
+
+#[test]
+fn split_sides_and_lone_periodic_ends_are_refused_in_1d() {
+    let lone = Boundaries {
+        left: Side::Periodic,
+        right: Side::Transmissive,
+    };
+    assert!(lone
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("periodic"));
+    let bad_inflow = Boundaries {
+        left: Side::Inflow(Primitive::new(1.0, 0.0, -1.0)),
+        right: Side::Transmissive,
+    };
+    assert!(bad_inflow
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("p > 0"));
+}
