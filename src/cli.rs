@@ -300,7 +300,7 @@ pub struct ProblemArgs {
     /// Slope limiter at second order: minmod, van-leer, mc, superbee.
     #[arg(long)]
     pub limiter: Option<String>,
-    /// Side<Primitive>: transmissive, reflective, periodic, or LEFT,RIGHT.
+    /// Boundary: transmissive, reflective, periodic, or LEFT,RIGHT.
     #[arg(long)]
     pub boundary: Option<String>,
     /// Scheme preset file (schemes/*.toml).

@@ -61,7 +61,7 @@ pub struct Figure<'a> {
     pub log_y: bool,
 }
 
-/// NonPhysical<Grid> to draw a figure.
+/// Failure to draw a figure.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
     #[error("cannot draw {path}: {msg}")]

@@ -2,7 +2,7 @@
 //! the one time loop ([`crate::time_loop`]).
 //!
 //! Time step: `dt = CFL dx / max_j (|u_j| + k sqrt(T_j))` with `k` the flux's
-//! speed coefficient ([`FluxName::speed_coefficient`]): the splitting's largest
+//! speed coefficient ([`crate::flux::FluxName::speed_coefficient`]): the splitting's largest
 //! molecular speed (`sqrt3` for kaniel and sanders-prendergast, `3` for maxwell),
 //! or `sqrt(gamma)` for godunov and hllc, where it is the usual `|u| + c` (Toro
 //! eq. 6.17). CFL = 1 is then the one-cell limit of each method.
@@ -13,9 +13,7 @@ use crate::grid::{Grid, State};
 use crate::scheme::{
     advance, with_kernel, FaceKernel, Kernel, KernelVisitor, Measure, Method, Step,
 };
-use crate::time_loop::{
-    self, Controls, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper,
-};
+use crate::time_loop::{self, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper};
 
 impl Mesh for Grid {
     type State = State;
@@ -85,7 +83,7 @@ pub fn run_observed(
         grid: Grid,
         start: State,
         params: &'a RunParams<Boundaries>,
-        controls: Controls,
+        every: Option<f64>,
         observer: Option<Observer<'o, State>>,
     }
     impl KernelVisitor for Lane<'_, '_> {
@@ -103,8 +101,7 @@ pub fn run_observed(
                 boundaries: p.boundaries,
                 threads: p.threads,
             };
-            let outcome = time_loop::run(&mut stepper, self.start, &self.controls, self.observer)?;
-            Ok(outcome.into_result(p.flux, p.order, self.grid, self.gas))
+            time_loop::run(&mut stepper, self.start, p, self.every, self.observer)
         }
     }
     let lane = Lane {
@@ -112,7 +109,7 @@ pub fn run_observed(
         grid,
         start: State::from_primitive(gas, initial),
         params,
-        controls: Controls::of(params, every),
+        every,
         observer,
     };
     let method = Method {
@@ -135,6 +132,14 @@ struct LaneStepper<'k, K> {
 
 impl<K: FaceKernel<()>> Stepper for LaneStepper<'_, K> {
     type Mesh = Grid;
+
+    fn mesh(&self) -> Grid {
+        self.grid
+    }
+
+    fn gas(&self) -> Gas {
+        self.gas
+    }
 
     fn fill(&self, _t: f64, s: &mut State) {
         self.boundaries.fill(self.gas, s);

@@ -178,6 +178,9 @@ pub struct Stage {
 /// One scheme on one mesh, monomorphized: what the time loop calls.
 pub trait Stepper {
     type Mesh: Mesh;
+    /// The mesh and the gas the stepper runs on.
+    fn mesh(&self) -> Self::Mesh;
+    fn gas(&self) -> Gas;
     /// Fill the ghost cells of `s` for time `t`.
     fn fill(&self, t: f64, s: &mut <Self::Mesh as Mesh>::State);
     /// The speed measure of the interior of `s`: positive, `+inf` if a cell is
@@ -204,86 +207,38 @@ pub trait Stepper {
     ) -> NonPhysical<Self::Mesh>;
 }
 
-/// What a loop is asked to do beside the scheme.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Controls {
-    pub order: Order,
-    pub cfl: f64,
-    pub t_end: f64,
-    pub max_steps: Option<usize>,
-    /// Snapshot interval (none: no snapshots).
-    pub every: Option<f64>,
-}
-
-impl Controls {
-    pub fn of<B>(p: &RunParams<B>, every: Option<f64>) -> Self {
-        Self {
-            order: p.order,
-            cfl: p.cfl,
-            t_end: p.t_end,
-            max_steps: p.max_steps,
-            every,
-        }
-    }
-}
-
-/// The loop's part of a [`RunResult`].
-pub struct Outcome<M: Mesh> {
-    pub state: M::State,
-    pub t: f64,
-    pub steps: usize,
-    pub wall_seconds: f64,
-    pub fallbacks: u64,
-    pub failure: Option<NonPhysical<M>>,
-}
-
-impl<M: Mesh> Outcome<M> {
-    pub fn into_result(self, flux: FluxName, order: Order, grid: M, gas: Gas) -> RunResult<M> {
-        RunResult {
-            flux,
-            order,
-            grid,
-            gas,
-            state: self.state,
-            t: self.t,
-            steps: self.steps,
-            wall_seconds: self.wall_seconds,
-            fallbacks: self.fallbacks,
-            failure: self.failure,
-        }
-    }
-}
-
 #[inline]
 fn admissible(speed: f64) -> bool {
     speed > 0.0 && speed < f64::INFINITY
 }
 
-/// Run `stepper` from `start` as `controls` say (see the module doc). An
+/// Run `stepper` from `start` with the order, CFL number, end time and step
+/// limit of `params`, snapshots every `every` (see the module doc). An
 /// observer's error (a snapshot that cannot be written) stops the run with it;
-/// a non-physical state does not: it is reported in the outcome.
-pub fn run<St: Stepper>(
+/// a non-physical state does not: it is reported in the result.
+pub fn run<St: Stepper, B>(
     stepper: &mut St,
     start: <St::Mesh as Mesh>::State,
-    controls: &Controls,
+    params: &RunParams<B>,
+    every: Option<f64>,
     mut observer: Option<Observer<'_, <St::Mesh as Mesh>::State>>,
-) -> Result<Outcome<St::Mesh>> {
-    let mut schedule = Schedule::new(controls.every, controls.t_end);
+) -> Result<RunResult<St::Mesh>> {
+    let mut schedule = Schedule::new(every, params.t_end);
     let mut old = start;
     stepper.fill(0.0, &mut old);
     let mut new = old.clone();
     // The first stage of SSP-RK2; not allocated at first order.
-    let mut stage = match controls.order {
+    let mut stage = match params.order {
         Order::First => None,
         Order::Second => Some(old.clone()),
     };
     let mut speed = stepper.measure(&old);
     let (mut t, mut steps, mut fallbacks) = (0.0f64, 0usize, 0u64);
     let mut failure = (!admissible(speed)).then(|| stepper.non_physical(&old, 0, 0.0));
-    let max_steps = controls.max_steps.unwrap_or(usize::MAX);
+    let max_steps = params.max_steps.unwrap_or(usize::MAX);
     let clock = Instant::now();
-    while failure.is_none() && t < controls.t_end && steps < max_steps {
-        let (dt, t_new) = schedule.clamp(t, stepper.time_step(controls.cfl, speed));
+    while failure.is_none() && t < params.t_end && steps < max_steps {
+        let (dt, t_new) = schedule.clamp(t, stepper.time_step(params.cfl, speed));
         let last = match stage.as_mut() {
             None => stepper.stage(&old, None, &mut new, dt),
             Some(stage) => {
@@ -309,7 +264,11 @@ pub fn run<St: Stepper>(
         speed = last.speed;
         schedule.after_step(steps, t, &old, &mut observer)?;
     }
-    Ok(Outcome {
+    Ok(RunResult {
+        flux: params.flux,
+        order: params.order,
+        grid: stepper.mesh(),
+        gas: stepper.gas(),
         state: old,
         t,
         steps,

@@ -44,7 +44,7 @@ pub struct StabilityRow {
     pub status: Status,
     /// Steps completed.
     pub steps: usize,
-    /// NonPhysical<Grid>: the step and time that produced the bad state, and its cell.
+    /// Failure: the step and time that produced the bad state, and its cell.
     pub fail_step: Option<usize>,
     pub fail_t: Option<f64>,
     pub fail_cell: Option<usize>,

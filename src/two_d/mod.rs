@@ -2,14 +2,12 @@
 //!
 //! - [`grid`]: the `nx x ny` grid and the conservative state (structure of
 //!   arrays, row-major, two ghost layers);
-//! - [`boundary`]: one boundary per side (transmissive, reflective, periodic,
-//!   fixed inflow, or split at a moving point), applied by filling ghost cells;
+//! - [`boundary`]: the ghost layers from one [`crate::boundary::Side`] per
+//!   side (the side kinds and their rules are shared with 1D);
 //! - [`scheme`]: the fast unsplit first-order update of the kinetic
 //!   splittings, row by row in tiles;
-//! - [`kernels`]: the 2D face kernels in the face frame `(rho, u_n, u_t, p)`:
-//!   kinetic and Godunov, first order and MUSCL second order;
-//! - [`faces`]: the face-based unsplit update generic over a face kernel
-//!   (second order with SSP-RK2, the Godunov flux);
+//! - [`faces`]: the face-based unsplit update generic over a face kernel of
+//!   [`crate::scheme::kernels`] (every flux, both orders);
 //! - [`solver`]: the band kernel and the face update as steppers of the one
 //!   time loop ([`crate::time_loop`]), and what a 2D run validates;
 //! - [`particles`]: particle mode in 2D (the kinetic scheme as free-flying
@@ -28,11 +26,11 @@
 //!
 //! The faces normal to x and to y use the same code with the components
 //! swapped: for the splittings the same split-flux assembly
-//! ([`crate::flux::split_flux_2d`]: the normal velocity is split, the
+//! ([`crate::flux::split_flux`]: the normal velocity is split, the
 //! tangential momentum and energy are carried, KINETIC.md), for Godunov the
 //! exact Riemann solver on the normal components with the tangential velocity
-//! of the upwind side of the contact. The 1D code is not touched by any of
-//! this, so a 1D run does not pay for 2D.
+//! of the upwind side of the contact. The kernels are the 1D ones with one
+//! tangential component, monomorphized, so a 1D run does not pay for 2D.
 //!
 //! Not (yet) here: a second-order (or Godunov) path as fast as the
 //! first-order band kernel (the face update computes its cell data per

@@ -3,7 +3,7 @@
 //!
 //! Time step (unsplit, so both directions share one CFL number):
 //! `dt = CFL / max_ij ( (|u| + k sqrt(T)) / dx + (|v| + k sqrt(T)) / dy )`
-//! with `k` the flux's speed coefficient ([`FluxName::speed_coefficient`], the
+//! with `k` the flux's speed coefficient ([`crate::flux::FluxName::speed_coefficient`], the
 //! same as in 1D): the splitting's `XI_MAX` (`sqrt3` for kaniel and
 //! sanders-prendergast, `3` for maxwell), so `k sqrt(T)` is the largest
 //! molecular speed relative to the gas; for godunov `k = sqrt(gamma)`, so
@@ -43,9 +43,7 @@ use crate::error::{KfvsError, Result};
 use crate::flux::{SplitConstants, Splitting};
 use crate::gas::Gas;
 use crate::scheme::{with_kernel, FaceKernel, Kernel, KernelVisitor, Method};
-use crate::time_loop::{
-    self, Controls, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper,
-};
+use crate::time_loop::{self, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper};
 
 impl Mesh for Grid2d {
     type State = State2d;
@@ -156,14 +154,18 @@ fn run2d_with(
         grid: Grid2d,
         initial: State2d,
         p: &'a RunParams<Boundaries2d>,
-        controls: Controls,
+        every: Option<f64>,
         observer: Option<Observer<'o, State2d>>,
     }
     impl Plane<'_, '_> {
         fn run<St: Stepper<Mesh = Grid2d>>(self, mut stepper: St) -> Result<RunResult<Grid2d>> {
-            let outcome =
-                time_loop::run(&mut stepper, self.initial, &self.controls, self.observer)?;
-            Ok(outcome.into_result(self.p.flux, self.p.order, self.grid, self.gas))
+            time_loop::run(
+                &mut stepper,
+                self.initial,
+                self.p,
+                self.every,
+                self.observer,
+            )
         }
         fn plane(&self) -> Plane2d {
             Plane2d {
@@ -201,7 +203,7 @@ fn run2d_with(
         grid,
         initial,
         p: params,
-        controls: Controls::of(params, every),
+        every,
         observer,
     };
     time_loop::with_threads(params.threads, || with_kernel(gas, method, plane))
@@ -242,6 +244,12 @@ struct BandStepper<S> {
 macro_rules! plane_stepper {
     () => {
         type Mesh = Grid2d;
+        fn mesh(&self) -> Grid2d {
+            self.plane.grid
+        }
+        fn gas(&self) -> Gas {
+            self.plane.gas
+        }
         fn fill(&self, t: f64, s: &mut State2d) {
             let p = &self.plane;
             p.boundaries.fill(p.gas, &p.grid, t, s);

@@ -12,7 +12,7 @@
 //! distribution is what the 2D split fluxes assume: the x flux splits `xi_x`
 //! and carries the tangential momentum with the mean `v` and the tangential
 //! thermal energy `T/2` inside its internal energy
-//! ([`crate::flux::split_flux_2d`]); a particle has a real tangential spread,
+//! ([`crate::flux::split_flux`]); a particle has a real tangential spread,
 //! so it carries the internal energy of the degrees of freedom beyond the two
 //! translational ones only:
 //!

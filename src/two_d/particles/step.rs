@@ -46,7 +46,7 @@ pub const BAND_ROWS: usize = 8;
 
 /// Run `params.flux` in 2D particle mode from `initial` until `t_end` (or
 /// `max_steps`), on `params.threads` threads. Bad parameters are errors
-/// ([`validate`]); a bad state during the run stops it with a [`NonPhysical<Grid2d>`]
+/// ([`validate`]); a bad state during the run stops it with a [`crate::time_loop::NonPhysical`]
 /// and the last good state.
 pub fn run_particles2d(
     gas: Gas,
@@ -58,7 +58,7 @@ pub fn run_particles2d(
 }
 
 /// [`run_particles2d`] with snapshots every `every` and progress events
-/// handed to `observer` ([`crate::two_d::observe`]).
+/// handed to `observer` ([`crate::time_loop::Observer`]).
 pub fn run_particles2d_observed(
     gas: Gas,
     grid: Grid2d,
