@@ -9,7 +9,7 @@ use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
-use crate::output::{self, FluxSummary, Profile, Summary};
+use crate::output::{self, Profile, RunSummary, Summary};
 use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
 use crate::scheme::Order;
@@ -30,7 +30,7 @@ pub fn method_label(flux: FluxName, order: Order) -> String {
 pub struct Report {
     pub config: RunConfig,
     pub exact_is_reference: bool,
-    pub runs: Vec<FluxSummary>,
+    pub runs: Vec<RunSummary>,
 }
 
 impl Report {
@@ -75,7 +75,7 @@ impl Report {
     pub fn failures(&self) -> Vec<String> {
         self.runs
             .iter()
-            .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", r.method)))
+            .filter_map(RunSummary::failure_line)
             .collect()
     }
 }
@@ -164,32 +164,27 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         for (method, label, result, cells, particle_stats) in variants {
             let end = result.state.totals(grid.dx);
             let change = end - start_totals;
-            runs.push(FluxSummary {
+            let min = cells
+                .iter()
+                .fold([f64::INFINITY; 2], |m, w| [m[0].min(w.rho), m[1].min(w.p)]);
+            let change = crate::output::TotalsChange {
+                mass: change.rho,
+                momentum: vec![change.mom],
+                energy: change.e_total,
+            };
+            let mut summary = RunSummary::of(
                 method,
-                flux: flux.to_string(),
-                order: order.number(),
-                limiter: (order == Order::Second).then(|| cfg.limiter.to_string()),
-                fallbacks: result.fallbacks,
-                status: if result.failure.is_some() {
-                    "failed"
-                } else {
-                    "ok"
-                }
-                .into(),
-                steps: result.steps,
-                t: result.t,
-                wall_seconds: result.wall_seconds,
-                cells_per_s: (grid.n * result.steps) as f64 / result.wall_seconds.max(1e-12),
-                l1: (exact_is_reference && result.failure.is_none())
-                    .then(|| l1_errors(grid.dx, &cells, &exact_cells)),
-                totals_change: crate::output::TotalsChange {
-                    mass: change.rho,
-                    momentum: vec![change.mom],
-                    energy: change.e_total,
-                },
-                failure: result.failure.map(|f| f.to_string()),
-                particles: particle_stats,
-            });
+                cfg.limiter,
+                &result,
+                grid.n,
+                result.wall_seconds,
+                min,
+                change,
+            );
+            summary.l1 = (exact_is_reference && result.failure.is_none())
+                .then(|| l1_errors(grid.dx, &cells, &exact_cells));
+            summary.particles = particle_stats;
+            runs.push(summary);
             results.push(Drawn {
                 label: match result.failure {
                     None => label,

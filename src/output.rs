@@ -1,5 +1,6 @@
 //! Files a run writes: per-flux and exact CSV profiles, the three figures,
-//! `summary.json` and the effective `config.toml`.
+//! `summary.json` (one [`RunSummary`] per method, the same record in 1D and
+//! 2D) and the effective `config.toml`.
 //!
 //! CSV columns: `x,rho,u,p,T,mom,e_total` (one row per cell centre; `T = p/rho`).
 
@@ -12,6 +13,8 @@ use crate::config::RunConfig;
 use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
 use crate::plot::{draw_png, Figure, Series, Style};
+use crate::scheme::{LimiterName, Order};
+use crate::time_loop::{Mesh, RunResult};
 
 pub const CSV_HEADER: [&str; 7] = ["x", "rho", "u", "p", "T", "mom", "e_total"];
 
@@ -49,34 +52,113 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| KfvsError::io("write", path, e))
 }
 
-/// The record of one flux's run in `summary.json`.
+/// The record of one method's run in `summary.json`, the same in 1D and 2D.
 #[derive(Debug, Clone, Serialize)]
-pub struct FluxSummary {
-    /// `<flux>` at first order, `<flux>-o2` at second order (the CSV's name).
+pub struct RunSummary {
+    /// `<flux>` at first order, `<flux>-o2` at second order (the files' name).
     pub method: String,
     pub flux: String,
     pub order: u8,
     /// The limiter, at second order.
     pub limiter: Option<String>,
-    /// Cell-stages whose reconstruction fell back to first order.
+    /// Reconstructions that fell back to first order (1D: cell-stages; 2D:
+    /// cell, direction and stage).
     pub fallbacks: u64,
     /// `ok` or `failed`.
     pub status: String,
     pub steps: usize,
     /// Time reached (the end time, or the last good step's).
     pub t: f64,
+    /// Wall time of the run with its outputs.
     pub wall_seconds: f64,
-    /// Cell updates per second of wall time (`n steps / wall`).
+    /// Cell updates per second of the time loop's wall time.
     pub cells_per_s: f64,
-    /// L1 errors against the exact solution (absent when it is not a valid
-    /// reference: a wave reached a non-transmissive boundary).
+    /// Smallest density and pressure of the last (good) state.
+    pub min_rho: f64,
+    pub min_p: f64,
+    /// L1 errors against the exact solution: 1D runs whose exact solution is
+    /// a valid reference (no wave reached a non-transmissive boundary);
+    /// `null` otherwise and in 2D.
     pub l1: Option<L1Errors>,
-    /// Change of the totals over the run (`sum U dx`).
+    /// Change of the totals over the run (`sum U dV`).
     pub totals_change: TotalsChange,
-    pub failure: Option<String>,
+    /// Times of the snapshots written.
+    pub snapshots: Vec<f64>,
+    /// Where and how the run stopped on a non-physical state.
+    pub failure: Option<FailureRecord>,
     /// Particle runs: particle cells, particles moved, empty (vacuum) cells.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub particles: Option<crate::particles::ParticleStats>,
+}
+
+/// A [`crate::time_loop::NonPhysical`] stop as `summary.json` writes it: the message and its
+/// parts by name.
+#[derive(Debug, Clone, Serialize)]
+pub struct FailureRecord {
+    pub message: String,
+    pub step: usize,
+    pub t: f64,
+    pub cell: Vec<usize>,
+    pub centre: Vec<f64>,
+    pub rho: f64,
+    pub velocity: Vec<f64>,
+    pub p: f64,
+}
+
+impl RunSummary {
+    /// `<method>: <message>` of a failed run.
+    pub fn failure_line(&self) -> Option<String> {
+        let f = self.failure.as_ref()?;
+        Some(format!("{}: {}", self.method, f.message))
+    }
+
+    /// The record of `result`, run as `method` on `cells` cells, whose totals
+    /// changed by `totals_change` and whose last state has the smallest
+    /// density and pressure `min`; `l1`, `snapshots` and `particles` are the
+    /// caller's to fill.
+    pub fn of<M: Mesh>(
+        method: String,
+        limiter: LimiterName,
+        result: &RunResult<M>,
+        cells: usize,
+        wall_seconds: f64,
+        min: [f64; 2],
+        totals_change: TotalsChange,
+    ) -> Self {
+        let failure = result.failure.as_ref().map(|f| FailureRecord {
+            message: f.to_string(),
+            step: f.step,
+            t: f.t,
+            cell: f.cell.as_ref().to_vec(),
+            centre: f.centre.as_ref().to_vec(),
+            rho: f.rho,
+            velocity: f.velocity.as_ref().to_vec(),
+            p: f.p,
+        });
+        Self {
+            method,
+            flux: result.flux.to_string(),
+            order: result.order.number(),
+            limiter: (result.order == Order::Second).then(|| limiter.to_string()),
+            fallbacks: result.fallbacks,
+            status: match failure {
+                None => "ok",
+                Some(_) => "failed",
+            }
+            .into(),
+            steps: result.steps,
+            t: result.t,
+            wall_seconds,
+            cells_per_s: (cells * result.steps) as f64 / result.wall_seconds.max(1e-12),
+            min_rho: min[0],
+            min_p: min[1],
+            l1: None,
+            totals_change,
+            snapshots: Vec::new(),
+            failure,
+            particles: None,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -85,7 +167,7 @@ pub struct Summary<'a> {
     pub config: &'a RunConfig,
     /// Whether the exact solution is a valid reference at `t_end`.
     pub exact_is_reference: bool,
-    pub runs: Vec<FluxSummary>,
+    pub runs: Vec<RunSummary>,
 }
 
 pub fn write_summary(path: &Path, summary: &Summary<'_>) -> Result<()> {

@@ -252,6 +252,39 @@ fn a_2d_run_that_blows_up_exits_3_names_step_time_and_cell_and_keeps_its_files()
     assert_eq!(summary["runs"][0]["status"], "failed");
     // The last good state is written like a finished one.
     assert!(out.join("kaniel-rho.png").is_file() && out.join("kaniel.vti").is_file());
+
+    // A 1D run that blows up the same way: the same record in summary.json,
+    // key for key, with one entry per dimension in cell, centre and velocity.
+    let out_1d = dir.path().join("b1");
+    let file_1d = scene(
+        dir.path(),
+        "b1.toml",
+        "case = \"seed\"\nn = 100\nflux = \"kaniel\"\ncfl = 4.0\n",
+    );
+    let o = kfvs(&["run", &file_1d, "--out", out_1d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let summary_1d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_1d.join("summary.json")).unwrap())
+            .unwrap();
+    let keys = |v: &serde_json::Value| -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    let (run_2d, run_1d) = (&summary["runs"][0], &summary_1d["runs"][0]);
+    assert_eq!(keys(run_1d), keys(run_2d));
+    assert_eq!(keys(&run_1d["failure"]), keys(&run_2d["failure"]));
+    for (run, dim) in [(run_1d, 1), (run_2d, 2)] {
+        let f = &run["failure"];
+        for k in ["cell", "centre", "velocity"] {
+            assert_eq!(f[k].as_array().unwrap().len(), dim, "{k}: {f}");
+        }
+        assert_eq!(f["step"], run["steps"].as_u64().unwrap() + 1);
+        assert!(f["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("non-physical state at step"));
+    }
 }
 
 /// The files of a run directory that hold numbers (VTK, CSV cuts), by name.

@@ -19,50 +19,25 @@ use crate::driver::method_label;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
-use crate::output::{prepare_dir, write_text, TotalsChange};
+use crate::output::{prepare_dir, write_text, RunSummary, TotalsChange};
 use crate::particles::Mode;
 use crate::scheme::Order;
 use crate::time_loop::{Event, RunParams};
 use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
 use crate::two_d::{image, Grid2d, ParticleParams2d, State2d};
 
-/// The record of one method's 2D run in `summary.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct Run2dSummary {
-    pub method: String,
-    pub flux: String,
-    pub order: u8,
-    pub limiter: Option<String>,
-    /// `ok` or `failed`.
-    pub status: String,
-    pub steps: usize,
-    pub t: f64,
-    pub wall_seconds: f64,
-    /// Cell updates per second of wall time (`nx ny steps / wall`).
-    pub cells_per_s: f64,
-    /// Smallest density and pressure of the last state.
-    pub min_rho: f64,
-    pub min_p: f64,
-    /// Change of the totals `sum U dx dy` (mass, x and y momentum, energy)
-    /// over the run: round-off on periodic domains, boundary fluxes otherwise.
-    pub totals_change: TotalsChange,
-    /// Snapshots written (times).
-    pub snapshots: Vec<f64>,
-    pub failure: Option<String>,
-}
-
 #[derive(Debug, Clone, Serialize)]
 struct Summary2d<'a> {
     kfvs_version: &'static str,
     config: &'a Scene2d,
-    runs: &'a [Run2dSummary],
+    runs: &'a [RunSummary],
 }
 
 /// What a 2D scene did, for printing.
 #[derive(Debug, Clone)]
 pub struct Report2d {
     pub scene: Scene2d,
-    pub runs: Vec<Run2dSummary>,
+    pub runs: Vec<RunSummary>,
 }
 
 impl Report2d {
@@ -91,7 +66,7 @@ impl Report2d {
                 r.min_rho,
                 r.min_p,
                 r.totals_change.mass,
-                r.failure.as_deref().unwrap_or(&r.status)
+                r.failure.as_ref().map_or(&r.status, |f| &f.message)
             );
         }
         t
@@ -100,7 +75,7 @@ impl Report2d {
     pub fn failures(&self) -> Vec<String> {
         self.runs
             .iter()
-            .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", r.method)))
+            .filter_map(RunSummary::failure_line)
             .collect()
     }
 }
@@ -134,7 +109,7 @@ pub fn execute(scene: &Scene2d) -> Result<Report2d> {
     })
 }
 
-fn write_summary(scene: &Scene2d, runs: &[Run2dSummary]) -> Result<()> {
+fn write_summary(scene: &Scene2d, runs: &[RunSummary]) -> Result<()> {
     let path = scene.out.join("summary.json");
     let summary = Summary2d {
         kfvs_version: env!("CARGO_PKG_VERSION"),
@@ -232,7 +207,7 @@ fn run_method(
     initial: State2d,
     flux: FluxName,
     order: Order,
-) -> Result<Run2dSummary> {
+) -> Result<RunSummary> {
     let method = method_label_2d(flux, order, scene.mode);
     let cells = (grid.nx * grid.ny) as f64;
     let totals0 = initial.totals(grid.dx, grid.dy);
@@ -318,29 +293,20 @@ fn run_method(
             min_p = min_p.min(w.p);
         }
     }
-    Ok(Run2dSummary {
+    let change = TotalsChange {
+        mass: totals.rho - totals0.rho,
+        momentum: vec![totals.mom_x - totals0.mom_x, totals.mom_y - totals0.mom_y],
+        energy: totals.e_total - totals0.e_total,
+    };
+    let mut summary = RunSummary::of(
         method,
-        flux: flux.to_string(),
-        order: order.number(),
-        limiter: (order == Order::Second).then(|| scene.limiter.to_string()),
-        status: if result.failure.is_some() {
-            "failed"
-        } else {
-            "ok"
-        }
-        .into(),
-        steps: result.steps,
-        t: result.t,
-        wall_seconds: wall,
-        cells_per_s: cells * result.steps as f64 / result.wall_seconds.max(1e-12),
-        min_rho,
-        min_p,
-        totals_change: TotalsChange {
-            mass: totals.rho - totals0.rho,
-            momentum: vec![totals.mom_x - totals0.mom_x, totals.mom_y - totals0.mom_y],
-            energy: totals.e_total - totals0.e_total,
-        },
-        snapshots,
-        failure: result.failure.map(|f| f.to_string()),
-    })
+        scene.limiter,
+        &result,
+        grid.nx * grid.ny,
+        wall,
+        [min_rho, min_p],
+        change,
+    );
+    summary.snapshots = snapshots;
+    Ok(summary)
 }
