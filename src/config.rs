@@ -256,9 +256,15 @@ fn primitive(a: [f64; 3]) -> Primitive {
     Primitive::new(a[0], a[1], a[2])
 }
 
-/// Default number of threads: one (the 1D runs of the CLI are small).
-pub const DEFAULT_THREADS: usize = 1;
+/// The defaults of every scene, 1D and 2D alike (the particle default is
+/// [`crate::particles::DEFAULT_PPC`], the flux default every flux):
+/// threads for the update (the results are the same bits for any count,
+/// tested; two is the cores of the design machine);
+pub const DEFAULT_THREADS: usize = 2;
+/// cells of a 1D run;
 pub const DEFAULT_N: usize = 100;
+/// the CFL number (against each flux's own largest speed; in 2D against the
+/// unsplit rate, see [`crate::two_d::solver`]).
 pub const DEFAULT_CFL: f64 = 0.8;
 pub const DEFAULT_CASE: &str = "seed";
 

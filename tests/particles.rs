@@ -355,7 +355,15 @@ fn bad_particle_input_exits_2_with_a_clear_message() {
     let cases: [(&[&str], &str); 7] = [
         (&["riemann", "--mode", "particles", "--ppc", "0"], ">= 1"),
         (
-            &["riemann", "--mode", "particles", "--ppc", "1000000000"],
+            &[
+                "riemann",
+                "--mode",
+                "particles",
+                "--ppc",
+                "1000000000",
+                "--threads",
+                "1",
+            ],
             "would need 24.0 GB",
         ),
         (

@@ -193,13 +193,6 @@ impl Scene2d {
     }
 }
 
-/// Default CFL of 2D runs (against the unsplit rate, see `two_d::solver`).
-pub const DEFAULT_CFL_2D: f64 = 0.8;
-/// Default particles per cell of a 2D particle run (a 2D cell has no more
-/// to represent than a 1D one, and there are many more cells).
-pub const DEFAULT_PPC_2D: usize = 100;
-/// Default threads of a 2D run: both cores of the design machine.
-pub const DEFAULT_THREADS_2D: usize = 2;
 /// Bytes a cell needs at most during a run: the state and its double buffer
 /// (2 x 4 doubles), the second-order stage (4 doubles), and the image and
 /// output buffers (about 4 doubles).
@@ -421,15 +414,17 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
         x_range: case.map_or([0.0, 1.0], |c| c.x),
         y_range: case.map_or([0.0, 1.0], |c| c.y),
         t_end: case.map_or(f64::NAN, |c| c.t_end),
-        cfl: case.and_then(|c| c.cfl).unwrap_or(DEFAULT_CFL_2D),
-        flux: vec![FluxName::Kaniel],
+        cfl: case
+            .and_then(|c| c.cfl)
+            .unwrap_or(crate::config::DEFAULT_CFL),
+        flux: FluxName::ALL.to_vec(),
         order: vec![1],
         limiter: LimiterName::VanLeer,
         boundary: BoundarySpec::Sides(SidesSpec::default()),
-        threads: DEFAULT_THREADS_2D,
+        threads: crate::config::DEFAULT_THREADS,
         out: default_out.to_path_buf(),
         mode: Mode::Fv,
-        ppc: DEFAULT_PPC_2D,
+        ppc: crate::particles::DEFAULT_PPC,
         sampling: Sampling::Random,
         seed: crate::particles::DEFAULT_SEED,
         conserve: true,
