@@ -124,7 +124,7 @@ pub fn emit_fv<S: Splitting>(ctx: &StepContext<'_>, rho: f64, mom: f64, e: f64, 
 /// Bin of a landing position `y` (in cells from the source cell's left face):
 /// `floor(y) + R`, clamped into the bins; `far` records `|floor(y)|`.
 #[inline(always)]
-fn bin_of(y: f64, reach: usize, far: &mut usize) -> usize {
+pub fn bin_of(y: f64, reach: usize, far: &mut usize) -> usize {
     let o = y.floor() as i64;
     *far = (*far).max(o.unsigned_abs() as usize);
     (o + reach as i64).clamp(0, 2 * reach as i64) as usize
@@ -135,7 +135,7 @@ fn bin_of(y: f64, reach: usize, far: &mut usize) -> usize {
 /// and `frac(shift)` to the next. Returns the first bin and the fraction in the
 /// next; `far` records the farthest offset touched.
 #[inline(always)]
-fn slab_bins(shift: f64, reach: usize, far: &mut usize) -> (usize, f64) {
+pub fn slab_bins(shift: f64, reach: usize, far: &mut usize) -> (usize, f64) {
     let o = shift.floor();
     let right = shift - o;
     let o = o as i64;

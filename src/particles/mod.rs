@@ -36,12 +36,19 @@
 //! gather with boundaries, and the time loop).
 
 pub mod emit;
+pub mod emit2d;
+pub mod line;
+pub mod plane;
 pub mod sampling;
 pub mod step;
 pub mod study;
 
+#[cfg(test)]
+mod tests2d;
+
+pub use line::{run_particles, ParticleRun};
+pub use plane::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
 pub use sampling::Sampling;
-pub use step::{run_particles, ParticleRun};
 
 use serde::Serialize;
 
@@ -209,9 +216,82 @@ impl CellKinds {
         }
     }
 
+    /// Cells of a 2D grid whose centre lies in one of the rectangles
+    /// `[x0, x1, y0, y1]` (edges included) are particle cells; row by row.
+    pub fn from_rectangles(grid: &crate::two_d::Grid2d, rectangles: &[[f64; 4]]) -> Self {
+        let mut particle = Vec::with_capacity(grid.nx * grid.ny);
+        for j in 0..grid.ny {
+            let y = grid.y(j);
+            for i in 0..grid.nx {
+                let x = grid.x(i);
+                particle.push(
+                    rectangles
+                        .iter()
+                        .any(|&[x0, x1, y0, y1]| x >= x0 && x <= x1 && y >= y0 && y <= y1),
+                );
+            }
+        }
+        Self { particle }
+    }
+
     pub fn count(&self) -> usize {
         self.particle.iter().filter(|&&p| p).count()
     }
+}
+
+/// Check 2D particle regions against the domain: each rectangle `[x0, x1, y0,
+/// y1]` has finite `x0 < x1` and `y0 < y1`, lies inside `x_range x y_range`,
+/// and no two overlap (they may share an edge). The message says which.
+pub fn check_rectangles(
+    what: &str,
+    rectangles: &[[f64; 4]],
+    x_range: [f64; 2],
+    y_range: [f64; 2],
+) -> Result<()> {
+    let text = |r: &[[f64; 4]]| {
+        r.iter()
+            .map(|[a, b, c, d]| format!("[{a}, {b}, {c}, {d}]"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for &[x0, x1, y0, y1] in rectangles {
+        let finite = [x0, x1, y0, y1].iter().all(|v| v.is_finite());
+        if !(finite && x0 < x1 && y0 < y1) {
+            return Err(KfvsError::invalid(
+                what,
+                text(rectangles),
+                format!(
+                    "rectangle [{x0}, {x1}, {y0}, {y1}]: each region is [x0, x1, y0, y1] with \
+                     finite x0 < x1 and y0 < y1"
+                ),
+            ));
+        }
+        if x0 < x_range[0] || x1 > x_range[1] || y0 < y_range[0] || y1 > y_range[1] {
+            return Err(KfvsError::invalid(
+                what,
+                text(rectangles),
+                format!(
+                    "rectangle [{x0}, {x1}, {y0}, {y1}] lies outside the domain [{}, {}] x [{}, {}]",
+                    x_range[0], x_range[1], y_range[0], y_range[1]
+                ),
+            ));
+        }
+    }
+    for (k, a) in rectangles.iter().enumerate() {
+        for b in &rectangles[k + 1..] {
+            if a[0] < b[1] && b[0] < a[1] && a[2] < b[3] && b[2] < a[3] {
+                return Err(KfvsError::invalid(
+                    what,
+                    text(rectangles),
+                    format!(
+                        "rectangles [{}, {}, {}, {}] and [{}, {}, {}, {}] overlap",
+                        a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Check a list of particle regions against the domain: each `a < b`, inside the

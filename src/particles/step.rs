@@ -1,413 +1,621 @@
-//! One step of particle or hybrid cells, and the time loop.
+//! One particle (or hybrid) step and the time loop, for a line and a plane.
 //!
-//! 1. Every source cell writes its bins ([`super::emit`]); sources are the
-//!    interior cells plus, on a transmissive side, `R` ghost cells holding the
-//!    nearest interior state (inflow drawn from the boundary state). Sources are
-//!    independent, so they run in parallel, each from its own stream.
-//! 2. Gather: the unfolded cell `t` receives `sum_o bins[t - o][o]`, summed in
-//!    a fixed order; then the boundaries fold the unfolded line onto the domain:
-//!    transmissive drops what lands outside (outflow removed), periodic wraps,
-//!    reflective mirrors `t -> -1 - t` (or `2n - 1 - t`) with the momentum
-//!    reversed, which is specular reflection of every particle (and, for a
-//!    finite-volume cell at a wall, exactly the mirrored ghost of the
-//!    three-point scheme, by the mirror identity `F+(RU) = -R F-(U)`).
-//! 3. The new state is what each cell received, over `dx`; it is measured
-//!    (admissibility, largest signal speed) in the same pass.
+//! The domain is seen as `rows x cols` cells, row by row: a plane is `ny` rows
+//! of `nx` columns; a line is `n` rows of one column (so a line's cells are
+//! the rows, and nothing moves across). [`Space`] is the small part that
+//! differs ([`super::line`], [`super::plane`]): what a cell holds, what a
+//! source cell emits, how a state is measured.
 //!
-//! The result is bitwise independent of the thread count. A step in which a
-//! particle flew farther than the bins reach is redone with a larger reach (the
-//! same streams give the same particles).
-
-use std::time::Instant;
+//! 1. Sources: the interior cells, plus `R` layers of ghost source cells beyond
+//!    every transmissive or inflow side (transmissive: the nearest interior
+//!    cell; inflow: the inflow state; a corner takes the row side's rule
+//!    applied to the column side's ghost, as the finite-volume ghost fill
+//!    does). A ghost source has the kind (particle or finite-volume) of the
+//!    nearest interior cell. Source rows are cut into bands of
+//!    [`Space::BAND_ROWS`]; each band deposits into its own buffer, which
+//!    spans the band's rows plus `R` each side and the whole unfolded width.
+//!    Bands run in parallel, in groups, one scratch per group.
+//! 2. Gather: every cell of the unfolded frame (`2R` beyond each side, across
+//!    only in a plane) sums the band buffers that cover it, in a fixed band
+//!    order; then the boundaries fold the frame onto the domain, axis by axis:
+//!    transmissive and inflow drop what lands outside (it left), periodic
+//!    wraps, reflective mirrors `t -> -1 - t` (or `2n - 1 - t`) with the
+//!    normal momentum reversed. That is the specular reflection of every
+//!    particle (point or cell-sized), and for a finite-volume cell at a wall
+//!    exactly the mirrored ghost of the three-point scheme, by the mirror
+//!    identity `F+(RU) = -R F-(U)` (KINETIC.md).
+//! 3. The new state is what each cell received over its volume; it is
+//!    measured (admissibility, time-step rate) in the same pass.
+//!
+//! Every band's buffer is the same sequence of operations whatever the thread
+//! count, and the gather sums them in band order, so results are bitwise
+//! independent of the thread count (tested). A step in which a particle flew
+//! farther than the bins reach is redone with a larger reach (the same streams
+//! give the same particles).
 
 use rayon::prelude::*;
 
-use crate::boundary::{Boundaries, Boundary};
-use crate::error::{KfvsError, Result};
-use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
-use crate::gas::{Gas, Primitive};
-use crate::grid::{Grid, State};
-use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
-use crate::particles::sampling::PointTables;
-use crate::particles::{CellKinds, ParticleParams, ParticleStats};
-use crate::solver::{Failure, RunParams, RunResult};
+use crate::error::Result;
+use crate::flux::Splitting;
+use crate::particles::emit::EmitInfo;
+use crate::particles::{CellKinds, ParticleStats};
+use crate::simd::Variant;
 
-/// A finished particle or hybrid run.
-#[derive(Debug, Clone)]
-pub struct ParticleRun {
-    pub result: RunResult,
-    pub stats: ParticleStats,
+/// One side of an axis as the particles see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Edge<C> {
+    /// Wraps to the opposite side; no ghost sources.
+    Periodic,
+    /// Mirrors with the normal momentum reversed; no ghost sources.
+    Reflective,
+    /// Transmissive: what lands beyond leaves; ghost sources hold the nearest
+    /// interior cell.
+    Open,
+    /// What lands beyond leaves; ghost sources hold this state.
+    Inflow(C),
 }
 
-impl ParticleRun {
-    /// Primitive states, with empty (vacuum) cells as `(0, 0, 0)` rather than NaN.
-    pub fn primitives(&self) -> Vec<Primitive> {
-        primitives_with_vacuum(&self.result.state, self.result.gas)
+impl<C> Edge<C> {
+    /// Whether the side has ghost source cells (it lets gas in).
+    fn emits(&self) -> bool {
+        matches!(self, Edge::Open | Edge::Inflow(_))
     }
 }
 
-/// Primitives of a state in which some cells may be exact vacuum.
-pub fn primitives_with_vacuum(s: &State, gas: Gas) -> Vec<Primitive> {
-    (0..s.n())
-        .map(|i| {
-            let c = s.get(i);
-            if c.rho == 0.0 {
-                Primitive::new(0.0, 0.0, 0.0)
-            } else {
-                gas.primitive(&c)
-            }
-        })
-        .collect()
-}
-
-/// Run `params.flux` with the cells of `kinds` as particles (the others
-/// finite-volume) until `t_end` or `max_steps`. A kinetic splitting only.
-pub fn run_particles(
-    gas: Gas,
-    grid: Grid,
-    initial: &[Primitive],
-    params: &RunParams,
-    particles: &ParticleParams,
-    kinds: &CellKinds,
-) -> Result<ParticleRun> {
-    if particles.ppc < 1 {
-        return Err(KfvsError::invalid("ppc", particles.ppc, "at least 1"));
-    }
-    struct Particles<'a> {
-        gas: Gas,
-        grid: Grid,
-        initial: &'a [Primitive],
-        params: &'a RunParams,
-        particles: &'a ParticleParams,
-        kinds: &'a CellKinds,
-    }
-    impl FluxVisitor for Particles<'_> {
-        type Output = Result<ParticleRun>;
-        fn splitting<S: Splitting>(self) -> Self::Output {
-            let Particles {
-                gas,
-                grid,
-                initial,
-                params,
-                particles,
-                kinds,
-            } = self;
-            Ok(time_loop::<S>(gas, grid, initial, params, particles, kinds))
-        }
-        fn interface<F: InterfaceFlux>(self) -> Self::Output {
-            Err(particle_refusal(F::NAME))
-        }
-    }
-    let go = || {
-        params.flux.visit(Particles {
-            gas,
-            grid,
-            initial,
-            params,
-            particles,
-            kinds,
-        })
-    };
-    if params.threads > 1 {
-        if let Ok(pool) = rayon::ThreadPoolBuilder::new()
-            .num_threads(params.threads)
-            .build()
-        {
-            return pool.install(go);
-        }
-    }
-    go()
-}
-
-/// Largest signal speed and admissibility of a new state; counts empty cells.
-struct Measured {
-    max_speed: f64,
-    bad_cell: Option<usize>,
-    empty: usize,
-}
-
-fn measure(s: &State, gas: Gas, kinds: &CellKinds, speed_coefficient: f64) -> Measured {
-    let mut m = Measured {
-        max_speed: 0.0,
-        bad_cell: None,
-        empty: 0,
-    };
-    for i in 0..s.n() {
-        let c = s.get(i);
-        let finite = c.rho.is_finite() && c.mom.is_finite() && c.e_total.is_finite();
-        if kinds.particle[i] && finite && c.rho == 0.0 {
-            m.empty += 1;
-            continue;
-        }
-        let w = gas.primitive(&c);
-        // A particle cell is a sum of particles: rho > 0 and p >= 0 up to the
-        // round-off of E - m^2/(2 rho) (a cold beam has p = 0 exactly).
-        let ok = if kinds.particle[i] {
-            finite && c.rho > 0.0 && w.p >= -1e-12 * c.e_total.abs()
-        } else {
-            w.is_admissible()
-        };
-        if !ok {
-            m.bad_cell.get_or_insert(i);
-            continue;
-        }
-        let speed = w.u.abs() + speed_coefficient * w.temperature().max(0.0).sqrt();
-        m.max_speed = m.max_speed.max(speed);
-    }
-    m
-}
-
-/// Map an unfolded cell onto the domain: `(cell, momentum sign)`, or `None`
-/// for a cell outside a transmissive boundary.
-fn fold(mut t: i64, n: i64, b: Boundaries) -> Option<(usize, f64)> {
+/// Map an unfolded index onto `0..n` along one axis: `(index, momentum
+/// sign)`, or `None` beyond a transmissive or inflow side.
+pub fn fold<C>(mut t: i64, n: i64, low: &Edge<C>, high: &Edge<C>) -> Option<(usize, f64)> {
     let mut sign = 1.0;
     loop {
-        if t < 0 {
-            match b.left {
-                Boundary::Transmissive => return None,
-                Boundary::Periodic => t += n,
-                Boundary::Reflective => {
-                    t = -1 - t;
-                    sign = -sign;
-                }
-            }
+        let side = if t < 0 {
+            low
         } else if t >= n {
-            match b.right {
-                Boundary::Transmissive => return None,
-                Boundary::Periodic => t -= n,
-                Boundary::Reflective => {
-                    t = 2 * n - 1 - t;
-                    sign = -sign;
-                }
-            }
+            high
         } else {
             return Some((t as usize, sign));
+        };
+        match side {
+            Edge::Periodic if t < 0 => t += n,
+            Edge::Periodic => t -= n,
+            Edge::Reflective => {
+                t = if t < 0 { -1 - t } else { 2 * n - 1 - t };
+                sign = -sign;
+            }
+            _ => return None,
         }
     }
 }
 
 /// The reach of the bins to start with: how far the fastest sampled molecule
-/// flies at this CFL (`XI_SAMPLE_MAX` against the time step's `XI_MAX`), with
-/// 5% for moment matching; a step that goes farther grows it.
-fn initial_reach<S: Splitting>(cfl: f64) -> usize {
+/// flies at this CFL (`XI_SAMPLE_MAX` against the time step's `XI_MAX`; in a
+/// plane one direction's share of the rate is at most all of it), with 5% for
+/// moment matching; a step that goes farther grows it.
+pub fn initial_reach<S: Splitting>(cfl: f64) -> usize {
     ((cfl * S::XI_SAMPLE_MAX / S::XI_MAX * 1.05).ceil() as usize).max(1)
 }
 
-struct Buffers {
-    reach: usize,
-    bins: Vec<f64>,
-    scratch: Vec<Scratch>,
-    /// Mass, momentum and energy each cell receives (reused every step).
-    totals: Vec<[f64; 3]>,
+/// Where a source cell's deposits go: its band's buffer (`N` values per
+/// frame cell, rows of `row_stride` values) and the index of the source cell
+/// itself in it. Offset `(o_col, o_row)` is at `source + o_row row_stride +
+/// N o_col`.
+pub struct Target<'a> {
+    pub buffer: &'a mut [f64],
+    pub row_stride: usize,
+    pub source: usize,
 }
 
-impl Buffers {
-    fn new(n: usize, reach: usize, ppc: usize, workers: usize) -> Self {
+/// Largest time-step rate and admissibility of a state; counts empty cells.
+pub struct Measured {
+    /// What the time step divides the CFL number by ([`Space::dt`]).
+    pub rate: f64,
+    /// First bad cell, row by row.
+    pub bad_cell: Option<usize>,
+    pub empty: usize,
+}
+
+/// What differs between a line and a plane. Implementations are zero-cost:
+/// everything is monomorphized, nothing is dispatched dynamically.
+pub trait Space: Sync {
+    /// Moments of a cell, `[mass, momentum components..., energy]`.
+    type Moments: Copy + Default + Send + Sync + AsRef<[f64]> + AsMut<[f64]>;
+    /// Conservative state of one cell (per unit volume).
+    type Cell: Copy + Send + Sync;
+    type State: Clone + Send + Sync;
+    type Scratch: Send + Sync;
+    type Failure;
+    /// Per-step constants handed to [`Space::emit`].
+    type Context<'a>: Sync
+    where
+        Self: 'a;
+    /// Values per cell, `D + 2`.
+    const N: usize;
+    /// Source rows per band: the parallel task, and the unit of the fixed
+    /// summation order.
+    const BAND_ROWS: usize;
+    /// Gather bands from the last to the first (the line's order, kept so
+    /// that its results are the bits they were).
+    const DESCENDING: bool;
+    /// Whether particles move across the columns (a plane) or not (a line).
+    const ACROSS: bool;
+
+    fn cols(&self) -> usize;
+    fn rows(&self) -> usize;
+    /// Sides: `[low, high]` of the columns (unused on a line) and of the rows.
+    fn col_edges(&self) -> &[Edge<Self::Cell>; 2];
+    fn row_edges(&self) -> &[Edge<Self::Cell>; 2];
+    fn kinds(&self) -> &CellKinds;
+    /// Volume of a cell: what the moments received are divided by.
+    fn volume(&self) -> f64;
+    fn scratch(&self) -> Self::Scratch;
+    fn cell(state: &Self::State, i: usize, j: usize) -> Self::Cell;
+    fn store(state: &mut Self::State, i: usize, j: usize, m: &Self::Moments, volume: f64);
+    fn measure(&self, state: &Self::State) -> Measured;
+    /// The time step for the largest rate of the state.
+    fn dt(&self, rate: f64) -> f64;
+    fn context(&self, reach: usize, dt: f64, step: u64) -> Self::Context<'_>;
+    /// What source cell `(i, j)` with state `cell` emits (as particles or as
+    /// a finite-volume cell) into `target`.
+    fn emit<S: Splitting>(
+        ctx: &Self::Context<'_>,
+        scratch: &mut Self::Scratch,
+        i: i64,
+        j: i64,
+        cell: Self::Cell,
+        particle: bool,
+        target: &mut Target<'_>,
+    ) -> EmitInfo;
+    /// The run's failure record for bad cell `cell` of `state`.
+    fn failure(&self, state: &Self::State, cell: usize, step: usize, t: f64) -> Self::Failure;
+    /// A bad initial state: a failure at step 0, or an error.
+    fn initial_failure(&self, state: &Self::State, cell: usize) -> Result<Self::Failure>;
+}
+
+/// The deposit buffers of one reach: bands back to back, `band_len` values
+/// each.
+struct Buffers<Sp: Space> {
+    reach: usize,
+    data: Vec<f64>,
+    band_len: usize,
+    bands: usize,
+    /// Source rows `first_row..end_row` (ghost rows beyond emitting sides).
+    first_row: i64,
+    end_row: i64,
+    /// Source columns `first_col..end_col`.
+    first_col: i64,
+    end_col: i64,
+    /// Unfolded frame width: `cols + 4R` across, `cols` otherwise.
+    frame_width: usize,
+    /// Reach across the columns: `R` in a plane, 0 on a line.
+    col_reach: usize,
+    scratch: Vec<Sp::Scratch>,
+    /// What each interior cell receives (reused every step).
+    totals: Vec<Sp::Moments>,
+}
+
+impl<Sp: Space> Buffers<Sp> {
+    fn new(sp: &Sp, reach: usize, workers: usize) -> Self {
+        let r = reach as i64;
+        let col_reach = if Sp::ACROSS { reach } else { 0 };
+        let [bottom, top] = sp.row_edges();
+        let [left, right] = sp.col_edges();
+        let first_row = if bottom.emits() { -r } else { 0 };
+        let end_row = sp.rows() as i64 + if top.emits() { r } else { 0 };
+        let across = col_reach as i64;
+        let first_col = if Sp::ACROSS && left.emits() {
+            -across
+        } else {
+            0
+        };
+        let end_col = sp.cols() as i64
+            + if Sp::ACROSS && right.emits() {
+                across
+            } else {
+                0
+            };
+        let frame_width = sp.cols() + 4 * col_reach;
+        let band_len = Sp::N * (Sp::BAND_ROWS + 2 * reach) * frame_width;
+        let bands = ((end_row - first_row) as usize).div_ceil(Sp::BAND_ROWS);
         Self {
             reach,
-            bins: vec![0.0; (n + 2 * reach) * (2 * reach + 1) * 3],
-            scratch: (0..workers).map(|_| Scratch::new(ppc)).collect(),
-            totals: vec![[0.0; 3]; n],
+            data: vec![0.0; bands * band_len],
+            band_len,
+            bands,
+            first_row,
+            end_row,
+            first_col,
+            end_col,
+            frame_width,
+            col_reach,
+            scratch: (0..workers).map(|_| sp.scratch()).collect(),
+            totals: vec![Sp::Moments::default(); sp.rows() * sp.cols()],
         }
+    }
+
+    /// Source rows of band `b`.
+    #[inline]
+    fn band_rows(&self, b: usize) -> (i64, i64) {
+        let j0 = self.first_row + (b * Sp::BAND_ROWS) as i64;
+        (j0, (j0 + Sp::BAND_ROWS as i64).min(self.end_row))
     }
 }
 
-/// One step from `old` into `new`; returns what the sources reported.
+/// Geometry of the frame, copied out of the buffers for the band tasks.
+#[derive(Clone, Copy)]
+struct Layout {
+    reach: usize,
+    col_reach: usize,
+    frame_width: usize,
+    first_col: i64,
+    end_col: i64,
+}
+
+/// The state source cell `(i, j)` emits and the index of the interior cell
+/// whose kind it has: the row side's rule first, then the column side's on
+/// what it gives (so corners are as in the ghost fill).
+#[inline]
+fn source<Sp: Space>(sp: &Sp, old: &Sp::State, i: i64, j: i64) -> Option<(Sp::Cell, usize)> {
+    let (nx, ny) = (sp.cols() as i64, sp.rows() as i64);
+    let (ii, jj) = (i.clamp(0, nx - 1), j.clamp(0, ny - 1));
+    let kind = (jj * nx + ii) as usize;
+    if j < 0 || j >= ny {
+        match sp.row_edges()[usize::from(j >= 0)] {
+            Edge::Inflow(c) => return Some((c, kind)),
+            Edge::Open => {}
+            _ => return None,
+        }
+    }
+    if i < 0 || i >= nx {
+        match sp.col_edges()[usize::from(i >= 0)] {
+            Edge::Inflow(c) => return Some((c, kind)),
+            Edge::Open => {}
+            _ => return None,
+        }
+    }
+    Some((Sp::cell(old, ii as usize, jj as usize), kind))
+}
+
+/// The band loop compiled for wider vector units (so that `floor` is one
+/// instruction rather than a call), chosen at run time as in the
+/// finite-volume kernels. No `mul_add` is used, so every variant gives bitwise
+/// the results of the portable one (tested).
+macro_rules! emit_band_variant {
+    ($name:ident, $features:literal) => {
+        /// # Safety
+        /// The CPU must support the enabled target features.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<S: Splitting, Sp: Space>(
+            sp: &Sp,
+            ctx: &Sp::Context<'_>,
+            old: &Sp::State,
+            rows: (i64, i64),
+            layout: Layout,
+            data: &mut [f64],
+            scratch: &mut Sp::Scratch,
+        ) -> EmitInfo {
+            emit_band_body::<S, Sp>(sp, ctx, old, rows, layout, data, scratch)
+        }
+    };
+}
+
+emit_band_variant!(emit_band_avx512, "avx512f,avx2,fma");
+emit_band_variant!(emit_band_avx2, "avx2,fma");
+
+/// Every source cell of one band deposits into the band's buffer.
 #[allow(clippy::too_many_arguments)]
-fn step<S: Splitting>(
-    ctx: &StepContext<'_>,
-    kinds: &CellKinds,
-    boundaries: Boundaries,
-    old: &State,
-    new: &mut State,
-    buffers: &mut Buffers,
-    threads: usize,
+fn emit_band<S: Splitting, Sp: Space>(
+    variant: Variant,
+    sp: &Sp,
+    ctx: &Sp::Context<'_>,
+    old: &Sp::State,
+    rows: (i64, i64),
+    layout: Layout,
+    data: &mut [f64],
+    scratch: &mut Sp::Scratch,
 ) -> EmitInfo {
-    let n = old.n();
-    let r = ctx.reach;
-    let width = 2 * r + 1;
-    let sources = n + 2 * r;
-    let per_source = 3 * width;
-    let emit_one = |s: usize, bins: &mut [f64], scratch: &mut Scratch| -> EmitInfo {
-        bins.fill(0.0);
-        let j = s as i64 - r as i64;
-        let inside = if j < 0 {
-            if boundaries.left != Boundary::Transmissive {
-                return EmitInfo::default();
-            }
-            0
-        } else if j >= n as i64 {
-            if boundaries.right != Boundary::Transmissive {
-                return EmitInfo::default();
-            }
-            n - 1
-        } else {
-            j as usize
-        };
-        let c = old.get(inside);
-        if kinds.particle[inside] {
-            emit_particles::<S>(ctx, scratch, j, c.rho, c.mom, c.e_total, bins)
-        } else {
-            emit_fv::<S>(ctx, c.rho, c.mom, c.e_total, bins);
-            EmitInfo::default()
-        }
-    };
-    let bins = &mut buffers.bins[..sources * per_source];
-    let info = if threads <= 1 {
-        let scratch = &mut buffers.scratch[0];
-        bins.chunks_mut(per_source)
-            .enumerate()
-            .fold(EmitInfo::default(), |acc, (s, b)| {
-                acc.merge(emit_one(s, b, scratch))
-            })
-    } else {
-        let chunk = sources.div_ceil(buffers.scratch.len());
-        bins.par_chunks_mut(chunk * per_source)
-            .zip(buffers.scratch.par_iter_mut())
-            .enumerate()
-            .map(|(c, (block, scratch))| {
-                block
-                    .chunks_mut(per_source)
-                    .enumerate()
-                    .fold(EmitInfo::default(), |acc, (k, b)| {
-                        acc.merge(emit_one(c * chunk + k, b, scratch))
-                    })
-            })
-            .reduce(EmitInfo::default, EmitInfo::merge)
-    };
-    // Gather on the unfolded line t = -2R .. n + 2R, then fold.
-    let (bins, totals) = (&buffers.bins[..sources * per_source], &mut buffers.totals);
-    let received = |t: i64| -> [f64; 3] {
-        let mut acc = [0.0f64; 3];
-        for o in -(r as i64)..=(r as i64) {
-            let s = t - o + r as i64;
-            if s >= 0 && (s as usize) < sources {
-                let k = s as usize * per_source + 3 * (o + r as i64) as usize;
-                acc[0] += bins[k];
-                acc[1] += bins[k + 1];
-                acc[2] += bins[k + 2];
-            }
-        }
-        acc
-    };
-    for (k, total) in totals.iter_mut().enumerate() {
-        *total = received(k as i64);
+    match variant {
+        Variant::Portable => emit_band_body::<S, Sp>(sp, ctx, old, rows, layout, data, scratch),
+        // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
+        #[cfg(target_arch = "x86_64")]
+        Variant::Avx2 => unsafe {
+            emit_band_avx2::<S, Sp>(sp, ctx, old, rows, layout, data, scratch)
+        },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Variant::Avx512 => unsafe {
+            emit_band_avx512::<S, Sp>(sp, ctx, old, rows, layout, data, scratch)
+        },
     }
-    let outside = (-2 * r as i64..0).chain(n as i64..(n + 2 * r) as i64);
-    for t in outside {
-        if let Some((k, sign)) = fold(t, n as i64, boundaries) {
-            let g = received(t);
-            totals[k][0] += g[0];
-            totals[k][1] += sign * g[1];
-            totals[k][2] += g[2];
+}
+
+#[inline(always)]
+fn emit_band_body<S: Splitting, Sp: Space>(
+    sp: &Sp,
+    ctx: &Sp::Context<'_>,
+    old: &Sp::State,
+    (j0, j1): (i64, i64),
+    layout: Layout,
+    data: &mut [f64],
+    scratch: &mut Sp::Scratch,
+) -> EmitInfo {
+    let r = layout.reach as i64;
+    let fw = layout.frame_width;
+    let used = Sp::N * ((j1 - j0) as usize + 2 * layout.reach) * fw;
+    let data = &mut data[..used];
+    data.fill(0.0);
+    let kinds = &sp.kinds().particle;
+    let mut info = EmitInfo::default();
+    for j in j0..j1 {
+        let row = (j - j0 + r) as usize * fw;
+        for i in layout.first_col..layout.end_col {
+            let Some((c, kind)) = source(sp, old, i, j) else {
+                continue;
+            };
+            let mut target = Target {
+                buffer: data,
+                row_stride: Sp::N * fw,
+                source: Sp::N * (row + (i + 2 * layout.col_reach as i64) as usize),
+            };
+            info = info.merge(Sp::emit::<S>(
+                ctx,
+                scratch,
+                i,
+                j,
+                c,
+                kinds[kind],
+                &mut target,
+            ));
         }
-    }
-    let dx = ctx.dx;
-    for (k, g) in totals.iter().enumerate() {
-        new.set(
-            k,
-            crate::gas::Conserved::new(g[0] / dx, g[1] / dx, g[2] / dx),
-        );
     }
     info
 }
 
-fn time_loop<S: Splitting>(
-    gas: Gas,
-    grid: Grid,
-    initial: &[Primitive],
-    params: &RunParams,
-    particles: &ParticleParams,
-    kinds: &CellKinds,
-) -> ParticleRun {
-    let clock = Instant::now();
-    let n = grid.n;
-    let workers = params.threads.max(1);
-    let tables = PointTables::new(
-        particles.sampling,
-        particles.ppc,
-        particles.conserve,
-        S::inverse_cdf,
-    );
-    let speed_coefficient = S::XI_MAX;
-    let mut buffers = Buffers::new(n, initial_reach::<S>(params.cfl), particles.ppc, workers);
-    let mut old = State::from_primitive(gas, initial);
+/// What unfolded frame cell `(ti, tj)` received, summed over the bands in
+/// order.
+#[inline]
+fn received<Sp: Space>(buffers: &Buffers<Sp>, ti: i64, tj: i64) -> Sp::Moments {
+    let r = buffers.reach as i64;
+    let mut acc = Sp::Moments::default();
+    let column = Sp::N * (ti + 2 * buffers.col_reach as i64) as usize;
+    // Bands start every BAND_ROWS source rows from `first_row`: those whose
+    // rows (plus R each side) can hold `tj`, checked again below.
+    let rows = Sp::BAND_ROWS as i64;
+    let first = (tj - r - buffers.first_row).div_euclid(rows).max(0) as usize;
+    let last = (tj + r - buffers.first_row).div_euclid(rows) + 1;
+    let last = (last.max(0) as usize).min(buffers.bands);
+    let mut add = |b: usize| {
+        let (j0, j1) = buffers.band_rows(b);
+        if tj < j0 - r || tj >= j1 + r {
+            return;
+        }
+        let k =
+            b * buffers.band_len + Sp::N * (tj - j0 + r) as usize * buffers.frame_width + column;
+        for (a, &d) in acc.as_mut().iter_mut().zip(&buffers.data[k..k + Sp::N]) {
+            *a += d;
+        }
+    };
+    if first < last {
+        if Sp::DESCENDING {
+            (first..last).rev().for_each(&mut add);
+        } else {
+            (first..last).for_each(&mut add);
+        }
+    }
+    acc
+}
+
+/// One step from `old` into `new`; returns what the sources reported.
+fn step<S: Splitting, Sp: Space>(
+    sp: &Sp,
+    ctx: &Sp::Context<'_>,
+    old: &Sp::State,
+    new: &mut Sp::State,
+    buffers: &mut Buffers<Sp>,
+    threads: usize,
+    variant: Variant,
+) -> EmitInfo {
+    let (nx, ny) = (sp.cols(), sp.rows());
+    let layout = Layout {
+        reach: buffers.reach,
+        col_reach: buffers.col_reach,
+        frame_width: buffers.frame_width,
+        first_col: buffers.first_col,
+        end_col: buffers.end_col,
+    };
+    let (band_len, bands) = (buffers.band_len, buffers.bands);
+    let (first_row, end_row) = (buffers.first_row, buffers.end_row);
+    let band_rows = |b: usize| {
+        let j0 = first_row + (b * Sp::BAND_ROWS) as i64;
+        (j0, (j0 + Sp::BAND_ROWS as i64).min(end_row))
+    };
+    let data = &mut buffers.data[..bands * band_len];
+    let info = if threads <= 1 {
+        let scratch = &mut buffers.scratch[0];
+        data.chunks_mut(band_len)
+            .enumerate()
+            .fold(EmitInfo::default(), |acc, (b, d)| {
+                acc.merge(emit_band::<S, Sp>(
+                    variant,
+                    sp,
+                    ctx,
+                    old,
+                    band_rows(b),
+                    layout,
+                    d,
+                    scratch,
+                ))
+            })
+    } else {
+        let chunk = bands.div_ceil(buffers.scratch.len()).max(1);
+        data.par_chunks_mut(chunk * band_len)
+            .zip(buffers.scratch.par_iter_mut())
+            .enumerate()
+            .map(|(c, (group, scratch))| {
+                group
+                    .chunks_mut(band_len)
+                    .enumerate()
+                    .fold(EmitInfo::default(), |acc, (k, d)| {
+                        acc.merge(emit_band::<S, Sp>(
+                            variant,
+                            sp,
+                            ctx,
+                            old,
+                            band_rows(c * chunk + k),
+                            layout,
+                            d,
+                            scratch,
+                        ))
+                    })
+            })
+            .reduce(EmitInfo::default, EmitInfo::merge)
+    };
+    // Gather the interior, row by row (rows are independent).
+    let mut totals = std::mem::take(&mut buffers.totals);
+    let gather_row = |(j, row): (usize, &mut [Sp::Moments])| {
+        for (i, total) in row.iter_mut().enumerate() {
+            *total = received(buffers, i as i64, j as i64);
+        }
+    };
+    if threads <= 1 {
+        totals.chunks_mut(nx).enumerate().for_each(gather_row);
+    } else {
+        totals.par_chunks_mut(nx).enumerate().for_each(gather_row);
+    }
+    // Fold the rest of the frame onto the domain, in a fixed order. The
+    // column fold reverses momentum component 1 (x), the row fold the row
+    // axis's component (x on a line, y in a plane).
+    let r = 2 * buffers.reach as i64;
+    let rc = 2 * buffers.col_reach as i64;
+    let (nx_i, ny_i) = (nx as i64, ny as i64);
+    let (col_edges, row_edges) = (sp.col_edges(), sp.row_edges());
+    let row_momentum = Sp::N - 2;
+    for tj in -r..ny_i + r {
+        let inside_row = (0..ny_i).contains(&tj);
+        for ti in -rc..nx_i + rc {
+            if inside_row && (0..nx_i).contains(&ti) {
+                continue;
+            }
+            let Some((j, sign_row)) = fold(tj, ny_i, &row_edges[0], &row_edges[1]) else {
+                continue;
+            };
+            let Some((i, sign_col)) = fold(ti, nx_i, &col_edges[0], &col_edges[1]) else {
+                continue;
+            };
+            let g = received(buffers, ti, tj);
+            let total = totals[j * nx + i].as_mut();
+            for (c, (t, &g)) in total.iter_mut().zip(g.as_ref()).enumerate() {
+                let mut sign = 1.0;
+                if c == 1 {
+                    sign *= sign_col;
+                }
+                if c == row_momentum {
+                    sign *= sign_row;
+                }
+                *t += sign * g;
+            }
+        }
+    }
+    let volume = sp.volume();
+    for j in 0..ny {
+        for i in 0..nx {
+            Sp::store(new, i, j, &totals[j * nx + i], volume);
+        }
+    }
+    buffers.totals = totals;
+    info
+}
+
+/// The run's clock: how a step is cut to land on a stop time, and what
+/// happens after each step (snapshots, progress).
+pub trait Clock<State> {
+    /// `(dt, t_new)` for a step from `t` that would take `dt`.
+    fn clamp(&self, t: f64, dt: f64) -> (f64, f64);
+    fn after_step(&mut self, steps: usize, t: f64, state: &State) -> Result<()>;
+}
+
+/// A finished time loop: the last good state and what the run did.
+pub struct Outcome<Sp: Space> {
+    pub state: Sp::State,
+    pub t: f64,
+    pub steps: usize,
+    pub failure: Option<Sp::Failure>,
+    pub stats: ParticleStats,
+}
+
+/// The time loop of both dimensions: measure, step (redone with a larger
+/// reach when a particle flew farther than the bins), measure again, until
+/// `t_end`, `max_steps`, a bad state, or a state in which nothing moves.
+#[allow(clippy::too_many_arguments)]
+pub fn time_loop<S: Splitting, Sp: Space>(
+    sp: &Sp,
+    initial: Sp::State,
+    cfl: f64,
+    t_end: f64,
+    max_steps: Option<usize>,
+    threads: usize,
+    variant: Variant,
+    clock: &mut impl Clock<Sp::State>,
+) -> Result<Outcome<Sp>> {
+    let workers = threads.max(1);
+    let mut buffers = Buffers::new(sp, initial_reach::<S>(cfl), workers);
+    let mut old = initial;
+    let mut measured = sp.measure(&old);
+    let mut failure = match measured.bad_cell {
+        Some(c) => Some(sp.initial_failure(&old, c)?),
+        None => None,
+    };
     let mut new = old.clone();
     let mut stats = ParticleStats {
-        particle_cells: kinds.count(),
+        particle_cells: sp.kinds().count(),
         ..ParticleStats::default()
     };
-    let mut t = 0.0;
-    let mut steps = 0;
-    let max_steps = params.max_steps.unwrap_or(usize::MAX);
-    let mut measured = measure(&old, gas, kinds, speed_coefficient);
-    let mut failure = measured
-        .bad_cell
-        .map(|c| Failure::at(&old, gas, grid, c, 0, 0.0));
-    while failure.is_none() && t < params.t_end && steps < max_steps {
-        if measured.max_speed <= 0.0 {
+    let (mut t, mut steps) = (0.0f64, 0usize);
+    let max_steps = max_steps.unwrap_or(usize::MAX);
+    while failure.is_none() && t < t_end && steps < max_steps {
+        if measured.rate <= 0.0 {
             // Everything is vacuum or at rest and cold: nothing moves any more.
             break;
         }
-        let mut dt = params.cfl * grid.dx / measured.max_speed;
-        let last = t + dt >= params.t_end;
-        if last {
-            dt = params.t_end - t;
-        }
+        let (dt, t_new) = clock.clamp(t, sp.dt(measured.rate));
         let info = loop {
-            let ctx = StepContext {
-                reach: buffers.reach,
-                dx: grid.dx,
-                dt,
-                gamma_minus_1: gas.gamma - 1.0,
-                constants: SplitConstants::new(gas),
-                params: *particles,
-                tables: &tables,
-                step: steps as u64,
-            };
-            let info = step::<S>(
-                &ctx,
-                kinds,
-                params.boundaries,
-                &old,
-                &mut new,
-                &mut buffers,
-                workers,
-            );
+            let ctx = sp.context(buffers.reach, dt, steps as u64);
+            let info = step::<S, Sp>(sp, &ctx, &old, &mut new, &mut buffers, workers, variant);
             if info.max_offset <= buffers.reach {
                 break info;
             }
-            buffers = Buffers::new(n, info.max_offset, particles.ppc, workers);
+            buffers = Buffers::new(sp, info.max_offset, workers);
         };
         stats.particles_moved += info.particles;
         stats.reach_cells = stats.reach_cells.max(info.max_offset);
-        let t_new = if last { params.t_end } else { t + dt };
-        measured = measure(&new, gas, kinds, speed_coefficient);
+        measured = sp.measure(&new);
         if let Some(c) = measured.bad_cell {
-            failure = Some(Failure::at(&new, gas, grid, c, steps + 1, t_new));
+            failure = Some(sp.failure(&new, c, steps + 1, t_new));
             break;
         }
         stats.empty_cell_events += measured.empty as u64;
         std::mem::swap(&mut old, &mut new);
         t = t_new;
         steps += 1;
+        clock.after_step(steps, t, &old)?;
     }
-    stats.empty_cells_final = measure(&old, gas, kinds, speed_coefficient).empty;
-    ParticleRun {
-        result: RunResult {
-            flux: params.flux,
-            order: params.order,
-            fallbacks: 0,
-            grid,
-            gas,
-            state: old,
-            t,
-            steps,
-            wall_seconds: clock.elapsed().as_secs_f64(),
-            failure,
-        },
+    stats.empty_cells_final = sp.measure(&old).empty;
+    Ok(Outcome {
+        state: old,
+        t,
+        steps,
+        failure,
         stats,
+    })
+}
+
+/// Run `go` on a pool of `threads` threads (1: on this one, no rayon).
+pub fn on_threads<T: Send>(threads: usize, go: impl FnOnce() -> T + Send) -> T {
+    if threads > 1 {
+        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            return pool.install(go);
+        }
     }
+    go()
 }
 
 #[cfg(test)]
@@ -415,17 +623,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn folding_of_each_boundary() {
-        let b = |l, r| Boundaries { left: l, right: r };
-        let p = b(Boundary::Periodic, Boundary::Periodic);
-        assert_eq!(fold(-1, 10, p), Some((9, 1.0)));
-        assert_eq!(fold(11, 10, p), Some((1, 1.0)));
-        let w = b(Boundary::Reflective, Boundary::Reflective);
-        assert_eq!(fold(-1, 10, w), Some((0, -1.0)));
-        assert_eq!(fold(-3, 10, w), Some((2, -1.0)));
-        assert_eq!(fold(12, 10, w), Some((7, -1.0)));
-        let o = b(Boundary::Transmissive, Boundary::Reflective);
-        assert_eq!(fold(-1, 10, o), None);
-        assert_eq!(fold(5, 10, o), Some((5, 1.0)));
+    fn folding_of_each_side() {
+        let (p, w, o) = (
+            Edge::<()>::Periodic,
+            Edge::<()>::Reflective,
+            Edge::<()>::Open,
+        );
+        assert_eq!(fold(-1, 10, &p, &p), Some((9, 1.0)));
+        assert_eq!(fold(11, 10, &p, &p), Some((1, 1.0)));
+        assert_eq!(fold(-1, 10, &w, &w), Some((0, -1.0)));
+        assert_eq!(fold(-3, 10, &w, &w), Some((2, -1.0)));
+        assert_eq!(fold(12, 10, &w, &w), Some((7, -1.0)));
+        // Two walls one cell apart: back and forth.
+        assert_eq!(fold(2, 1, &w, &w), Some((0, 1.0)));
+        assert_eq!(fold(-1, 10, &o, &w), None);
+        assert_eq!(fold(5, 10, &o, &w), Some((5, 1.0)));
+        assert_eq!(fold(-1, 10, &Edge::Inflow(()), &w), None);
     }
 }

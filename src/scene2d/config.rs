@@ -31,7 +31,8 @@ use crate::two_d::regions::{self, Region, StateSpec};
 use crate::two_d::{Boundaries2d, Primitive2d, Segment, Side, State2d};
 
 /// Keys that only a 1D scene has.
-pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain", "particle_regions"];
+/// (`particle_regions` is a key of both: intervals in 1D, rectangles in 2D.)
+pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain"];
 /// Keys that only a 2D scene has.
 pub const KEYS_2D: &[&str] = &[
     "nx",
@@ -132,6 +133,9 @@ pub struct Scene2dFile {
     pub conserve: Option<bool>,
     /// `point` or `cell` (a particle is a cell-sized rectangle at deposit).
     pub shape: Option<String>,
+    /// Rectangles `[[x0, x1, y0, y1], ...]` that run as particles in an `fv`
+    /// run (the hybrid).
+    pub particle_regions: Option<Vec<[f64; 4]>>,
     /// Fields drawn as PNG at the end: rho, u, v, p, T, mach, e_total.
     pub images: Option<Vec<String>>,
     /// Write VTK image data (.vti) of all fields.
@@ -169,6 +173,8 @@ pub struct Scene2d {
     pub seed: u64,
     pub conserve: bool,
     pub shape: Shape,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub particle_regions: Vec<[f64; 4]>,
     pub images: Vec<String>,
     pub vtk: bool,
     pub cuts: Vec<String>,
@@ -496,6 +502,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
         seed: crate::particles::DEFAULT_SEED,
         conserve: true,
         shape: Shape::Point,
+        particle_regions: Vec::new(),
         images: Field::IMAGE_SET
             .iter()
             .map(|f| f.name().to_string())
@@ -659,6 +666,9 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             s.shape = Shape::parse(m)
                 .ok_or_else(|| KfvsError::invalid(name("shape"), m, Shape::VALID))?;
         }
+        if let Some(r) = &l.particle_regions {
+            s.particle_regions = r.clone();
+        }
         if let Some(images) = &l.images {
             for f in images {
                 if f.parse::<Field>().is_err() {
@@ -719,7 +729,37 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
         s.nx,
         s.ny,
     )?;
-    if s.mode == Mode::Particles {
+    let hybrid = !s.particle_regions.is_empty();
+    if hybrid {
+        let regions = what("particle_regions", &|l| l.particle_regions.is_some());
+        crate::particles::check_rectangles(&regions, &s.particle_regions, s.x_range, s.y_range)?;
+        if s.mode == Mode::Particles {
+            return Err(KfvsError::invalid(
+                regions,
+                format!("{:?}", s.particle_regions),
+                "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
+            ));
+        }
+        if !(s.gamma > 1.0 && s.gamma <= 2.0) {
+            return Err(KfvsError::invalid(
+                what("gamma", &|l| l.gamma.is_some()),
+                s.gamma,
+                "1 < gamma <= 2 with particle_regions: a particle of a plane has two translational degrees of freedom, so its remaining internal energy T/(gamma-1) - T is negative for gamma > 2",
+            ));
+        }
+        let b = s.boundaries;
+        if [b.left, b.right, b.bottom, b.top]
+            .iter()
+            .any(|b| matches!(b, Side::Split(_)))
+        {
+            return Err(KfvsError::invalid(
+                regions,
+                format!("{:?}", s.particle_regions),
+                "a scene without split boundary sides: split sides (a moving switch point, for the double Mach reflection) are finite-volume only; give a [boundary] table",
+            ));
+        }
+    }
+    if s.mode == Mode::Particles || hybrid {
         if let Some(f) = s.flux.iter().find(|f| !f.is_kinetic()) {
             return Err(KfvsError::invalid(
                 what("flux", &|l| l.flux.is_some()),
@@ -731,7 +771,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
             return Err(KfvsError::invalid(
                 what("order", &|l| l.order.is_some()),
                 format!("{:?}", s.order),
-                "1: the particle mode is the first-order kinetic scheme's twin",
+                "1: the particle mode (and a hybrid's particle regions) is the first-order kinetic scheme's twin",
             ));
         }
     }

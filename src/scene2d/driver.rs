@@ -20,7 +20,7 @@ use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::output::{prepare_dir, write_text, TotalsChange};
-use crate::particles::Mode;
+use crate::particles::{CellKinds, Mode};
 use crate::scheme::Order;
 use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
 use crate::two_d::{image, Event2d, Grid2d, ParticleParams2d, RunParams2d, State2d};
@@ -232,7 +232,13 @@ fn run_method(
     flux: FluxName,
     order: Order,
 ) -> Result<Run2dSummary> {
-    let method = method_label_2d(flux, order, scene.mode);
+    // A hybrid (particle regions in an fv scene) is named as in 1D.
+    let hybrid = scene.mode == Mode::Fv && !scene.particle_regions.is_empty();
+    let method = if hybrid {
+        format!("{flux}-hybrid")
+    } else {
+        method_label_2d(flux, order, scene.mode)
+    };
     let cells = (grid.nx * grid.ny) as f64;
     let totals0 = initial.totals(grid.dx, grid.dy);
     let snapshot_dir = scene.out.join("snapshots");
@@ -273,21 +279,24 @@ fn run_method(
         Ok(())
     };
     let start = Instant::now();
-    let result = match scene.mode {
-        Mode::Fv => {
-            crate::two_d::run2d_observed(gas, grid, initial, &params, scene.every, &mut on_event)?
-        }
-        Mode::Particles => {
-            crate::two_d::run_particles2d_observed(
-                gas,
-                grid,
-                initial,
-                &ParticleParams2d::from_parts(&params, &scene.particle_params()),
-                scene.every,
-                &mut on_event,
-            )?
-            .result
-        }
+    let kinds = match scene.mode {
+        Mode::Fv => CellKinds::from_rectangles(&grid, &scene.particle_regions),
+        Mode::Particles => CellKinds::all(grid.nx * grid.ny, true),
+    };
+    // Without a particle cell the run is the finite-volume solver itself.
+    let result = if kinds.count() == 0 {
+        crate::two_d::run2d_observed(gas, grid, initial, &params, scene.every, &mut on_event)?
+    } else {
+        crate::two_d::run_particles2d_observed(
+            gas,
+            grid,
+            initial,
+            &ParticleParams2d::from_parts(&params, &scene.particle_params()),
+            &kinds,
+            scene.every,
+            &mut on_event,
+        )?
+        .result
     };
     progress.finish();
     let wall = start.elapsed().as_secs_f64();

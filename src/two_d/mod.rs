@@ -13,8 +13,8 @@
 //! - [`solver`]: the time loops (time step, admissibility once per step or
 //!   stage, clean stop on a non-physical state);
 //! - [`observe`]: snapshots at fixed times and progress events of a running loop;
-//! - [`particles`]: particle mode in 2D (the kinetic scheme as free-flying
-//!   particles, as the 1D particle mode);
+//! - particle mode in 2D lives in [`crate::particles`] (one particle core for
+//!   both dimensions), re-exported here;
 //! - [`field`]: the written quantities (`rho`, `u`, `v`, `p`, `T`, `mach`,
 //!   `e_total`), one name each;
 //! - [`output`]: VTK ImageData snapshots (`.vti`, `.pvd`) and CSV line cuts;
@@ -47,7 +47,6 @@ pub mod grid;
 pub mod image;
 pub mod observe;
 pub mod output;
-pub mod particles;
 pub mod radial;
 pub mod reference;
 pub mod regions;
@@ -55,12 +54,14 @@ pub mod scheme;
 pub mod solver;
 pub mod vortex;
 
+pub use crate::particles::{
+    run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d,
+};
 pub use boundary::{Boundaries2d, Segment, Side, Split};
 pub use cases::{case2d, Case2d, Initial2d, CASES_2D};
 pub use field::Field;
 pub use grid::{Grid2d, Primitive2d, State2d};
 pub use observe::{Event2d, Observer};
-pub use particles::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
 pub use solver::{run2d, run2d_observed, Failure2d, RunParams2d, RunResult2d};
 pub use vortex::{isentropic_vortex, IsentropicVortex};
 

@@ -24,13 +24,14 @@
 //! dynamic dispatch: the splitting is a type parameter, the sampling a `match`
 //! per cell outside the particle loops, the scratch the caller's.
 
-use crate::flux::Splitting;
-use crate::particles::emit::EmitInfo;
-use crate::particles::sampling::{cell_stream, match_coefficients, open_quantile, shifted};
+use crate::flux::{split_flux, SplitConstants, Splitting};
+use crate::particles::emit::{bin_of, slab_bins, EmitInfo};
+use crate::particles::sampling::{
+    beam_lattice, cell_key, cell_stream, match_coefficients, open_quantile, shifted, PointTables2d,
+};
+use crate::particles::step::Target;
 use crate::particles::{Sampling, Shape};
 use crate::two_d::grid::Conserved2d;
-
-use super::sampling::{beam_lattice, cell_key, PointTables2d};
 
 /// Constants of one step, shared by every source cell.
 #[derive(Clone, Copy)]
@@ -54,8 +55,11 @@ pub struct StepContext2d<'a> {
     pub beam_multipliers: &'a [usize],
     /// Step number (0-based), part of every stream's key.
     pub step: u64,
-    /// The compiled variant of the band loop.
-    pub variant: crate::simd::Variant,
+    /// Finite-volume cells of a hybrid: `dt dy` and `dt dx` (the face
+    /// lengths times the step), and the split-flux constants.
+    pub dt_dy_face: f64,
+    pub dt_dx_face: f64,
+    pub constants: SplitConstants,
 }
 
 /// Per-worker scratch: one cell's velocities and its bins.
@@ -81,29 +85,6 @@ impl Scratch2d {
 #[inline(always)]
 pub fn beam_count(ppc: usize, w: f64) -> usize {
     ((ppc as f64 * w).round() as usize).max(1)
-}
-
-/// Offset of a landing coordinate `y` (in cells from the source cell's low
-/// face): `floor(y) + R` clamped into the bins; `far` records `|floor(y)|`.
-#[inline(always)]
-fn bin_of(y: f64, reach: usize, far: &mut usize) -> usize {
-    let o = y.floor() as i64;
-    *far = (*far).max(o.unsigned_abs() as usize);
-    (o + reach as i64).clamp(0, 2 * reach as i64) as usize
-}
-
-/// A rectangle shifted by `shift` cells covers `[shift, shift + 1)`: its
-/// first bin and the fraction in the next; `far` records the farthest offset.
-#[inline(always)]
-fn slab_of(shift: f64, reach: usize, far: &mut usize) -> (usize, f64) {
-    let o = shift.floor();
-    let high = shift - o;
-    let o = o as i64;
-    *far = (*far)
-        .max(o.unsigned_abs() as usize)
-        .max((o + 1).unsigned_abs() as usize);
-    let b = (o + reach as i64).clamp(0, 2 * reach as i64 - 1) as usize;
-    (b, high)
 }
 
 #[inline(always)]
@@ -136,8 +117,8 @@ fn land(
             add(&mut bins[by * width + bx], c, xi.0, xi.1);
         }
         Shape::Cell => {
-            let (bx, fx) = slab_of(shift.0, reach, far);
-            let (by, fy) = slab_of(shift.1, reach, far);
+            let (bx, fx) = slab_bins(shift.0, reach, far);
+            let (by, fy) = slab_bins(shift.1, reach, far);
             let (gx, gy) = (1.0 - fx, 1.0 - fy);
             let k = by * width + bx;
             add(&mut bins[k], c * (gx * gy), xi.0, xi.1);
@@ -148,18 +129,10 @@ fn land(
     }
 }
 
-/// Where a source cell's deposits go: a band buffer of `4` values per cell,
-/// rows of `row_stride` values, and the index of the source cell itself.
-pub struct Target<'a> {
-    pub buffer: &'a mut [f64],
-    pub row_stride: usize,
-    pub source: usize,
-}
-
 /// Source cell `(i, j)` with content `c` per unit area: sample, fly, bin,
 /// and add each bin's moments to `target` at the landing cell. A cell with
 /// `rho <= 0` is vacuum and emits nothing. Inlined into the band loop of each
-/// compiled variant ([`crate::simd::Variant`]).
+/// compiled variant ([`crate::simd::Variant`]) of [`crate::particles::step`].
 #[inline(always)]
 pub fn emit_cell<S: Splitting>(
     ctx: &StepContext2d<'_>,
@@ -343,5 +316,40 @@ pub fn emit_cell<S: Splitting>(
     EmitInfo {
         particles,
         max_offset: far,
+    }
+}
+
+/// A finite-volume source cell of a hybrid (needs `rho > 0`, `p > 0`; checked
+/// per step): the unsplit first-order update of [`crate::two_d::scheme`]
+/// written as what the cell emits (KINETIC.md; as [`super::emit::emit_fv`]
+/// on a line). With `F±` its split fluxes normal to x and `G±` normal to y
+/// ([`split_flux`], the tangential velocity carried), it keeps
+/// `U dx dy - dt dy (F+ - F-) - dt dx (G+ - G-)`, gives `dt dy F+` to its
+/// right neighbour, `-dt dy F-` to its left one, `dt dx G+` to the one above
+/// and `-dt dx G-` to the one below, whatever their kind. The five parts sum
+/// to its content, so every layout of kinds conserves the totals.
+#[inline(always)]
+pub fn emit_fv2d<S: Splitting>(ctx: &StepContext2d<'_>, c: Conserved2d, target: &mut Target<'_>) {
+    let inv_rho = 1.0 / c.rho;
+    let u = c.mom_x * inv_rho;
+    let v = c.mom_y * inv_rho;
+    let p = ctx.gamma_minus_1 * (c.e_total - 0.5 * (c.mom_x * u + c.mom_y * v));
+    let t = p * inv_rho;
+    let f = split_flux::<S, f64>(&ctx.constants, c.rho, u, v, t);
+    let g = split_flux::<S, f64>(&ctx.constants, c.rho, v, u, t);
+    let (sx, sy) = (ctx.dt_dy_face, ctx.dt_dx_face);
+    // [mass, m_x, m_y, E] of the x fluxes (normal x) and the y fluxes (normal y).
+    let fx = |h: &crate::equations::FaceFlux<f64>| [h.mass, h.mom_n, h.mom_t, h.energy];
+    let gy = |h: &crate::equations::FaceFlux<f64>| [h.mass, h.mom_t, h.mom_n, h.energy];
+    let (fp, fm, gp, gm) = (fx(&f.plus), fx(&f.minus), gy(&g.plus), gy(&g.minus));
+    let content = [c.rho, c.mom_x, c.mom_y, c.e_total];
+    let (s, stride) = (target.source, target.row_stride);
+    let out = &mut target.buffer;
+    for k in 0..4 {
+        out[s + k] += content[k] * ctx.area - sx * (fp[k] - fm[k]) - sy * (gp[k] - gm[k]);
+        out[s + 4 + k] += sx * fp[k];
+        out[s - 4 + k] -= sx * fm[k];
+        out[s + stride + k] += sy * gp[k];
+        out[s - stride + k] -= sy * gm[k];
     }
 }

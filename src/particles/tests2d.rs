@@ -4,15 +4,18 @@
 //! against the exact solution, convergence to the finite-volume run as ppc
 //! grows, vacuum and bad input.
 
-use super::*;
 use crate::analysis::l1_errors;
 use crate::boundary::{Boundaries, Boundary};
 use crate::flux::{FluxName, SandersPrendergast, Splitting};
 use crate::gas::{Gas, Primitive};
-use crate::particles::{run_particles, CellKinds, ParticleParams};
+use crate::particles::plane::run_variant;
+use crate::particles::{
+    run_particles, run_particles2d, CellKinds, ParticleParams, ParticleParams2d, ParticleRun2d,
+    Sampling, Shape,
+};
 use crate::riemann::ExactRiemann;
 use crate::solver::RunParams;
-use crate::two_d::{run2d, Primitive2d, RunParams2d};
+use crate::two_d::{run2d, Boundaries2d, Grid2d, Primitive2d, RunParams2d, Side, State2d};
 
 const KINETIC: [FluxName; 3] = [
     FluxName::Kaniel,
@@ -499,11 +502,12 @@ fn every_compiled_variant_gives_the_same_bits() {
             ..params(flux, b, 20, sampling)
         };
         let go = |variant| {
-            step::run_variant(
+            run_variant(
                 gas,
                 grid,
                 State2d::from_fn(gas, &grid, lopsided),
                 &p,
+                &CellKinds::all(grid.nx * grid.ny, true),
                 variant,
                 None,
                 None,

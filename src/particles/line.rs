@@ -1,0 +1,335 @@
+//! The line (1D): particle and hybrid runs of [`crate::solver`]'s cells.
+//!
+//! A line is [`super::step`]'s frame with one column of `n` rows and one
+//! source per band, gathered from the last band to the first: each cell's sum
+//! runs over its sources in the order of the landing offsets `-R..R`. The
+//! three-point scheme's cells ([`emit_fv`]) and the particle cells
+//! ([`emit_particles`]) are [`super::emit`]'s.
+
+use std::time::Instant;
+
+use crate::boundary::{Boundaries, Boundary};
+use crate::error::{KfvsError, Result};
+use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
+use crate::gas::{Conserved, Gas, Primitive};
+use crate::grid::{Grid, State};
+use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
+use crate::particles::sampling::PointTables;
+use crate::particles::step::{on_threads, time_loop, Clock, Edge, Measured, Space, Target};
+use crate::particles::{CellKinds, ParticleParams, ParticleStats};
+use crate::simd::Variant;
+use crate::solver::{Failure, RunParams, RunResult};
+
+/// A finished particle or hybrid run.
+#[derive(Debug, Clone)]
+pub struct ParticleRun {
+    pub result: RunResult,
+    pub stats: ParticleStats,
+}
+
+impl ParticleRun {
+    /// Primitive states, with empty (vacuum) cells as `(0, 0, 0)` rather than NaN.
+    pub fn primitives(&self) -> Vec<Primitive> {
+        primitives_with_vacuum(&self.result.state, self.result.gas)
+    }
+}
+
+/// Primitives of a state in which some cells may be exact vacuum.
+pub fn primitives_with_vacuum(s: &State, gas: Gas) -> Vec<Primitive> {
+    (0..s.n())
+        .map(|i| {
+            let c = s.get(i);
+            if c.rho == 0.0 {
+                Primitive::new(0.0, 0.0, 0.0)
+            } else {
+                gas.primitive(&c)
+            }
+        })
+        .collect()
+}
+
+/// Run `params.flux` with the cells of `kinds` as particles (the others
+/// finite-volume) until `t_end` or `max_steps`. A kinetic splitting only.
+pub fn run_particles(
+    gas: Gas,
+    grid: Grid,
+    initial: &[Primitive],
+    params: &RunParams,
+    particles: &ParticleParams,
+    kinds: &CellKinds,
+) -> Result<ParticleRun> {
+    if particles.ppc < 1 {
+        return Err(KfvsError::invalid("ppc", particles.ppc, "at least 1"));
+    }
+    if kinds.particle.len() != grid.n {
+        return Err(KfvsError::invalid(
+            "cell kinds",
+            format!("{} cells", kinds.particle.len()),
+            format!("one per cell of the grid's {}", grid.n),
+        ));
+    }
+    struct Particles<'a> {
+        gas: Gas,
+        grid: Grid,
+        initial: &'a [Primitive],
+        params: &'a RunParams,
+        particles: &'a ParticleParams,
+        kinds: &'a CellKinds,
+    }
+    impl FluxVisitor for Particles<'_> {
+        type Output = Result<ParticleRun>;
+        fn splitting<S: Splitting>(self) -> Self::Output {
+            let Particles {
+                gas,
+                grid,
+                initial,
+                params,
+                particles,
+                kinds,
+            } = self;
+            run::<S>(gas, grid, initial, params, particles, kinds)
+        }
+        fn interface<F: InterfaceFlux>(self) -> Self::Output {
+            Err(particle_refusal(F::NAME))
+        }
+    }
+    on_threads(params.threads, || {
+        params.flux.visit(Particles {
+            gas,
+            grid,
+            initial,
+            params,
+            particles,
+            kinds,
+        })
+    })
+}
+
+/// A line of cells as [`Space`] sees it.
+struct Line<'a> {
+    gas: Gas,
+    grid: Grid,
+    kinds: &'a CellKinds,
+    cols: [Edge<Conserved>; 2],
+    rows: [Edge<Conserved>; 2],
+    cfl: f64,
+    particles: ParticleParams,
+    tables: PointTables,
+    constants: SplitConstants,
+    speed_coefficient: f64,
+}
+
+fn edge(b: Boundary) -> Edge<Conserved> {
+    match b {
+        Boundary::Transmissive => Edge::Open,
+        Boundary::Reflective => Edge::Reflective,
+        Boundary::Periodic => Edge::Periodic,
+    }
+}
+
+impl<'a> Line<'a> {
+    fn new<S: Splitting>(
+        gas: Gas,
+        grid: Grid,
+        boundaries: Boundaries,
+        cfl: f64,
+        particles: &ParticleParams,
+        kinds: &'a CellKinds,
+    ) -> Self {
+        Self {
+            gas,
+            grid,
+            kinds,
+            // One column: nothing crosses it.
+            cols: [Edge::Periodic, Edge::Periodic],
+            rows: [edge(boundaries.left), edge(boundaries.right)],
+            cfl,
+            particles: *particles,
+            tables: PointTables::new(
+                particles.sampling,
+                particles.ppc,
+                particles.conserve,
+                S::inverse_cdf,
+            ),
+            constants: SplitConstants::new(gas),
+            speed_coefficient: S::XI_MAX,
+        }
+    }
+}
+
+impl Space for Line<'_> {
+    type Moments = [f64; 3];
+    type Cell = Conserved;
+    type State = State;
+    type Scratch = Scratch;
+    type Failure = Failure;
+    type Context<'c>
+        = StepContext<'c>
+    where
+        Self: 'c;
+    const N: usize = 3;
+    const BAND_ROWS: usize = 1;
+    const DESCENDING: bool = true;
+    const ACROSS: bool = false;
+
+    fn cols(&self) -> usize {
+        1
+    }
+    fn rows(&self) -> usize {
+        self.grid.n
+    }
+    fn col_edges(&self) -> &[Edge<Conserved>; 2] {
+        &self.cols
+    }
+    fn row_edges(&self) -> &[Edge<Conserved>; 2] {
+        &self.rows
+    }
+    fn kinds(&self) -> &CellKinds {
+        self.kinds
+    }
+    fn volume(&self) -> f64 {
+        self.grid.dx
+    }
+    fn scratch(&self) -> Scratch {
+        Scratch::new(self.particles.ppc)
+    }
+    #[inline]
+    fn cell(state: &State, _i: usize, j: usize) -> Conserved {
+        state.get(j)
+    }
+    #[inline]
+    fn store(state: &mut State, _i: usize, j: usize, g: &[f64; 3], dx: f64) {
+        state.set(j, Conserved::new(g[0] / dx, g[1] / dx, g[2] / dx));
+    }
+
+    /// Largest signal speed `|u| + XI_MAX sqrt(T)` and admissibility.
+    fn measure(&self, s: &State) -> Measured {
+        let mut m = Measured {
+            rate: 0.0,
+            bad_cell: None,
+            empty: 0,
+        };
+        for (i, &particle) in self.kinds.particle.iter().enumerate() {
+            let c = s.get(i);
+            let finite = c.rho.is_finite() && c.mom.is_finite() && c.e_total.is_finite();
+            if particle && finite && c.rho == 0.0 {
+                m.empty += 1;
+                continue;
+            }
+            let w = self.gas.primitive(&c);
+            // A particle cell is a sum of particles: rho > 0 and p >= 0 up to the
+            // round-off of E - m^2/(2 rho) (a cold beam has p = 0 exactly).
+            let ok = if particle {
+                finite && c.rho > 0.0 && w.p >= -1e-12 * c.e_total.abs()
+            } else {
+                w.is_admissible()
+            };
+            if !ok {
+                m.bad_cell.get_or_insert(i);
+                continue;
+            }
+            let speed = w.u.abs() + self.speed_coefficient * w.temperature().max(0.0).sqrt();
+            m.rate = m.rate.max(speed);
+        }
+        m
+    }
+
+    fn dt(&self, max_speed: f64) -> f64 {
+        self.cfl * self.grid.dx / max_speed
+    }
+
+    fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext<'_> {
+        StepContext {
+            reach,
+            dx: self.grid.dx,
+            dt,
+            gamma_minus_1: self.gas.gamma - 1.0,
+            constants: self.constants,
+            params: self.particles,
+            tables: &self.tables,
+            step,
+        }
+    }
+
+    #[inline(always)]
+    fn emit<S: Splitting>(
+        ctx: &StepContext<'_>,
+        scratch: &mut Scratch,
+        _i: i64,
+        j: i64,
+        c: Conserved,
+        particle: bool,
+        target: &mut Target<'_>,
+    ) -> EmitInfo {
+        // One column: the bins of offsets -R..R are consecutive.
+        let r = ctx.reach;
+        let bins = &mut target.buffer[target.source - 3 * r..target.source + 3 * (r + 1)];
+        if particle {
+            emit_particles::<S>(ctx, scratch, j, c.rho, c.mom, c.e_total, bins)
+        } else {
+            emit_fv::<S>(ctx, c.rho, c.mom, c.e_total, bins);
+            EmitInfo::default()
+        }
+    }
+
+    fn failure(&self, s: &State, cell: usize, step: usize, t: f64) -> Failure {
+        Failure::at(s, self.gas, self.grid, cell, step, t)
+    }
+
+    fn initial_failure(&self, s: &State, cell: usize) -> Result<Failure> {
+        Ok(Failure::at(s, self.gas, self.grid, cell, 0, 0.0))
+    }
+}
+
+/// The 1D clock: steps are cut to land on `t_end`; nothing is observed.
+struct ToEnd(f64);
+
+impl Clock<State> for ToEnd {
+    fn clamp(&self, t: f64, dt: f64) -> (f64, f64) {
+        if t + dt >= self.0 {
+            (self.0 - t, self.0)
+        } else {
+            (dt, t + dt)
+        }
+    }
+    fn after_step(&mut self, _steps: usize, _t: f64, _state: &State) -> Result<()> {
+        Ok(())
+    }
+}
+
+fn run<S: Splitting>(
+    gas: Gas,
+    grid: Grid,
+    initial: &[Primitive],
+    params: &RunParams,
+    particles: &ParticleParams,
+    kinds: &CellKinds,
+) -> Result<ParticleRun> {
+    let clock = Instant::now();
+    let line = Line::new::<S>(gas, grid, params.boundaries, params.cfl, particles, kinds);
+    let out = time_loop::<S, _>(
+        &line,
+        State::from_primitive(gas, initial),
+        params.cfl,
+        params.t_end,
+        params.max_steps,
+        params.threads,
+        Variant::detect(),
+        &mut ToEnd(params.t_end),
+    )?;
+    Ok(ParticleRun {
+        result: RunResult {
+            flux: params.flux,
+            order: params.order,
+            fallbacks: 0,
+            grid,
+            gas,
+            state: out.state,
+            t: out.t,
+            steps: out.steps,
+            wall_seconds: clock.elapsed().as_secs_f64(),
+            failure: out.failure,
+        },
+        stats: out.stats,
+    })
+}
