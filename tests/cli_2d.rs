@@ -320,6 +320,17 @@ fn the_effective_config_reruns_to_the_same_bits() {
         ),
         ("bubble", vec!["run", regions.as_str()]),
         ("hybrid", vec!["run", "runs/seed-hybrid.toml"]),
+        (
+            "hybrid-2d",
+            vec![
+                "run",
+                "runs/explosion-hybrid.toml",
+                "--nx",
+                "24",
+                "--ny",
+                "24",
+            ],
+        ),
     ] {
         let (first, again) = (
             dir.path().join(name),
@@ -381,4 +392,102 @@ fn region_scenes_refuse_bad_regions_and_uncovered_cells() {
         "dim = 2\nbackground = [1.0, 0.0, 0.0, 1.0]\n",
     );
     refused(&["run", &file], &["t_end"]);
+}
+
+#[test]
+fn a_2d_hybrid_runs_particle_rectangles_in_a_finite_volume_plane() {
+    let dir = tempfile::tempdir().unwrap();
+    // The scene of runs/: the kinetic method runs as a hybrid.
+    let out = dir.path().join("h");
+    let o = kfvs(&[
+        "run",
+        "runs/explosion-hybrid.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let run = &summary["runs"][0];
+    assert_eq!(run["method"], "kaniel-hybrid");
+    assert_eq!(run["status"], "ok");
+    assert!(run["steps"].as_u64().unwrap() > 10);
+    assert!(out.join("kaniel-hybrid.vti").is_file() && out.join("kaniel-hybrid-rho.png").is_file());
+    let config = std::fs::read_to_string(out.join("config.toml")).unwrap();
+    assert!(
+        config.contains("particle_regions = [[0.2, 0.9, -0.3, 0.3]"),
+        "{config}"
+    );
+
+    // Rectangles that hold no cell centre (10 x 10 cells on the unit square:
+    // centres at 0.05, 0.15, ...): the finite-volume solver's bits.
+    let base = "dim = 2\ncase = \"sod-x\"\nnx = 10\nny = 10\nx_range = [0.0, 1.0]\ny_range = [0.0, 1.0]\nt_end = 0.05\n";
+    let base = &format!("{base}{}", "flux = \"maxwell\"\n");
+    let fv = scene(dir.path(), "fv.toml", base);
+    let empty = scene(
+        dir.path(),
+        "empty.toml",
+        &format!("{base}particle_regions = [[0.0, 0.04, 0.0, 1.0], [0.5, 0.54, 0.2, 0.3]]\n"),
+    );
+    let (a, b) = (dir.path().join("fv"), dir.path().join("empty"));
+    run_into(&["run", &fv], &a);
+    run_into(&["run", &empty], &b);
+    let (x, y) = (
+        std::fs::read(a.join("maxwell.vti")).unwrap(),
+        std::fs::read(b.join("maxwell-hybrid.vti")).unwrap(),
+    );
+    assert!(
+        x == y,
+        "empty particle regions changed the finite-volume run"
+    );
+
+    // Refused before anything is written: exit 2, the value and what is valid.
+    let bad: [(&str, &[&str]); 7] = [
+        (
+            "particle_regions = [[0.0, 0.5, 0.0, 0.5], [0.4, 0.8, 0.4, 0.8]]\n",
+            &["particle_regions", "[0.4, 0.8, 0.4, 0.8]", "overlap"],
+        ),
+        (
+            "particle_regions = [[0.5, 1.5, 0.0, 1.0]]\n",
+            &[
+                "particle_regions",
+                "1.5",
+                "outside the domain [0, 1] x [0, 1]",
+            ],
+        ),
+        (
+            "particle_regions = [[0.5, 0.2, 0.0, 1.0]]\n",
+            &["particle_regions", "x0 < x1 and y0 < y1"],
+        ),
+        (
+            "particle_regions = [[0.5, 0.7, 0.0, 1.0]]\nmode = \"particles\"\n",
+            &["particle_regions", "mode = fv"],
+        ),
+        (
+            "particle_regions = [[0.5, 0.7, 0.0, 1.0]]\n",
+            &["flux", "hllc"],
+        ),
+        (
+            "particle_regions = [[0.5, 0.7, 0.0, 1.0]]\norder = 2\n",
+            &["order", "first-order"],
+        ),
+        (
+            "particle_regions = [[0.5, 0.7, 0.0, 1.0]]\ngamma = 2.5\n",
+            &["gamma", "2.5", "gamma <= 2"],
+        ),
+    ];
+    for (k, (extra, needles)) in bad.iter().enumerate() {
+        let file = scene(
+            dir.path(),
+            &format!("bad{k}.toml"),
+            &format!("{base}{extra}"),
+        );
+        let out = dir.path().join(format!("bad{k}"));
+        let mut args = vec!["run", &file, "--out", out.to_str().unwrap()];
+        if needles.contains(&"hllc") {
+            args.extend(["--flux", "hllc"]);
+        }
+        refused(&args, needles);
+        assert!(!out.exists(), "{extra}: wrote {}", out.display());
+    }
 }

@@ -328,7 +328,9 @@ pub fn emit_cell<S: Splitting>(
 /// right neighbour, `-dt dy F-` to its left one, `dt dx G+` to the one above
 /// and `-dt dx G-` to the one below, whatever their kind. The five parts sum
 /// to its content, so every layout of kinds conserves the totals.
-#[inline(always)]
+// Not inlined: kept out of the particle kernel's band loop, whose code it
+// would otherwise enlarge (measured: 6% more instructions for kaniel cells).
+#[inline(never)]
 pub fn emit_fv2d<S: Splitting>(ctx: &StepContext2d<'_>, c: Conserved2d, target: &mut Target<'_>) {
     let inv_rho = 1.0 / c.rho;
     let u = c.mom_x * inv_rho;

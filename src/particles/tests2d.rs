@@ -776,3 +776,190 @@ fn particles_approach_the_finite_volume_run_as_ppc_grows() {
         "halton rate {halton} vs random {random} {d_halton:?}"
     );
 }
+
+// ---- The 2D hybrid: particle rectangles in a finite-volume plane ----
+
+/// A hybrid run through the public entry with `kinds`.
+fn hybrid(
+    gas: Gas,
+    grid: Grid2d,
+    s: State2d,
+    p: &ParticleParams2d,
+    kinds: &CellKinds,
+) -> ParticleRun2d {
+    let r = run_variant(
+        gas,
+        grid,
+        s,
+        p,
+        kinds,
+        crate::simd::Variant::detect(),
+        None,
+        None,
+    )
+    .expect("valid run");
+    assert!(r.result.failure.is_none(), "{}", r.result.failure.unwrap());
+    r
+}
+
+/// A smooth but irregular positive state: sums of incommensurate sines, so
+/// that no cell equals another and every flux is nonzero.
+fn random_ish(x: f64, y: f64) -> Primitive2d {
+    let s = |a: f64, b: f64, c: f64| (a * x + b * y + c).sin();
+    Primitive2d::new(
+        1.0 + 0.4 * s(7.1, 3.3, 0.2) * s(2.3, 5.9, 1.1),
+        0.3 + 0.5 * s(4.7, 8.1, 2.9),
+        -0.2 + 0.4 * s(9.3, 2.2, 0.7),
+        1.0 + 0.5 * s(3.9, 6.7, 1.9) * s(5.3, 1.7, 0.4),
+    )
+}
+
+#[test]
+fn hybrid_conserves_totals_to_round_off_on_a_periodic_domain() {
+    let gas = Gas::new(1.4);
+    let grid = Grid2d::new(24, 20, [0.0, 1.0], [0.0, 1.0]);
+    let b = Boundaries2d::all(Side::Periodic);
+    let start = State2d::from_fn(gas, &grid, random_ish);
+    // Three rectangles: one touching the periodic seam, one inside, one
+    // sharing an edge with the first; cells of both kinds on every side.
+    let rects = [
+        [0.0, 0.3, 0.0, 0.45],
+        [0.5, 0.8, 0.55, 0.9],
+        [0.3, 0.45, 0.1, 0.3],
+    ];
+    let kinds = CellKinds::from_rectangles(&grid, &rects);
+    assert!(
+        kinds.count() > 40 && kinds.count() < 200,
+        "{}",
+        kinds.count()
+    );
+    let before = start.totals(grid.dx, grid.dy);
+    let abs_total = |s: &State2d| {
+        let mut a = [0.0f64; 4];
+        for j in 0..s.ny {
+            for i in 0..s.nx {
+                let c = s.get(i, j);
+                for (t, v) in a.iter_mut().zip([c.rho, c.mom_x, c.mom_y, c.e_total]) {
+                    *t += v.abs() * grid.dx * grid.dy;
+                }
+            }
+        }
+        a
+    };
+    let scale = abs_total(&start);
+    for (flux, shape) in [
+        (FluxName::Kaniel, Shape::Point),
+        (FluxName::Maxwell, Shape::Cell),
+        (FluxName::SandersPrendergast, Shape::Point),
+    ] {
+        let p = ParticleParams2d {
+            shape,
+            max_steps: Some(300),
+            ..params(flux, b, 16, Sampling::Random)
+        };
+        let r = hybrid(gas, grid, start.clone(), &p, &kinds);
+        assert_eq!(r.result.steps, 300, "{flux}");
+        assert_eq!(r.stats.particle_cells, kinds.count());
+        let after = r.result.state.totals(grid.dx, grid.dy);
+        // Every cell hands on all of its content: a finite-volume cell its
+        // kept part and dt times its four face fluxes (five parts that sum to
+        // its content up to rounding), a particle cell its moment-matched
+        // particles (exact mass, momentum and energy up to rounding), and the
+        // periodic fold moves what lands outside without loss. So each step
+        // changes the totals by the rounding of the per-cell sums only,
+        // ~1e-16 of the total of |component| per step, accumulating over
+        // 300 steps (measured: at most 7.2e-15, sanders-prendergast's
+        // energy). 1e-12 relative leaves room and still catches any lost
+        // flux (one face's flux left out is ~1e-3 per step).
+        let drift = [
+            (after.rho - before.rho) / scale[0],
+            (after.mom_x - before.mom_x) / scale[1],
+            (after.mom_y - before.mom_y) / scale[2],
+            (after.e_total - before.e_total) / scale[3],
+        ];
+        for d in drift {
+            assert!(d.abs() < 1e-12, "{flux} {shape}: relative drift {drift:?}");
+        }
+    }
+}
+
+#[test]
+fn a_hybrid_of_finite_volume_cells_only_is_the_finite_volume_scheme() {
+    // No particle cell: every cell emits the three-point scheme of each
+    // direction, which is the unsplit first-order update written per cell;
+    // only the order of the additions differs, so the states agree to
+    // round-off (measured after 20 steps: 1.8e-15 for every flux and both
+    // sets of sides; the values are O(1)).
+    let gas = Gas::new(1.4);
+    let grid = Grid2d::new(20, 16, [0.0, 1.0], [0.0, 1.0]);
+    let kinds = CellKinds::all(grid.nx * grid.ny, false);
+    let inflow = Side::Inflow(Primitive2d::new(1.2, 0.4, 0.1, 1.1));
+    for (b, label) in [
+        (Boundaries2d::all(Side::Periodic), "periodic"),
+        (
+            Boundaries2d {
+                left: Side::Reflective,
+                right: Side::Transmissive,
+                bottom: inflow,
+                top: Side::Reflective,
+            },
+            "walls, outflow and inflow",
+        ),
+    ] {
+        for flux in KINETIC {
+            let start = State2d::from_fn(gas, &grid, random_ish);
+            let p = ParticleParams2d {
+                max_steps: Some(20),
+                ..params(flux, b, 16, Sampling::Random)
+            };
+            let h = hybrid(gas, grid, start.clone(), &p, &kinds);
+            assert_eq!(h.stats.particles_moved, 0);
+            let fv = run2d(
+                gas,
+                grid,
+                start,
+                &RunParams2d {
+                    max_steps: Some(20),
+                    ..RunParams2d::new(flux, 0.8, f64::INFINITY, b)
+                },
+            )
+            .unwrap();
+            assert_eq!(fv.steps, 20);
+            let d = max_diff(&h.result.state, &fv.state);
+            assert!(d < 1e-13, "{flux} {label}: {d}");
+        }
+    }
+}
+
+#[test]
+fn a_hybrid_gives_the_same_bits_for_any_thread_count() {
+    let gas = Gas::new(1.4);
+    let grid = Grid2d::new(20, 26, [0.0, 1.0], [0.0, 1.0]);
+    let b = Boundaries2d {
+        left: Side::Transmissive,
+        right: Side::Reflective,
+        bottom: Side::Periodic,
+        top: Side::Periodic,
+    };
+    let kinds = CellKinds::from_rectangles(&grid, &[[0.0, 0.4, 0.2, 0.7], [0.6, 1.0, 0.0, 1.0]]);
+    let go = |threads| {
+        let p = ParticleParams2d {
+            threads,
+            max_steps: Some(8),
+            ..params(FluxName::Maxwell, b, 20, Sampling::Halton)
+        };
+        hybrid(
+            gas,
+            grid,
+            State2d::from_fn(gas, &grid, lopsided),
+            &p,
+            &kinds,
+        )
+        .result
+        .state
+    };
+    let one = go(1);
+    for threads in [2, 3, 5] {
+        assert!(go(threads) == one, "{threads} threads");
+    }
+}
