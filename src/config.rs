@@ -526,7 +526,7 @@ impl SourcedLayer {
             }
         }
         if let Some(r) = &layer.particle_regions {
-            particles::check_regions(&name("particle_regions"), r, [f64::MIN, f64::MAX])?;
+            particles::check_regions(&name("particle_regions"), r, &[[f64::MIN, f64::MAX]])?;
         }
         let fluxes = match &layer.flux {
             Some(list) => Some(
@@ -658,7 +658,7 @@ pub fn resolve(layers: &[SourcedLayer], default_out: Option<&Path>) -> Result<Ru
     }
     if !cfg.particle_regions.is_empty() {
         let what = origin_of("particle_regions", &|l| l.particle_regions.is_some());
-        particles::check_regions(&what, &cfg.particle_regions, cfg.domain)?;
+        particles::check_regions(&what, &cfg.particle_regions, &[cfg.domain])?;
         if cfg.mode == Mode::Particles {
             return Err(KfvsError::invalid(
                 what,

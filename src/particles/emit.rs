@@ -1,4 +1,6 @@
-//! What one source cell deposits where, in one step.
+//! What one source cell of a line deposits where, in one step (the plane's
+//! kernels are [`super::emit2d`]; [`bin_of`], [`slab_bins`] and [`EmitInfo`]
+//! serve both).
 //!
 //! A source cell `j` writes `2R + 1` bins, one per landing offset
 //! `o = -R..R` (landing cell `j + o` on the unfolded line, before boundaries),

@@ -15,7 +15,7 @@ use crate::gas::{Conserved, Gas, Primitive};
 use crate::grid::{Grid, State};
 use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
 use crate::particles::sampling::PointTables;
-use crate::particles::step::{on_threads, time_loop, Clock, Edge, Measured, Space, Target};
+use crate::particles::step::{on_threads, time_loop, Clock, Edge, Frame, Measured, Space, Target};
 use crate::particles::{CellKinds, ParticleParams, ParticleStats};
 use crate::simd::Variant;
 use crate::solver::{Failure, RunParams, RunResult};
@@ -109,9 +109,7 @@ pub fn run_particles(
 struct Line<'a> {
     gas: Gas,
     grid: Grid,
-    kinds: &'a CellKinds,
-    cols: [Edge<Conserved>; 2],
-    rows: [Edge<Conserved>; 2],
+    frame: Frame<'a, Conserved>,
     cfl: f64,
     particles: ParticleParams,
     tables: PointTables,
@@ -139,10 +137,15 @@ impl<'a> Line<'a> {
         Self {
             gas,
             grid,
-            kinds,
-            // One column: nothing crosses it.
-            cols: [Edge::Periodic, Edge::Periodic],
-            rows: [edge(boundaries.left), edge(boundaries.right)],
+            frame: Frame {
+                cols: 1,
+                rows: grid.n,
+                // One column: nothing crosses it.
+                col_edges: [Edge::Periodic, Edge::Periodic],
+                row_edges: [edge(boundaries.left), edge(boundaries.right)],
+                kinds,
+                volume: grid.dx,
+            },
             cfl,
             particles: *particles,
             tables: PointTables::new(
@@ -172,23 +175,8 @@ impl Space for Line<'_> {
     const DESCENDING: bool = true;
     const ACROSS: bool = false;
 
-    fn cols(&self) -> usize {
-        1
-    }
-    fn rows(&self) -> usize {
-        self.grid.n
-    }
-    fn col_edges(&self) -> &[Edge<Conserved>; 2] {
-        &self.cols
-    }
-    fn row_edges(&self) -> &[Edge<Conserved>; 2] {
-        &self.rows
-    }
-    fn kinds(&self) -> &CellKinds {
-        self.kinds
-    }
-    fn volume(&self) -> f64 {
-        self.grid.dx
+    fn frame(&self) -> &Frame<'_, Conserved> {
+        &self.frame
     }
     fn scratch(&self) -> Scratch {
         Scratch::new(self.particles.ppc)
@@ -209,7 +197,7 @@ impl Space for Line<'_> {
             bad_cell: None,
             empty: 0,
         };
-        for (i, &particle) in self.kinds.particle.iter().enumerate() {
+        for (i, &particle) in self.frame.kinds.particle.iter().enumerate() {
             let c = s.get(i);
             let finite = c.rho.is_finite() && c.mom.is_finite() && c.e_total.is_finite();
             if particle && finite && c.rho == 0.0 {

@@ -1,9 +1,9 @@
 //! Particle mode: the kinetic scheme written as a particle code (KINETIC.md,
 //! "Particle mode"; Pullin, J. Comput. Phys. 34, 1980, the equilibrium particle
 //! method), on the same cells as the finite-volume scheme, and the per-region
-//! hybrid of the two.
+//! hybrid of the two, on a line (1D) and in a plane (2D), with one core.
 //!
-//! Every step, each particle cell's state `U_j` is represented by `ppc`
+//! On a line, every step each particle cell's state `U_j` is represented by `ppc`
 //! particles drawn from `f(U_j, v)`: positions in the cell, velocities
 //! `v = u_j + sqrt(T_j) xi` with `xi` from the splitting's `f*`
 //! ([`crate::flux::Splitting::inverse_cdf`], or exact beams for the three deltas),
@@ -31,9 +31,28 @@
 //! three-point scheme (equal to round-off). Runs with no particle cell use the
 //! finite-volume solver itself ([`crate::solver`]) and allocate nothing here.
 //!
-//! Modules: [`sampling`] (point sets and seeded streams), [`emit`] (what one
-//! source cell deposits where), [`step`] (one step: every source, then the
-//! gather with boundaries, and the time loop).
+//! In a plane ([`plane`]) the same with the product distribution
+//! `f*(xi_x) f*(xi_y)` and `I = T/(gamma-1) - T` (so `gamma > 2` is refused),
+//! and the hybrid's regions are rectangles.
+//!
+//! **One core.** What both dimensions do alike is written once in [`step`],
+//! generic over a small [`step::Space`] (monomorphized: no dynamic dispatch,
+//! no allocation in the step): ghost sources of transmissive and inflow
+//! sides, deposit buffers in fixed bands, the gather in a fixed order,
+//! boundary folding (periodic, reflective, transmissive, inflow), the redo
+//! with a larger reach, the time loop, the thread pool. The per-dimension
+//! part is [`line`] and [`plane`] (what a cell holds, the time-step rate,
+//! admissibility, failures, validation) and the emission kernels, [`emit`]
+//! (line) and [`emit2d`] (plane): their arithmetic differs (the 1D kernel
+//! turns each beam into moments at once and sums `(c xi) xi`, the 2D one
+//! bins the product distribution's beams and sums `c (xi_x^2 + xi_y^2)`), so
+//! merging them would change the results' bits, which are kept.
+//!
+//! Modules: [`sampling`] (point sets and seeded streams, both dimensions),
+//! [`emit`], [`emit2d`] (what one source cell deposits where), [`step`] (one
+//! step: every source, then the gather with boundaries, and the time loop),
+//! [`line`], [`plane`] (the two [`step::Space`]s and their run functions),
+//! [`study`] (the noise study).
 
 pub mod emit;
 pub mod emit2d;
@@ -44,7 +63,7 @@ pub mod step;
 pub mod study;
 
 #[cfg(test)]
-mod tests2d;
+mod plane_tests;
 
 pub use line::{run_particles, ParticleRun};
 pub use plane::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
@@ -239,53 +258,68 @@ impl CellKinds {
     }
 }
 
-/// Check 2D particle regions against the domain: each rectangle `[x0, x1, y0,
-/// y1]` has finite `x0 < x1` and `y0 < y1`, lies inside `x_range x y_range`,
-/// and no two overlap (they may share an edge). The message says which.
-pub fn check_rectangles(
+/// Check particle regions against the domain. A region is a box given as
+/// `[lo, hi]` per axis, flat: `[a, b]` on a line, `[x0, x1, y0, y1]` in a
+/// plane; each has finite `lo < hi` on every axis, lies inside `domain` (one
+/// `[lo, hi]` per axis), and no two overlap (they may share a face). The
+/// message says which.
+pub fn check_regions<B: AsRef<[f64]>>(
     what: &str,
-    rectangles: &[[f64; 4]],
-    x_range: [f64; 2],
-    y_range: [f64; 2],
+    regions: &[B],
+    domain: &[[f64; 2]],
 ) -> Result<()> {
-    let text = |r: &[[f64; 4]]| {
-        r.iter()
-            .map(|[a, b, c, d]| format!("[{a}, {b}, {c}, {d}]"))
-            .collect::<Vec<_>>()
-            .join(", ")
+    let one = |r: &[f64]| {
+        let v: Vec<String> = r.iter().map(|v| v.to_string()).collect();
+        format!("[{}]", v.join(", "))
     };
-    for &[x0, x1, y0, y1] in rectangles {
-        let finite = [x0, x1, y0, y1].iter().all(|v| v.is_finite());
-        if !(finite && x0 < x1 && y0 < y1) {
+    let all: Vec<String> = regions.iter().map(|r| one(r.as_ref())).collect();
+    let all = all.join(", ");
+    let axes = |r: &[f64]| r.chunks(2).map(|c| (c[0], c[1])).collect::<Vec<_>>();
+    for r in regions {
+        let r = r.as_ref();
+        if !axes(r)
+            .iter()
+            .all(|&(a, b)| a.is_finite() && b.is_finite() && a < b)
+        {
+            let form = if domain.len() == 1 {
+                "[A, B] with finite A < B"
+            } else {
+                "[x0, x1, y0, y1] with finite x0 < x1 and y0 < y1"
+            };
             return Err(KfvsError::invalid(
                 what,
-                text(rectangles),
-                format!(
-                    "rectangle [{x0}, {x1}, {y0}, {y1}]: each region is [x0, x1, y0, y1] with \
-                     finite x0 < x1 and y0 < y1"
-                ),
+                &all,
+                format!("region {}: each region is {form}", one(r)),
             ));
         }
-        if x0 < x_range[0] || x1 > x_range[1] || y0 < y_range[0] || y1 > y_range[1] {
+        if axes(r)
+            .iter()
+            .zip(domain)
+            .any(|(&(a, b), d)| a < d[0] || b > d[1])
+        {
+            let d: Vec<String> = domain.iter().map(|d| one(d)).collect();
             return Err(KfvsError::invalid(
                 what,
-                text(rectangles),
+                &all,
                 format!(
-                    "rectangle [{x0}, {x1}, {y0}, {y1}] lies outside the domain [{}, {}] x [{}, {}]",
-                    x_range[0], x_range[1], y_range[0], y_range[1]
+                    "region {} lies outside the domain {}",
+                    one(r),
+                    d.join(" x ")
                 ),
             ));
         }
     }
-    for (k, a) in rectangles.iter().enumerate() {
-        for b in &rectangles[k + 1..] {
-            if a[0] < b[1] && b[0] < a[1] && a[2] < b[3] && b[2] < a[3] {
+    for (k, p) in regions.iter().enumerate() {
+        for q in &regions[k + 1..] {
+            let (p, q) = (axes(p.as_ref()), axes(q.as_ref()));
+            if p.iter().zip(&q).all(|(a, b)| a.0 < b.1 && b.0 < a.1) {
                 return Err(KfvsError::invalid(
                     what,
-                    text(rectangles),
+                    &all,
                     format!(
-                        "rectangles [{}, {}, {}, {}] and [{}, {}, {}, {}] overlap",
-                        a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]
+                        "regions {} and {} overlap",
+                        one(&p.iter().flat_map(|a| [a.0, a.1]).collect::<Vec<_>>()),
+                        one(&q.iter().flat_map(|a| [a.0, a.1]).collect::<Vec<_>>())
                     ),
                 ));
             }
@@ -293,52 +327,6 @@ pub fn check_rectangles(
     }
     Ok(())
 }
-
-/// Check a list of particle regions against the domain: each `a < b`, inside the
-/// domain, and no two overlapping. The message says which.
-pub fn check_regions(what: &str, regions: &[[f64; 2]], domain: [f64; 2]) -> Result<()> {
-    let text = |r: &[[f64; 2]]| {
-        r.iter()
-            .map(|[a, b]| format!("[{a}, {b}]"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    for &[a, b] in regions {
-        if !(a.is_finite() && b.is_finite() && a < b) {
-            return Err(KfvsError::invalid(
-                what,
-                text(regions),
-                format!("region [{a}, {b}]: each region is [A, B] with finite A < B"),
-            ));
-        }
-        if a < domain[0] || b > domain[1] {
-            return Err(KfvsError::invalid(
-                what,
-                text(regions),
-                format!(
-                    "region [{a}, {b}] lies outside the domain [{}, {}]",
-                    domain[0], domain[1]
-                ),
-            ));
-        }
-    }
-    let mut sorted = regions.to_vec();
-    sorted.sort_by(|x, y| x[0].total_cmp(&y[0]));
-    for w in sorted.windows(2) {
-        if w[1][0] < w[0][1] {
-            return Err(KfvsError::invalid(
-                what,
-                text(regions),
-                format!(
-                    "regions [{}, {}] and [{}, {}] overlap",
-                    w[0][0], w[0][1], w[1][0], w[1][1]
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// What the particle part of a run did, for the summary.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct ParticleStats {

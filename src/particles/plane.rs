@@ -45,6 +45,15 @@
 //! makes it a `dx x dy` rectangle whose overlaps with the (up to four) cells it
 //! covers get area-weighted shares (bilinear weights).
 //!
+//! **Hybrid.** With [`CellKinds`] from rectangles (the scene key
+//! `particle_regions`), the other cells run the first-order finite-volume
+//! scheme as emission ([`super::emit2d::emit_fv2d`]): every cell, of either
+//! kind, hands all its content to the cells it reaches, as on a line
+//! ([`super`], "Hybrid"), so the totals are conserved to round-off for any
+//! layout, and a layout without particle cells is the unsplit first-order
+//! update to round-off (tested). A ghost source has the kind of the nearest
+//! interior cell. A finite-volume cell needs `rho > 0` and `p > 0`.
+//!
 //! **Time step.** The 2D finite-volume rule ([`crate::two_d::solver`]), so that
 //! CFL means the same in both 2D modes: `dt = CFL / max((|u| + k a)/dx + (|v| +
 //! k a)/dy)`, `k` the splitting's `XI_MAX`. Particles may cross more than one
@@ -82,7 +91,7 @@ use crate::gas::Gas;
 use crate::particles::emit::EmitInfo;
 use crate::particles::emit2d::{beam_count, emit_cell, emit_fv2d, Scratch2d, StepContext2d};
 use crate::particles::sampling::{lattice_multiplier, PointTables2d};
-use crate::particles::step::{on_threads, time_loop, Clock, Edge, Measured, Space, Target};
+use crate::particles::step::{on_threads, time_loop, Clock, Edge, Frame, Measured, Space, Target};
 use crate::particles::{
     CellKinds, ParticleParams, ParticleStats, Sampling, Shape, MEMORY_BUDGET_BYTES,
 };
@@ -444,9 +453,7 @@ struct Plane<'a> {
     gas: Gas,
     grid: Grid2d,
     params: &'a ParticleParams2d,
-    kinds: &'a CellKinds,
-    cols: [Edge<Conserved2d>; 2],
-    rows: [Edge<Conserved2d>; 2],
+    frame: Frame<'a, Conserved2d>,
     tables: PointTables2d,
     beam_multipliers: Vec<usize>,
     constants: SplitConstants,
@@ -469,9 +476,14 @@ impl<'a> Plane<'a> {
             gas,
             grid,
             params: p,
-            kinds,
-            cols,
-            rows,
+            frame: Frame {
+                cols: grid.nx,
+                rows: grid.ny,
+                col_edges: cols,
+                row_edges: rows,
+                kinds,
+                volume: grid.dx * grid.dy,
+            },
             tables: PointTables2d::new(p.sampling, p.ppc, p.conserve, beams, S::inverse_cdf),
             beam_multipliers: S::BEAMS
                 .iter()
@@ -500,23 +512,8 @@ impl Space for Plane<'_> {
     const DESCENDING: bool = false;
     const ACROSS: bool = true;
 
-    fn cols(&self) -> usize {
-        self.grid.nx
-    }
-    fn rows(&self) -> usize {
-        self.grid.ny
-    }
-    fn col_edges(&self) -> &[Edge<Conserved2d>; 2] {
-        &self.cols
-    }
-    fn row_edges(&self) -> &[Edge<Conserved2d>; 2] {
-        &self.rows
-    }
-    fn kinds(&self) -> &CellKinds {
-        self.kinds
-    }
-    fn volume(&self) -> f64 {
-        self.grid.dx * self.grid.dy
+    fn frame(&self) -> &Frame<'_, Conserved2d> {
+        &self.frame
     }
     fn scratch(&self) -> Scratch2d {
         Scratch2d::new(self.params.ppc)
@@ -555,7 +552,7 @@ impl Space for Plane<'_> {
         for j in 0..s.ny {
             for i in 0..s.nx {
                 let c = s.get(i, j);
-                let particle = self.kinds.particle[j * s.nx + i];
+                let particle = self.frame.kinds.particle[j * s.nx + i];
                 let finite = c.rho.is_finite()
                     && c.mom_x.is_finite()
                     && c.mom_y.is_finite()

@@ -24,6 +24,33 @@
 //! hash of `(seed, s, j)` (SplitMix64's finalizer, Steele, Lea & Flood 2014), so
 //! a cell's particles do not depend on the thread that draws them: same seed,
 //! same bits, for any thread count.
+//!
+//! **In a plane.** Point sets of the 2D particle mode and the key of a cell's
+//! stream.
+//!
+//! A particle is a point `(q_x, q_y, p_x, p_y)` of the unit 4-cube: velocity
+//! quantiles (`xi = F*^-1(q)`) and position as fractions of its cell. The three
+//! samplings of the line, one dimension up:
+//!
+//! - `random`: two 52-bit quantiles (velocity) and one draw split into two
+//!   32-bit halves (position) per particle, from the cell's stream;
+//! - `halton`: the 4D Halton set (radical inverses in bases 2, 3 for the
+//!   quantiles and 5, 7 for the position), points `i = 1..N`, with one random
+//!   Cranley–Patterson shift of each coordinate per cell and step (mod 1)
+//!   (Niederreiter 1992, ch. 3);
+//! - `optimal`: a rank-1 (Korobov) lattice `(i, i K, i K^2, i K^3) mod N`, `K`
+//!   coprime to `N` near `N / phi` ([`lattice_multiplier`]), centred on the
+//!   strata for the quantiles, `q = (k + 1/2)/N`, and shifted by two uniforms
+//!   per cell and step for the position. Each coordinate alone is a permutation
+//!   of the `N` strata, so each velocity component is exactly the 1D
+//!   midpoint set of the 1D `optimal` sampling (moment-matched once when
+//!   conserving), and the pairs `(q_x, q_y)` are the Fibonacci-like 2D lattice;
+//!   every position is uniform in the cell, so the expectation is exact.
+//!
+//! With the three deltas the velocities are the beams themselves; beam `(a, b)`
+//! gets `n_ab` particles whose positions are the first `n_ab` Halton points in
+//! bases 2, 3 (`halton`), the 2D rank-1 lattice of `n_ab` points (`optimal`),
+//! or random, each shifted per cell and step.
 
 use rand_xoshiro::rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -242,33 +269,7 @@ pub fn match_coefficients(xi: &[f64]) -> (f64, f64) {
     (mean, scale)
 }
 
-// ---- The plane (2D) ----
-//
-// Point sets of the 2D particle mode and the key of a cell's stream.
-//
-// A particle is a point `(q_x, q_y, p_x, p_y)` of the unit 4-cube: velocity
-// quantiles (`xi = F*^-1(q)`) and position as fractions of its cell. The three
-// samplings of the 1D mode ([`crate::particles::sampling`]), one dimension up:
-//
-// - `random`: two 52-bit quantiles (velocity) and one draw split into two
-//   32-bit halves (position) per particle, from the cell's stream;
-// - `halton`: the 4D Halton set (radical inverses in bases 2, 3 for the
-//   quantiles and 5, 7 for the position), points `i = 1..N`, with one random
-//   Cranley–Patterson shift of each coordinate per cell and step (mod 1)
-//   (Niederreiter 1992, ch. 3);
-// - `optimal`: a rank-1 (Korobov) lattice `(i, i K, i K^2, i K^3) mod N`, `K`
-//   coprime to `N` near `N / phi` ([`lattice_multiplier`]), centred on the
-//   strata for the quantiles, `q = (k + 1/2)/N`, and shifted by two uniforms
-//   per cell and step for the position. Each coordinate alone is a permutation
-//   of the `N` strata, so each velocity component is exactly the 1D
-//   midpoint set of the 1D `optimal` sampling (moment-matched once when
-//   conserving), and the pairs `(q_x, q_y)` are the Fibonacci-like 2D lattice;
-//   every position is uniform in the cell, so the expectation is exact.
-//
-// With the three deltas the velocities are the beams themselves; beam `(a, b)`
-// gets `n_ab` particles whose positions are the first `n_ab` Halton points in
-// bases 2, 3 (`halton`), the 2D rank-1 lattice of `n_ab` points (`optimal`),
-// or random, each shifted per cell and step.
+// ---- The plane (2D): see the module doc ----
 
 /// The key of the stream of source cell `(i, j)` (ghosts negative or beyond the
 /// grid) for [`crate::particles::sampling::cell_stream`]: the row in the high

@@ -113,6 +113,18 @@ pub struct Measured {
     pub empty: usize,
 }
 
+/// The domain as the step sees it.
+pub struct Frame<'a, C> {
+    pub cols: usize,
+    pub rows: usize,
+    /// `[low, high]` sides of the columns (unused on a line) and of the rows.
+    pub col_edges: [Edge<C>; 2],
+    pub row_edges: [Edge<C>; 2],
+    pub kinds: &'a CellKinds,
+    /// Volume of a cell: what the moments received are divided by.
+    pub volume: f64,
+}
+
 /// What differs between a line and a plane. Implementations are zero-cost:
 /// everything is monomorphized, nothing is dispatched dynamically.
 pub trait Space: Sync {
@@ -138,14 +150,7 @@ pub trait Space: Sync {
     /// Whether particles move across the columns (a plane) or not (a line).
     const ACROSS: bool;
 
-    fn cols(&self) -> usize;
-    fn rows(&self) -> usize;
-    /// Sides: `[low, high]` of the columns (unused on a line) and of the rows.
-    fn col_edges(&self) -> &[Edge<Self::Cell>; 2];
-    fn row_edges(&self) -> &[Edge<Self::Cell>; 2];
-    fn kinds(&self) -> &CellKinds;
-    /// Volume of a cell: what the moments received are divided by.
-    fn volume(&self) -> f64;
+    fn frame(&self) -> &Frame<'_, Self::Cell>;
     fn scratch(&self) -> Self::Scratch;
     fn cell(state: &Self::State, i: usize, j: usize) -> Self::Cell;
     fn store(state: &mut Self::State, i: usize, j: usize, m: &Self::Moments, volume: f64);
@@ -196,23 +201,23 @@ impl<Sp: Space> Buffers<Sp> {
     fn new(sp: &Sp, reach: usize, workers: usize) -> Self {
         let r = reach as i64;
         let col_reach = if Sp::ACROSS { reach } else { 0 };
-        let [bottom, top] = sp.row_edges();
-        let [left, right] = sp.col_edges();
+        let [bottom, top] = &sp.frame().row_edges;
+        let [left, right] = &sp.frame().col_edges;
         let first_row = if bottom.emits() { -r } else { 0 };
-        let end_row = sp.rows() as i64 + if top.emits() { r } else { 0 };
+        let end_row = sp.frame().rows as i64 + if top.emits() { r } else { 0 };
         let across = col_reach as i64;
         let first_col = if Sp::ACROSS && left.emits() {
             -across
         } else {
             0
         };
-        let end_col = sp.cols() as i64
+        let end_col = sp.frame().cols as i64
             + if Sp::ACROSS && right.emits() {
                 across
             } else {
                 0
             };
-        let frame_width = sp.cols() + 4 * col_reach;
+        let frame_width = sp.frame().cols + 4 * col_reach;
         let band_len = Sp::N * (Sp::BAND_ROWS + 2 * reach) * frame_width;
         let bands = ((end_row - first_row) as usize).div_ceil(Sp::BAND_ROWS);
         Self {
@@ -227,7 +232,7 @@ impl<Sp: Space> Buffers<Sp> {
             frame_width,
             col_reach,
             scratch: (0..workers).map(|_| sp.scratch()).collect(),
-            totals: vec![Sp::Moments::default(); sp.rows() * sp.cols()],
+            totals: vec![Sp::Moments::default(); sp.frame().rows * sp.frame().cols],
         }
     }
 
@@ -242,6 +247,9 @@ impl<Sp: Space> Buffers<Sp> {
 /// Geometry of the frame, copied out of the buffers for the band tasks.
 #[derive(Clone, Copy)]
 struct Layout {
+    /// Cells of both kinds (else every cell is a particle cell, and the band
+    /// loop is compiled without the finite-volume branch).
+    mixed: bool,
     reach: usize,
     col_reach: usize,
     frame_width: usize,
@@ -254,18 +262,18 @@ struct Layout {
 /// what it gives (so corners are as in the ghost fill).
 #[inline]
 fn source<Sp: Space>(sp: &Sp, old: &Sp::State, i: i64, j: i64) -> Option<(Sp::Cell, usize)> {
-    let (nx, ny) = (sp.cols() as i64, sp.rows() as i64);
+    let (nx, ny) = (sp.frame().cols as i64, sp.frame().rows as i64);
     let (ii, jj) = (i.clamp(0, nx - 1), j.clamp(0, ny - 1));
     let kind = (jj * nx + ii) as usize;
     if j < 0 || j >= ny {
-        match sp.row_edges()[usize::from(j >= 0)] {
+        match sp.frame().row_edges[usize::from(j >= 0)] {
             Edge::Inflow(c) => return Some((c, kind)),
             Edge::Open => {}
             _ => return None,
         }
     }
     if i < 0 || i >= nx {
-        match sp.col_edges()[usize::from(i >= 0)] {
+        match sp.frame().col_edges[usize::from(i >= 0)] {
             Edge::Inflow(c) => return Some((c, kind)),
             Edge::Open => {}
             _ => return None,
@@ -333,6 +341,28 @@ fn emit_band_body<S: Splitting, Sp: Space>(
     sp: &Sp,
     ctx: &Sp::Context<'_>,
     old: &Sp::State,
+    rows: (i64, i64),
+    layout: Layout,
+    data: &mut [f64],
+    scratch: &mut Sp::Scratch,
+) -> EmitInfo {
+    let used = Sp::N * ((rows.1 - rows.0) as usize + 2 * layout.reach) * layout.frame_width;
+    let data = &mut data[..used];
+    data.fill(0.0);
+    if layout.mixed {
+        emit_sources::<S, Sp, true>(sp, ctx, old, rows, layout, data, scratch)
+    } else {
+        emit_sources::<S, Sp, false>(sp, ctx, old, rows, layout, data, scratch)
+    }
+}
+
+/// The sources of rows `j0..j1`, in order; with `MIXED` false every source is
+/// a particle cell.
+#[inline(always)]
+fn emit_sources<S: Splitting, Sp: Space, const MIXED: bool>(
+    sp: &Sp,
+    ctx: &Sp::Context<'_>,
+    old: &Sp::State,
     (j0, j1): (i64, i64),
     layout: Layout,
     data: &mut [f64],
@@ -340,10 +370,7 @@ fn emit_band_body<S: Splitting, Sp: Space>(
 ) -> EmitInfo {
     let r = layout.reach as i64;
     let fw = layout.frame_width;
-    let used = Sp::N * ((j1 - j0) as usize + 2 * layout.reach) * fw;
-    let data = &mut data[..used];
-    data.fill(0.0);
-    let kinds = &sp.kinds().particle;
+    let kinds = &sp.frame().kinds.particle;
     let mut info = EmitInfo::default();
     for j in j0..j1 {
         let row = (j - j0 + r) as usize * fw;
@@ -362,7 +389,7 @@ fn emit_band_body<S: Splitting, Sp: Space>(
                 i,
                 j,
                 c,
-                kinds[kind],
+                !MIXED || kinds[kind],
                 &mut target,
             ));
         }
@@ -414,8 +441,10 @@ fn step<S: Splitting, Sp: Space>(
     threads: usize,
     variant: Variant,
 ) -> EmitInfo {
-    let (nx, ny) = (sp.cols(), sp.rows());
+    let (nx, ny) = (sp.frame().cols, sp.frame().rows);
+    let kinds = &sp.frame().kinds;
     let layout = Layout {
+        mixed: kinds.count() < kinds.particle.len(),
         reach: buffers.reach,
         col_reach: buffers.col_reach,
         frame_width: buffers.frame_width,
@@ -487,7 +516,7 @@ fn step<S: Splitting, Sp: Space>(
     let r = 2 * buffers.reach as i64;
     let rc = 2 * buffers.col_reach as i64;
     let (nx_i, ny_i) = (nx as i64, ny as i64);
-    let (col_edges, row_edges) = (sp.col_edges(), sp.row_edges());
+    let (col_edges, row_edges) = (&sp.frame().col_edges, &sp.frame().row_edges);
     let row_momentum = Sp::N - 2;
     for tj in -r..ny_i + r {
         let inside_row = (0..ny_i).contains(&tj);
@@ -515,7 +544,7 @@ fn step<S: Splitting, Sp: Space>(
             }
         }
     }
-    let volume = sp.volume();
+    let volume = sp.frame().volume;
     for j in 0..ny {
         for i in 0..nx {
             Sp::store(new, i, j, &totals[j * nx + i], volume);
@@ -566,7 +595,7 @@ pub fn time_loop<S: Splitting, Sp: Space>(
     };
     let mut new = old.clone();
     let mut stats = ParticleStats {
-        particle_cells: sp.kinds().count(),
+        particle_cells: sp.frame().kinds.count(),
         ..ParticleStats::default()
     };
     let (mut t, mut steps) = (0.0f64, 0usize);

@@ -732,7 +732,7 @@ fn merge(layers: &[(Scene2dFile, Origin)], default_out: &Path) -> Result<Scene2d
     let hybrid = !s.particle_regions.is_empty();
     if hybrid {
         let regions = what("particle_regions", &|l| l.particle_regions.is_some());
-        crate::particles::check_rectangles(&regions, &s.particle_regions, s.x_range, s.y_range)?;
+        crate::particles::check_regions(&regions, &s.particle_regions, &[s.x_range, s.y_range])?;
         if s.mode == Mode::Particles {
             return Err(KfvsError::invalid(
                 regions,
