@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use crate::boundary::{Boundaries, Boundary};
+use crate::boundary::Boundary;
 use crate::error::{KfvsError, Result};
 use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
 use crate::gas::{Conserved, Gas, Primitive};
@@ -80,14 +80,35 @@ pub fn run_particles(
         type Output = Result<ParticleRun>;
         fn splitting<S: Splitting>(self) -> Self::Output {
             let Particles {
-                gas,
-                grid,
-                initial,
-                params,
-                particles,
-                kinds,
+                gas, grid, params, ..
             } = self;
-            run::<S>(gas, grid, initial, params, particles, kinds)
+            let clock = Instant::now();
+            let line = Line::new::<S>(gas, grid, params, self.particles, self.kinds);
+            let out = time_loop::<S, _>(
+                &line,
+                State::from_primitive(gas, self.initial),
+                params.cfl,
+                params.t_end,
+                params.max_steps,
+                params.threads,
+                Variant::detect(),
+                &mut ToEnd(params.t_end),
+            )?;
+            Ok(ParticleRun {
+                result: RunResult {
+                    flux: params.flux,
+                    order: params.order,
+                    fallbacks: 0,
+                    grid,
+                    gas,
+                    state: out.state,
+                    t: out.t,
+                    steps: out.steps,
+                    wall_seconds: clock.elapsed().as_secs_f64(),
+                    failure: out.failure,
+                },
+                stats: out.stats,
+            })
         }
         fn interface<F: InterfaceFlux>(self) -> Self::Output {
             Err(particle_refusal(F::NAME))
@@ -129,11 +150,11 @@ impl<'a> Line<'a> {
     fn new<S: Splitting>(
         gas: Gas,
         grid: Grid,
-        boundaries: Boundaries,
-        cfl: f64,
+        params: &RunParams,
         particles: &ParticleParams,
         kinds: &'a CellKinds,
     ) -> Self {
+        let boundaries = params.boundaries;
         Self {
             gas,
             grid,
@@ -146,7 +167,7 @@ impl<'a> Line<'a> {
                 kinds,
                 volume: grid.dx,
             },
-            cfl,
+            cfl: params.cfl,
             particles: *particles,
             tables: PointTables::new(
                 particles.sampling,
@@ -283,41 +304,4 @@ impl Clock<State> for ToEnd {
     fn after_step(&mut self, _steps: usize, _t: f64, _state: &State) -> Result<()> {
         Ok(())
     }
-}
-
-fn run<S: Splitting>(
-    gas: Gas,
-    grid: Grid,
-    initial: &[Primitive],
-    params: &RunParams,
-    particles: &ParticleParams,
-    kinds: &CellKinds,
-) -> Result<ParticleRun> {
-    let clock = Instant::now();
-    let line = Line::new::<S>(gas, grid, params.boundaries, params.cfl, particles, kinds);
-    let out = time_loop::<S, _>(
-        &line,
-        State::from_primitive(gas, initial),
-        params.cfl,
-        params.t_end,
-        params.max_steps,
-        params.threads,
-        Variant::detect(),
-        &mut ToEnd(params.t_end),
-    )?;
-    Ok(ParticleRun {
-        result: RunResult {
-            flux: params.flux,
-            order: params.order,
-            fallbacks: 0,
-            grid,
-            gas,
-            state: out.state,
-            t: out.t,
-            steps: out.steps,
-            wall_seconds: clock.elapsed().as_secs_f64(),
-            failure: out.failure,
-        },
-        stats: out.stats,
-    })
 }

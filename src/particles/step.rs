@@ -235,13 +235,13 @@ impl<Sp: Space> Buffers<Sp> {
             totals: vec![Sp::Moments::default(); sp.frame().rows * sp.frame().cols],
         }
     }
+}
 
-    /// Source rows of band `b`.
-    #[inline]
-    fn band_rows(&self, b: usize) -> (i64, i64) {
-        let j0 = self.first_row + (b * Sp::BAND_ROWS) as i64;
-        (j0, (j0 + Sp::BAND_ROWS as i64).min(self.end_row))
-    }
+/// Source rows of band `b` of the source rows `first..end`.
+#[inline]
+fn band_rows<Sp: Space>((first, end): (i64, i64), b: usize) -> (i64, i64) {
+    let j0 = first + (b * Sp::BAND_ROWS) as i64;
+    (j0, (j0 + Sp::BAND_ROWS as i64).min(end))
 }
 
 /// Geometry of the frame, copied out of the buffers for the band tasks.
@@ -411,7 +411,7 @@ fn received<Sp: Space>(buffers: &Buffers<Sp>, ti: i64, tj: i64) -> Sp::Moments {
     let last = (tj + r - buffers.first_row).div_euclid(rows) + 1;
     let last = (last.max(0) as usize).min(buffers.bands);
     let mut add = |b: usize| {
-        let (j0, j1) = buffers.band_rows(b);
+        let (j0, j1) = band_rows::<Sp>((buffers.first_row, buffers.end_row), b);
         if tj < j0 - r || tj >= j1 + r {
             return;
         }
@@ -452,11 +452,8 @@ fn step<S: Splitting, Sp: Space>(
         end_col: buffers.end_col,
     };
     let (band_len, bands) = (buffers.band_len, buffers.bands);
-    let (first_row, end_row) = (buffers.first_row, buffers.end_row);
-    let band_rows = |b: usize| {
-        let j0 = first_row + (b * Sp::BAND_ROWS) as i64;
-        (j0, (j0 + Sp::BAND_ROWS as i64).min(end_row))
-    };
+    let rows = (buffers.first_row, buffers.end_row);
+    let band_rows = |b: usize| band_rows::<Sp>(rows, b);
     let data = &mut buffers.data[..bands * band_len];
     let info = if threads <= 1 {
         let scratch = &mut buffers.scratch[0];
