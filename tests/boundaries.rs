@@ -94,3 +94,51 @@ fn split_sides_and_lone_periodic_ends_are_refused_in_1d() {
         .to_string()
         .contains("p > 0"));
 }
+
+/// The particle code's inflow end: with no particle cell the hybrid machinery
+/// (every cell emits its kept part and its fluxes, ghost sources of the inflow
+/// state emit theirs) is the finite-volume run with the inflow ghosts, to
+/// round-off; with every cell as particles the run stays within the particle
+/// noise of it.
+#[test]
+fn particle_cells_take_inflow_ends_from_ghost_sources() {
+    use kfvs::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
+    let gas = Gas::new(1.4);
+    let n = 100;
+    let grid = Grid::new(n, 0.0, 1.0);
+    let rest = vec![Primitive::new(1.0, 0.0, 1.0); n];
+    let boundaries = Boundaries {
+        left: Side::Inflow(Primitive::new(2.0, 3.0, 1.0)),
+        right: Side::Transmissive,
+    };
+    let params = RunParams::new(FluxName::Kaniel, 0.8, 0.15, boundaries);
+    let fv = run(gas, grid, &rest, &params);
+    let particles = ParticleParams {
+        ppc: 1000,
+        sampling: Sampling::Optimal,
+        seed: 1,
+        conserve: true,
+        shape: Shape::Point,
+    };
+    let distance = |kinds: &CellKinds| -> f64 {
+        let r = run_particles(gas, grid, &rest, &params, &particles, kinds).unwrap();
+        assert!(r.result.failure.is_none());
+        assert_eq!(r.result.steps, fv.steps);
+        let cells = r.primitives();
+        let fv_cells = fv.primitives();
+        cells
+            .iter()
+            .zip(&fv_cells)
+            .map(|(a, b)| (a.rho - b.rho).abs())
+            .sum::<f64>()
+            * grid.dx
+    };
+    // Round-off of the per-cell sums (measured 1.5e-15).
+    let none = distance(&CellKinds::all(n, false));
+    assert!(none < 1e-12, "finite-volume cells only: {none}");
+    // Measured 0.011, against 0.15 between the finite-volume run and the
+    // exact solution (the test above): the bound is the noise with a margin,
+    // and a lost inflow (gas left at rest) would be of order 1.
+    let all = distance(&CellKinds::all(n, true));
+    assert!(all < 0.03, "all particles: {all}");
+}

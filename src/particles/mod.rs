@@ -1,9 +1,9 @@
 //! Particle mode: the kinetic scheme written as a particle code (KINETIC.md,
 //! "Particle mode"; Pullin, J. Comput. Phys. 34, 1980, the equilibrium particle
 //! method), on the same cells as the finite-volume scheme, and the per-region
-//! hybrid of the two.
+//! hybrid of the two, on a line (1D) and in a plane (2D), with one core.
 //!
-//! Every step, each particle cell's state `U_j` is represented by `ppc`
+//! On a line, every step each particle cell's state `U_j` is represented by `ppc`
 //! particles drawn from `f(U_j, v)`: positions in the cell, velocities
 //! `v = u_j + sqrt(T_j) xi` with `xi` from the splitting's `f*`
 //! ([`crate::flux::Splitting::inverse_cdf`], or exact beams for the three deltas),
@@ -31,17 +31,43 @@
 //! three-point scheme (equal to round-off). Runs with no particle cell use the
 //! finite-volume solver itself ([`crate::solver`]) and allocate nothing here.
 //!
-//! Modules: [`sampling`] (point sets and seeded streams), [`emit`] (what one
-//! source cell deposits where), [`step`] (one step: every source, then the
-//! gather with boundaries, and the time loop).
+//! In a plane ([`plane`]) the same with the product distribution
+//! `f*(xi_x) f*(xi_y)` and `I = T/(gamma-1) - T` (so `gamma > 2` is refused),
+//! and the hybrid's regions are rectangles.
+//!
+//! **One core.** What both dimensions do alike is written once in [`step`],
+//! generic over a small [`step::Space`] (monomorphized: no dynamic dispatch,
+//! no allocation in the step): ghost sources of transmissive and inflow
+//! sides, deposit buffers in fixed bands, the gather in a fixed order,
+//! boundary folding (periodic, reflective, transmissive, inflow), the redo
+//! with a larger reach, the time loop, the thread pool. The per-dimension
+//! part is [`line`] and [`plane`] (what a cell holds, the time-step rate,
+//! admissibility, failures, validation) and the emission kernels, [`emit`]
+//! (line) and [`emit2d`] (plane): their arithmetic differs (the 1D kernel
+//! turns each beam into moments at once and sums `(c xi) xi`, the 2D one
+//! bins the product distribution's beams and sums `c (xi_x^2 + xi_y^2)`), so
+//! merging them would change the results' bits, which are kept.
+//!
+//! Modules: [`sampling`] (point sets and seeded streams, both dimensions),
+//! [`emit`], [`emit2d`] (what one source cell deposits where), [`step`] (one
+//! step: every source, then the gather with boundaries, and the time loop),
+//! [`line`], [`plane`] (the two [`step::Space`]s and their run functions),
+//! [`study`] (the noise study).
 
 pub mod emit;
+pub mod emit2d;
+pub mod line;
+pub mod plane;
 pub mod sampling;
 pub mod step;
 pub mod study;
 
+#[cfg(test)]
+mod plane_tests;
+
+pub use line::{run_particles, ParticleRun};
+pub use plane::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
 pub use sampling::Sampling;
-pub use step::{run_particles, ParticleRun};
 
 use serde::Serialize;
 
@@ -209,56 +235,98 @@ impl CellKinds {
         }
     }
 
+    /// Cells of a 2D grid whose centre lies in one of the rectangles
+    /// `[x0, x1, y0, y1]` (edges included) are particle cells; row by row.
+    pub fn from_rectangles(grid: &crate::two_d::Grid2d, rectangles: &[[f64; 4]]) -> Self {
+        let mut particle = Vec::with_capacity(grid.nx * grid.ny);
+        for j in 0..grid.ny {
+            let y = grid.y(j);
+            for i in 0..grid.nx {
+                let x = grid.x(i);
+                particle.push(
+                    rectangles
+                        .iter()
+                        .any(|&[x0, x1, y0, y1]| x >= x0 && x <= x1 && y >= y0 && y <= y1),
+                );
+            }
+        }
+        Self { particle }
+    }
+
     pub fn count(&self) -> usize {
         self.particle.iter().filter(|&&p| p).count()
     }
 }
 
-/// Check a list of particle regions against the domain: each `a < b`, inside the
-/// domain, and no two overlapping. The message says which.
-pub fn check_regions(what: &str, regions: &[[f64; 2]], domain: [f64; 2]) -> Result<()> {
-    let text = |r: &[[f64; 2]]| {
-        r.iter()
-            .map(|[a, b]| format!("[{a}, {b}]"))
-            .collect::<Vec<_>>()
-            .join(", ")
+/// Check particle regions against the domain. A region is a box given as
+/// `[lo, hi]` per axis, flat: `[a, b]` on a line, `[x0, x1, y0, y1]` in a
+/// plane; each has finite `lo < hi` on every axis, lies inside `domain` (one
+/// `[lo, hi]` per axis), and no two overlap (they may share a face). The
+/// message says which.
+pub fn check_regions<B: AsRef<[f64]>>(
+    what: &str,
+    regions: &[B],
+    domain: &[[f64; 2]],
+) -> Result<()> {
+    let one = |r: &[f64]| {
+        let v: Vec<String> = r.iter().map(|v| v.to_string()).collect();
+        format!("[{}]", v.join(", "))
     };
-    for &[a, b] in regions {
-        if !(a.is_finite() && b.is_finite() && a < b) {
+    let all: Vec<String> = regions.iter().map(|r| one(r.as_ref())).collect();
+    let all = all.join(", ");
+    let axes = |r: &[f64]| r.chunks(2).map(|c| (c[0], c[1])).collect::<Vec<_>>();
+    for r in regions {
+        let r = r.as_ref();
+        if !axes(r)
+            .iter()
+            .all(|&(a, b)| a.is_finite() && b.is_finite() && a < b)
+        {
+            let form = if domain.len() == 1 {
+                "[A, B] with finite A < B"
+            } else {
+                "[x0, x1, y0, y1] with finite x0 < x1 and y0 < y1"
+            };
             return Err(KfvsError::invalid(
                 what,
-                text(regions),
-                format!("region [{a}, {b}]: each region is [A, B] with finite A < B"),
+                &all,
+                format!("region {}: each region is {form}", one(r)),
             ));
         }
-        if a < domain[0] || b > domain[1] {
+        if axes(r)
+            .iter()
+            .zip(domain)
+            .any(|(&(a, b), d)| a < d[0] || b > d[1])
+        {
+            let d: Vec<String> = domain.iter().map(|d| one(d)).collect();
             return Err(KfvsError::invalid(
                 what,
-                text(regions),
+                &all,
                 format!(
-                    "region [{a}, {b}] lies outside the domain [{}, {}]",
-                    domain[0], domain[1]
+                    "region {} lies outside the domain {}",
+                    one(r),
+                    d.join(" x ")
                 ),
             ));
         }
     }
-    let mut sorted = regions.to_vec();
-    sorted.sort_by(|x, y| x[0].total_cmp(&y[0]));
-    for w in sorted.windows(2) {
-        if w[1][0] < w[0][1] {
-            return Err(KfvsError::invalid(
-                what,
-                text(regions),
-                format!(
-                    "regions [{}, {}] and [{}, {}] overlap",
-                    w[0][0], w[0][1], w[1][0], w[1][1]
-                ),
-            ));
+    for (k, p) in regions.iter().enumerate() {
+        for q in &regions[k + 1..] {
+            let (p, q) = (axes(p.as_ref()), axes(q.as_ref()));
+            if p.iter().zip(&q).all(|(a, b)| a.0 < b.1 && b.0 < a.1) {
+                return Err(KfvsError::invalid(
+                    what,
+                    &all,
+                    format!(
+                        "regions {} and {} overlap",
+                        one(&p.iter().flat_map(|a| [a.0, a.1]).collect::<Vec<_>>()),
+                        one(&q.iter().flat_map(|a| [a.0, a.1]).collect::<Vec<_>>())
+                    ),
+                ));
+            }
         }
     }
     Ok(())
 }
-
 /// What the particle part of a run did, for the summary.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct ParticleStats {

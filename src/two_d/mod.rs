@@ -10,8 +10,8 @@
 //!   [`crate::scheme::kernels`] (every flux, both orders);
 //! - [`solver`]: the band kernel and the face update as steppers of the one
 //!   time loop ([`crate::time_loop`]), and what a 2D run validates;
-//! - [`particles`]: particle mode in 2D (the kinetic scheme as free-flying
-//!   particles, as the 1D particle mode);
+//! - particle mode in 2D lives in [`crate::particles`] (one particle core for
+//!   both dimensions), re-exported here;
 //! - [`field`]: the written quantities (`rho`, `u`, `v`, `p`, `T`, `mach`,
 //!   `e_total`), one name each;
 //! - [`output`]: VTK ImageData snapshots (`.vti`, `.pvd`) and CSV line cuts;
@@ -43,7 +43,6 @@ pub mod field;
 pub mod grid;
 pub mod image;
 pub mod output;
-pub mod particles;
 pub mod radial;
 pub mod reference;
 pub mod regions;
@@ -51,11 +50,13 @@ pub mod scheme;
 pub mod solver;
 pub mod vortex;
 
+pub use crate::particles::{
+    run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d,
+};
 pub use boundary::Boundaries2d;
 pub use cases::{case2d, Case2d, Initial2d, CASES_2D};
 pub use field::Field;
 pub use grid::{Grid2d, Primitive2d, State2d};
-pub use particles::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
 pub use solver::{run2d, run2d_observed};
 pub use vortex::{isentropic_vortex, IsentropicVortex};
 
