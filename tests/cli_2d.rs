@@ -150,6 +150,16 @@ fn bad_2d_input_exits_2_naming_the_value() {
         "dim = 2\ncase = \"explosion\"\n[boundary]\nleft = \"periodic\"\nright = \"transmissive\"\nbottom = \"reflective\"\ntop = \"reflective\"\n",
     );
     refused(&["run", &periodic], &["left/right", "both opposite sides"]);
+    // The 1D particle-regions flag on a 2D scene names the 2D key.
+    refused(
+        &[
+            "run",
+            "runs/explosion-hybrid.toml",
+            "--particle-regions",
+            "0,0.5",
+        ],
+        &["--particle-regions", "particle_regions = [[x0, x1, y0, y1]"],
+    );
     // A grid that cannot fit in memory is refused before anything is allocated.
     let huge = scene(
         d,

@@ -225,22 +225,7 @@ pub fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &ParticleParams2d
              gamma up to 3)",
         ));
     }
-    if !(p.cfl > 0.0 && p.cfl.is_finite()) {
-        return Err(KfvsError::invalid("cfl", p.cfl, "a finite number > 0"));
-    }
-    if p.t_end.is_nan() || p.t_end < 0.0 {
-        return Err(KfvsError::invalid("t_end", p.t_end, ">= 0"));
-    }
-    if p.threads < 1 || p.threads > 1024 {
-        return Err(KfvsError::invalid("threads", p.threads, "1 ... 1024"));
-    }
-    if grid.nx < 1 || grid.ny < 1 || (initial.nx, initial.ny) != (grid.nx, grid.ny) {
-        return Err(KfvsError::invalid(
-            "initial state",
-            format!("{} x {} cells", initial.nx, initial.ny),
-            format!("the grid's {} x {} cells, at least 1 x 1", grid.nx, grid.ny),
-        ));
-    }
+    crate::two_d::solver::check_run(p.cfl, p.t_end, p.threads, grid, initial)?;
     if p.ppc < 1 {
         return Err(KfvsError::invalid(
             "ppc",

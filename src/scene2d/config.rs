@@ -314,7 +314,11 @@ pub fn reject_1d_flags(given: &[(&str, bool)]) -> Result<()> {
         return Err(KfvsError::invalid(
             format!("--{name}"),
             "given",
-            "a 1D flag does not apply to a 2D scene (dim = 2): use --nx/--ny for the grid; the initial data and boundaries come from the 2D case and the scene's [boundary] table",
+            if *name == "particle-regions" {
+                "a 1D flag does not apply to a 2D scene (dim = 2): its particle regions are rectangles, the scene key particle_regions = [[x0, x1, y0, y1], ...]"
+            } else {
+                "a 1D flag does not apply to a 2D scene (dim = 2): use --nx/--ny for the grid; the initial data and boundaries come from the 2D case and the scene's boundary key"
+            },
         ));
     }
     Ok(())

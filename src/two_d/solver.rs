@@ -88,22 +88,7 @@ fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &RunParams<Boundaries
             "a finite number > 1",
         ));
     }
-    if !(p.cfl > 0.0 && p.cfl.is_finite()) {
-        return Err(KfvsError::invalid("cfl", p.cfl, "a finite number > 0"));
-    }
-    if p.t_end.is_nan() || p.t_end < 0.0 {
-        return Err(KfvsError::invalid("t_end", p.t_end, ">= 0"));
-    }
-    if p.threads < 1 || p.threads > 1024 {
-        return Err(KfvsError::invalid("threads", p.threads, "1 ... 1024"));
-    }
-    if grid.nx < 1 || grid.ny < 1 || (initial.nx, initial.ny) != (grid.nx, grid.ny) {
-        return Err(KfvsError::invalid(
-            "initial state",
-            format!("{} x {} cells", initial.nx, initial.ny),
-            format!("the grid's {} x {} cells, at least 1 x 1", grid.nx, grid.ny),
-        ));
-    }
+    check_run(p.cfl, p.t_end, p.threads, grid, initial)?;
     p.boundaries.validate()?;
     let measure = measure_of(gas, grid, p);
     match measure.first_bad(initial) {
@@ -114,6 +99,34 @@ fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &RunParams<Boundaries
         )),
         None => Ok(()),
     }
+}
+
+/// The checks every 2D run (finite volume or particles) makes of its CFL
+/// number, end time, thread count and grid.
+pub(crate) fn check_run(
+    cfl: f64,
+    t_end: f64,
+    threads: usize,
+    grid: &Grid2d,
+    initial: &State2d,
+) -> Result<()> {
+    if !(cfl > 0.0 && cfl.is_finite()) {
+        return Err(KfvsError::invalid("cfl", cfl, "a finite number > 0"));
+    }
+    if t_end.is_nan() || t_end < 0.0 {
+        return Err(KfvsError::invalid("t_end", t_end, ">= 0"));
+    }
+    if !(1..=1024).contains(&threads) {
+        return Err(KfvsError::invalid("threads", threads, "1 ... 1024"));
+    }
+    if grid.nx < 1 || grid.ny < 1 || (initial.nx, initial.ny) != (grid.nx, grid.ny) {
+        return Err(KfvsError::invalid(
+            "initial state",
+            format!("{} x {} cells", initial.nx, initial.ny),
+            format!("the grid's {} x {} cells, at least 1 x 1", grid.nx, grid.ny),
+        ));
+    }
+    Ok(())
 }
 
 /// Run `params.flux` from `initial` until `t_end` (or `max_steps`), on a
