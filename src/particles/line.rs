@@ -15,7 +15,7 @@ use crate::gas::{Conserved, Gas, Primitive};
 use crate::grid::{Grid, State};
 use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
 use crate::particles::sampling::PointTables;
-use crate::particles::step::{on_threads, time_loop, Clock, Edge, Frame, Measured, Space, Target};
+use crate::particles::step::{time_loop, Clock, Edge, Frame, Measured, Space, Target};
 use crate::particles::{CellKinds, ParticleParams, ParticleStats};
 use crate::simd::Variant;
 use crate::time_loop::{Mesh, NonPhysical, RunParams, RunResult};
@@ -115,7 +115,7 @@ pub fn run_particles(
             Err(particle_refusal(F::NAME))
         }
     }
-    on_threads(params.threads, || {
+    crate::time_loop::with_threads(params.threads, || {
         params.flux.visit(Particles {
             gas,
             grid,

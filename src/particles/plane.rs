@@ -92,7 +92,7 @@ use crate::gas::Gas;
 use crate::particles::emit::EmitInfo;
 use crate::particles::emit2d::{beam_count, emit_cell, emit_fv2d, Scratch2d, StepContext2d};
 use crate::particles::sampling::{lattice_multiplier, PointTables2d};
-use crate::particles::step::{on_threads, time_loop, Clock, Edge, Frame, Measured, Space, Target};
+use crate::particles::step::{time_loop, Clock, Edge, Frame, Measured, Space, Target};
 use crate::particles::{
     CellKinds, ParticleParams, ParticleStats, Sampling, Shape, MEMORY_BUDGET_BYTES,
 };
@@ -407,7 +407,7 @@ pub fn run_variant(
         schedule: Schedule::new(every, params.t_end),
         observer: &mut observer,
     };
-    on_threads(params.threads, move || {
+    crate::time_loop::with_threads(params.threads, move || {
         params.flux.visit(Particles {
             gas,
             grid,

@@ -634,16 +634,6 @@ pub fn time_loop<S: Splitting, Sp: Space>(
     })
 }
 
-/// Run `go` on a pool of `threads` threads (1: on this one, no rayon).
-pub fn on_threads<T: Send>(threads: usize, go: impl FnOnce() -> T + Send) -> T {
-    if threads > 1 {
-        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-            return pool.install(go);
-        }
-    }
-    go()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
