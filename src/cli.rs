@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::bench::{self, BenchParams};
-use crate::config::{self, FluxList, Layer, OrderList};
+use crate::config::{self, FluxList, Layer, OrderList, Scene};
 use crate::driver;
 use crate::error::KfvsError;
 use crate::flux::FluxName;
+use crate::particles::{Mode, Sampling, Shape};
 use crate::scene2d;
 use crate::scheme::{LimiterName, Order};
 use crate::study::command::{self, Common};
@@ -120,12 +121,12 @@ pub struct ParticleStudyArgs {
     /// Particles per cell, comma list.
     #[arg(long, default_value = "10,100,1000,10000", value_delimiter = ',')]
     pub ppc: Vec<usize>,
-    /// Samplings, comma list: random, halton, optimal.
+    /// Samplings, comma list.
     #[arg(long, default_value = "random,halton,optimal", value_delimiter = ',')]
-    pub sampling: Vec<String>,
-    /// Particle shape: point or cell.
+    pub sampling: Vec<Sampling>,
+    /// Particle shape.
     #[arg(long, default_value = "point")]
-    pub shape: String,
+    pub shape: Shape,
     /// Seeds averaged per point.
     #[arg(long, default_value_t = 3)]
     pub seeds: u64,
@@ -144,7 +145,7 @@ pub struct QuirkArgs {
     pub order: String,
     /// Limiter at second order.
     #[arg(long, default_value = "van-leer")]
-    pub limiter: String,
+    pub limiter: LimiterName,
     /// Cells along the channel [0, 20].
     #[arg(long, default_value_t = 400)]
     pub nx: usize,
@@ -172,7 +173,7 @@ pub struct VortexArgs {
     pub order: String,
     /// Limiter at second order.
     #[arg(long, default_value = "van-leer")]
-    pub limiter: String,
+    pub limiter: LimiterName,
     /// Cells per side of the n x n grids, comma-separated (at least two).
     #[arg(long, default_value = "32,64,128", value_delimiter = ',', value_parser = parse_ladder)]
     pub ladder: Vec<usize>,
@@ -205,7 +206,7 @@ pub struct StudyArgs {
     pub order: String,
     /// Limiter at second order.
     #[arg(long, default_value = "van-leer")]
-    pub limiter: String,
+    pub limiter: LimiterName,
     /// Output folder (default out/study-NAME).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -213,7 +214,7 @@ pub struct StudyArgs {
 
 impl StudyArgs {
     fn common(&self, study: &str) -> crate::error::Result<Common> {
-        study_common(&self.flux, &self.order, &self.limiter, &self.out, study)
+        study_common(&self.flux, &self.order, self.limiter, &self.out, study)
     }
 }
 
@@ -221,33 +222,15 @@ impl StudyArgs {
 fn study_common(
     flux: &str,
     order: &str,
-    limiter: &str,
+    limiter: LimiterName,
     out: &Option<PathBuf>,
     study: &str,
 ) -> crate::error::Result<Common> {
     let fluxes =
         FluxName::parse_list(flux).map_err(|msg| KfvsError::invalid("--flux", flux, msg))?;
-    let mut orders = Vec::new();
-    for part in order.split(',') {
-        let o = part
-            .trim()
-            .parse::<u8>()
-            .ok()
-            .and_then(Order::from_number)
-            .ok_or_else(|| {
-                KfvsError::invalid("--order", order, "valid orders are 1 and 2 (or 1,2)")
-            })?;
-        if !orders.contains(&o) {
-            orders.push(o);
-        }
-    }
-    let limiter = LimiterName::parse(limiter).ok_or_else(|| {
-        KfvsError::invalid(
-            "--limiter",
-            limiter,
-            format!("valid limiters are {}", LimiterName::VALID),
-        )
-    })?;
+    let orders = OrderList::Text(order.to_string())
+        .parse()
+        .map_err(|msg| KfvsError::invalid("--order", order, msg))?;
     Ok(Common {
         fluxes,
         orders,
@@ -297,10 +280,10 @@ pub struct ProblemArgs {
     /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
     #[arg(long, value_name = "1|2|1,2")]
     pub order: Option<String>,
-    /// Slope limiter at second order: minmod, van-leer, mc, superbee.
+    /// Slope limiter at second order.
     #[arg(long)]
-    pub limiter: Option<String>,
-    /// Boundary: transmissive, reflective, periodic, or LEFT,RIGHT.
+    pub limiter: Option<LimiterName>,
+    /// Boundary: transmissive, reflective, periodic (every side), or LEFT,RIGHT in 1D.
     #[arg(long)]
     pub boundary: Option<String>,
     /// Scheme preset file (schemes/*.toml).
@@ -314,13 +297,13 @@ pub struct ProblemArgs {
     pub out: Option<PathBuf>,
     /// fv (finite volume; with --particle-regions the hybrid) or particles (every cell).
     #[arg(long)]
-    pub mode: Option<String>,
+    pub mode: Option<Mode>,
     /// Particles per cell and step (particle cells).
     #[arg(long)]
     pub ppc: Option<usize>,
-    /// Particle sampling: random, halton, optimal.
+    /// Particle sampling.
     #[arg(long)]
-    pub sampling: Option<String>,
+    pub sampling: Option<Sampling>,
     /// Seed of the particle streams.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -329,7 +312,7 @@ pub struct ProblemArgs {
     pub conserve: Option<bool>,
     /// Particle shape at deposit: point (default) or cell (spread over the cell width).
     #[arg(long)]
-    pub shape: Option<String>,
+    pub shape: Option<Shape>,
     /// 2D scenes: cells along x.
     #[arg(long)]
     pub nx: Option<usize>,
@@ -342,78 +325,34 @@ pub struct ProblemArgs {
     /// 2D scenes: write VTK image data (.vti) of all fields: true (default) or false.
     #[arg(long, value_name = "true|false")]
     pub vtk: Option<bool>,
-    /// Intervals that run as particles in an fv run: A,B[;A,B...].
+    /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
+    /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D.
     #[arg(long, value_name = "A,B[;A,B...]", allow_hyphen_values = true, value_parser = parse_regions)]
     pub particle_regions: Option<Regions>,
 }
 
-/// A list of intervals, `A,B;C,D`.
+/// A list of regions, `A,B;C,D` (each a comma list of numbers).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Regions(pub Vec<[f64; 2]>);
+pub struct Regions(pub Vec<Vec<f64>>);
 
 fn parse_regions(text: &str) -> std::result::Result<Regions, String> {
     text.split(';')
         .filter(|t| !t.trim().is_empty())
-        .map(parse_pair)
+        .map(|r| {
+            r.split(',')
+                .map(|v| {
+                    v.trim()
+                        .parse::<f64>()
+                        .map_err(|_| format!("{:?} in {text:?} is not a number", v.trim()))
+                })
+                .collect()
+        })
         .collect::<std::result::Result<Vec<_>, _>>()
         .map(Regions)
 }
 
 impl ProblemArgs {
-    /// The 2D-only flags, refused on 1D runs.
-    fn reject_2d_flags(&self) -> Result<(), KfvsError> {
-        for (name, given) in [
-            ("nx", self.nx.is_some()),
-            ("ny", self.ny.is_some()),
-            ("every", self.every.is_some()),
-            ("vtk", self.vtk.is_some()),
-        ] {
-            if given {
-                return Err(KfvsError::invalid(
-                    format!("--{name}"),
-                    "given",
-                    "a 2D flag does not apply to a 1D run: 2D scenes are scene files with dim = 2 (kfvs run runs/explosion.toml); a 1D run takes --n",
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    /// The flags of a 2D scene; the 1D-only ones are refused.
-    fn flags_2d(&self) -> Result<scene2d::Flags2d, KfvsError> {
-        scene2d::config::reject_1d_flags(&[
-            ("n", self.n.is_some()),
-            ("left", self.left.is_some()),
-            ("right", self.right.is_some()),
-            ("gamma", self.gamma.is_some()),
-            ("x0", self.x0.is_some()),
-            ("domain", self.domain.is_some()),
-            ("boundary", self.boundary.is_some()),
-            ("particle-regions", self.particle_regions.is_some()),
-        ])?;
-        Ok(scene2d::Flags2d {
-            case: self.case.clone(),
-            scheme: self.scheme.clone(),
-            nx: self.nx,
-            ny: self.ny,
-            t_end: self.t_end,
-            cfl: self.cfl,
-            flux: self.flux.clone(),
-            order: self.order.clone(),
-            limiter: self.limiter.clone(),
-            threads: self.threads,
-            out: self.out.clone(),
-            mode: self.mode.clone(),
-            ppc: self.ppc,
-            sampling: self.sampling.clone(),
-            seed: self.seed,
-            conserve: self.conserve,
-            shape: self.shape.clone(),
-            every: self.every,
-            vtk: self.vtk,
-        })
-    }
-
+    /// The command line as a configuration layer.
     pub fn layer(&self) -> Layer {
         Layer {
             case: self.case.clone(),
@@ -428,21 +367,25 @@ impl ProblemArgs {
             cfl: self.cfl,
             flux: self.flux.clone().map(FluxList::One),
             order: self.order.clone().map(OrderList::Text),
-            limiter: self.limiter.clone(),
+            limiter: self.limiter,
             boundary: self
                 .boundary
                 .clone()
                 .map(crate::boundary::BoundarySpec::Name),
             threads: self.threads,
             out: self.out.clone(),
-            description: None,
-            mode: self.mode.clone(),
+            mode: self.mode,
             ppc: self.ppc,
-            sampling: self.sampling.clone(),
+            sampling: self.sampling,
             seed: self.seed,
             conserve: self.conserve,
-            shape: self.shape.clone(),
+            shape: self.shape,
             particle_regions: self.particle_regions.clone().map(|r| r.0),
+            nx: self.nx,
+            ny: self.ny,
+            every: self.every,
+            vtk: self.vtk,
+            ..Layer::default()
         }
     }
 }
@@ -469,25 +412,25 @@ pub struct BenchArgs {
     pub order: u8,
     /// Slope limiter at second order.
     #[arg(long, default_value = "van-leer")]
-    pub limiter: String,
+    pub limiter: LimiterName,
     /// Timed repeats; the median is reported.
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
     /// fv or particles (then particles_per_s is printed too).
     #[arg(long, default_value = "fv")]
-    pub mode: String,
+    pub mode: Mode,
     /// Particles per cell (particle mode).
     #[arg(long, default_value_t = crate::particles::DEFAULT_PPC)]
     pub ppc: usize,
-    /// Particle sampling: random, halton, optimal.
+    /// Particle sampling.
     #[arg(long, default_value = "random")]
-    pub sampling: String,
+    pub sampling: Sampling,
     /// Moment matching: true or false.
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set, value_name = "true|false")]
     pub conserve: bool,
-    /// Particle shape: point or cell.
+    /// Particle shape.
     #[arg(long, default_value = "point")]
-    pub shape: String,
+    pub shape: Shape,
 }
 
 fn parse_numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
@@ -526,25 +469,14 @@ pub struct Outcome {
 /// Run a parsed command. Errors carry their exit code ([`KfvsError::exit_code`]).
 pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
     match cli.command {
-        Command::Riemann(args) => {
-            args.reject_2d_flags().map_err(no_output)?;
-            let layers = config::command_line_layers(args.layer()).map_err(no_output)?;
-            solve(config::resolve(&layers, None).map_err(no_output)?)
-        }
+        Command::Riemann(args) => solve(config::read(None, args.layer(), None).map_err(no_output)?),
         Command::Run { scene, args } => {
             let stem = scene
                 .file_stem()
                 .map(PathBuf::from)
                 .unwrap_or_else(|| "scene".into());
             let default_out = PathBuf::from("out").join(stem);
-            if scene2d::scene_dim(&scene).map_err(no_output)? == 2 {
-                let flags = args.flags_2d().map_err(no_output)?;
-                let resolved = scene2d::resolve(&scene, flags, &default_out).map_err(no_output)?;
-                return solve_2d(resolved);
-            }
-            args.reject_2d_flags().map_err(no_output)?;
-            let layers = config::scene_layers(&scene, args.layer()).map_err(no_output)?;
-            solve(config::resolve(&layers, Some(&default_out)).map_err(no_output)?)
+            solve(config::read(Some(&scene), args.layer(), Some(&default_out)).map_err(no_output)?)
         }
         Command::Study { study } => {
             let progress = progress_reporter();
@@ -567,9 +499,7 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             let order = Order::from_number(args.order)
                 .ok_or_else(|| KfvsError::invalid("--order", args.order, "1 or 2"))
                 .map_err(no_output)?;
-            let limiter = LimiterName::parse(&args.limiter)
-                .ok_or_else(|| KfvsError::invalid("--limiter", &args.limiter, LimiterName::VALID))
-                .map_err(no_output)?;
+            let limiter = args.limiter;
             let particles = bench_particles(&args).map_err(no_output)?;
             if particles.is_some() && order == Order::Second {
                 return Err(no_output(KfvsError::invalid(
@@ -602,28 +532,17 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
 fn bench_particles(
     args: &BenchArgs,
 ) -> std::result::Result<Option<crate::particles::ParticleParams>, KfvsError> {
-    use crate::particles::{self, Mode, Sampling, Shape};
-    let mode = Mode::parse(&args.mode)
-        .ok_or_else(|| KfvsError::invalid("--mode", &args.mode, Mode::VALID))?;
-    if mode == Mode::Fv {
+    use crate::particles;
+    if args.mode == Mode::Fv {
         return Ok(None);
     }
-    let sampling = Sampling::parse(&args.sampling).ok_or_else(|| {
-        KfvsError::invalid(
-            "--sampling",
-            &args.sampling,
-            format!("valid are {}", Sampling::VALID),
-        )
-    })?;
-    let shape = Shape::parse(&args.shape)
-        .ok_or_else(|| KfvsError::invalid("--shape", &args.shape, Shape::VALID))?;
     particles::check_ppc("--ppc", args.ppc, args.n, args.threads)?;
     Ok(Some(particles::ParticleParams {
         ppc: args.ppc,
-        sampling,
+        sampling: args.sampling,
         seed: particles::DEFAULT_SEED,
         conserve: args.conserve,
-        shape,
+        shape: args.shape,
     }))
 }
 
@@ -637,23 +556,26 @@ fn no_output(e: KfvsError) -> (KfvsError, Outcome) {
     )
 }
 
-fn solve(cfg: config::RunConfig) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
-    let warnings = config::warnings(&cfg);
-    let report = driver::execute(&cfg).map(|r| (r.table(), r.failures()));
-    finish(report, &cfg.out, warnings)
-}
-
-fn solve_2d(scene: scene2d::Scene2d) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
-    let warnings = if scene.cfl > 1.0 {
-        vec![format!(
-            "cfl = {} is above 1, the bound of the unsplit 2D update (see README): expect blow-up",
-            scene.cfl
-        )]
-    } else {
-        vec![]
-    };
-    let report = scene2d::execute(&scene).map(|r| (r.table(), r.failures()));
-    finish(report, &scene.out, warnings)
+fn solve(scene: Scene) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
+    match scene {
+        Scene::Line(cfg) => {
+            let warnings = config::warnings(&cfg);
+            let report = driver::execute(&cfg).map(|r| (r.table(), r.failures()));
+            finish(report, &cfg.out, warnings)
+        }
+        Scene::Plane(scene) => {
+            let warnings = if scene.numerics.cfl > 1.0 {
+                vec![format!(
+                    "cfl = {} is above 1, the bound of the unsplit 2D update (see README): expect blow-up",
+                    scene.numerics.cfl
+                )]
+            } else {
+                vec![]
+            };
+            let report = scene2d::execute(&scene).map(|r| (r.table(), r.failures()));
+            finish(report, &scene.out, warnings)
+        }
+    }
 }
 
 /// The outcome of a run command from its table and failures: a run that
@@ -734,14 +656,14 @@ fn run_study(
         }
         StudyCommand::Particles(a) => particle_study(&a, progress),
         StudyCommand::Quirk(a) => command::quirk_study(
-            &study_common(&a.flux, &a.order, &a.limiter, &a.out, "quirk")?,
+            &study_common(&a.flux, &a.order, a.limiter, &a.out, "quirk")?,
             (a.nx, a.ny),
             a.samples,
             a.cfl,
             progress,
         ),
         StudyCommand::Vortex(a) => command::vortex_study(
-            &study_common(&a.flux, &a.order, &a.limiter, &a.out, "vortex")?,
+            &study_common(&a.flux, &a.order, a.limiter, &a.out, "vortex")?,
             &command::VortexArgs {
                 ladder: a.ladder,
                 t_end: a.t_end,
@@ -806,7 +728,6 @@ fn particle_study(
     progress: crate::study::Progress<'_>,
 ) -> crate::error::Result<String> {
     use crate::particles::study::{markdown, markdown_to_exact, noise_study};
-    use crate::particles::{Sampling, Shape};
     let fluxes =
         FluxName::parse_list(&a.flux).map_err(|msg| KfvsError::invalid("--flux", &a.flux, msg))?;
     if let Some(f) = fluxes.iter().find(|f| !f.is_kinetic()) {
@@ -816,17 +737,7 @@ fn particle_study(
             crate::flux::particle_refusal_reason(f.as_str()),
         ));
     }
-    let samplings = a
-        .sampling
-        .iter()
-        .map(|s| {
-            Sampling::parse(s).ok_or_else(|| {
-                KfvsError::invalid("--sampling", s, format!("valid are {}", Sampling::VALID))
-            })
-        })
-        .collect::<crate::error::Result<Vec<_>>>()?;
-    let shape = Shape::parse(&a.shape)
-        .ok_or_else(|| KfvsError::invalid("--shape", &a.shape, Shape::VALID))?;
+    let (samplings, shape) = (a.sampling.clone(), a.shape);
     if a.ppc.is_empty() {
         return Err(KfvsError::invalid(
             "--ppc",

@@ -40,7 +40,7 @@ impl Report {
             "{} n = {} cfl = {} t_end = {} gamma = {}  (L1 = sum dx |q - q_exact|)\n",
             self.config.case.as_deref().unwrap_or("custom problem"),
             self.config.n,
-            self.config.cfl,
+            self.config.numerics.cfl,
             self.config.t_end,
             self.config.gamma
         );
@@ -105,26 +105,27 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
     let mut results: Vec<Drawn> = Vec::new();
     let mut runs = Vec::new();
     // Particle cells only when the scene asks for them (no allocation otherwise).
-    let kinds = match cfg.mode {
+    let kinds = match cfg.numerics.mode {
         Mode::Particles => CellKinds::all(grid.n, true),
         Mode::Fv => CellKinds::from_regions(&grid, &cfg.particle_regions),
     };
-    let particle_label = if cfg.mode == Mode::Particles {
+    let particle_label = if cfg.numerics.mode == Mode::Particles {
         "particles"
     } else {
         "hybrid"
     };
     let start_totals = crate::grid::State::from_primitive(gas, &initial).totals(grid.dx);
     let methods = cfg
+        .numerics
         .orders()
         .into_iter()
-        .flat_map(|o| cfg.flux.iter().map(move |&f| (f, o)));
+        .flat_map(|o| cfg.numerics.flux.iter().map(move |&f| (f, o)));
     for (flux, order) in methods {
         let params = RunParams {
             order,
-            limiter: cfg.limiter,
-            threads: cfg.threads,
-            ..RunParams::new(flux, cfg.cfl, problem.t_end, boundaries)
+            limiter: cfg.numerics.limiter,
+            threads: cfg.numerics.threads,
+            ..RunParams::new(flux, cfg.numerics.cfl, problem.t_end, boundaries)
         };
         let method = method_label(flux, order);
         let result = run(gas, grid, &initial, &params);
@@ -132,7 +133,7 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
         output::write_profile(&cfg.out.join(format!("{method}.csv")), gas, &x, &cells)?;
         let legend = match order {
             Order::First => flux.to_string(),
-            Order::Second => format!("{flux} (2nd order, {})", cfg.limiter),
+            Order::Second => format!("{flux} (2nd order, {})", cfg.numerics.limiter),
         };
         let mut variants = vec![(method.clone(), legend, result, cells, None)];
         // The particle form is the first-order kinetic scheme's twin.
@@ -143,7 +144,7 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
                 grid,
                 &initial,
                 &params,
-                &cfg.particle_params(),
+                &cfg.numerics.particles,
                 &kinds,
             )?;
             let cells = p.primitives();
@@ -174,7 +175,7 @@ pub fn execute(cfg: &RunConfig) -> Result<Report> {
             };
             let mut summary = RunSummary::of(
                 method,
-                cfg.limiter,
+                cfg.numerics.limiter,
                 &result,
                 grid.n,
                 result.wall_seconds,

@@ -550,3 +550,46 @@ fn a_2d_hybrid_runs_particle_rectangles_in_a_finite_volume_plane() {
         assert!(!out.exists(), "{extra}: wrote {}", out.display());
     }
 }
+
+/// The flags of keys that 1D and 2D share (`--gamma`, `--boundary`,
+/// `--particle-regions`, typed `--sampling`) work on a 2D scene as its keys
+/// do: a flag gives the same run as the key in the file.
+#[test]
+fn shared_flags_act_on_a_2d_scene_as_its_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = "dim = 2\ncase = \"explosion\"\nnx = 16\nny = 16\nt_end = 0.02\nflux = \"kaniel\"\nimages = []\n";
+    let with_keys = scene(
+        d,
+        "k.toml",
+        &format!("{base}gamma = 1.6\nboundary = \"reflective\"\nsampling = \"halton\"\nparticle_regions = [[0.0, 0.5, 0.0, 0.5]]\n"),
+    );
+    let plain = scene(d, "p.toml", base);
+    let (a, b) = (d.join("a"), d.join("b"));
+    run_into(&["run", &with_keys], &a);
+    run_into(
+        &[
+            "run",
+            &plain,
+            "--gamma",
+            "1.6",
+            "--boundary",
+            "reflective",
+            "--sampling",
+            "halton",
+            "--particle-regions",
+            "0,0.5,0,0.5",
+        ],
+        &b,
+    );
+    let files = data_files(&a);
+    assert!(!files.is_empty());
+    assert_eq!(files, data_files(&b));
+    let config = std::fs::read_to_string(b.join("config.toml")).unwrap();
+    assert!(config.contains("gamma = 1.6"), "{config}");
+    // A typed value names the valid ones.
+    refused(
+        &["run", &plain, "--sampling", "sobol"],
+        &["sobol", "random", "halton", "optimal"],
+    );
+}

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use kfvs::config::{self, Layer, SourcedLayer};
+use kfvs::config::{self, Layer, Scene};
 use kfvs::driver;
 use kfvs::gas::Gas;
 use kfvs::grid::Grid;
@@ -24,7 +24,7 @@ fn toml_files(dir: &str) -> Vec<std::path::PathBuf> {
 fn scenes_1d() -> Vec<std::path::PathBuf> {
     toml_files("runs")
         .into_iter()
-        .filter(|p| kfvs::scene2d::scene_dim(p).unwrap() == 1)
+        .filter(|p| config::scene_dim(p).unwrap() == 1)
         .collect()
 }
 
@@ -41,9 +41,11 @@ fn every_scene_runs() {
             out: Some(out.path().to_path_buf()),
             ..Layer::default()
         };
-        let layers = config::scene_layers(&scene, cli).unwrap_or_else(|e| panic!("{e}"));
-        let cfg =
-            config::resolve(&layers, None).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
+        let Scene::Line(cfg) = config::read(Some(&scene), cli, None)
+            .unwrap_or_else(|e| panic!("{}: {e}", scene.display()))
+        else {
+            panic!("{}: a 1D scene", scene.display());
+        };
         let report = driver::execute(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
         assert!(
             report.failures().is_empty(),
@@ -105,6 +107,10 @@ fn every_scheme_preset_parses() {
     let presets = toml_files("schemes");
     assert!(!presets.is_empty());
     for p in presets {
-        SourcedLayer::scheme_file(&p).unwrap_or_else(|e| panic!("{e}"));
+        let cli = Layer {
+            scheme: Some(p.clone()),
+            ..Layer::default()
+        };
+        config::read(None, cli, None).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     }
 }

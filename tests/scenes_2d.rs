@@ -5,7 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use kfvs::scene2d::{self, Flags2d};
+use kfvs::config::{self, Layer, Scene};
+use kfvs::scene2d;
 
 fn scenes_2d() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("runs");
@@ -13,7 +14,7 @@ fn scenes_2d() -> Vec<PathBuf> {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .filter(|p| scene2d::scene_dim(p).unwrap() == 2)
+        .filter(|p| config::scene_dim(p).unwrap() == 2)
         .collect();
     files.sort();
     files
@@ -41,12 +42,15 @@ fn every_2d_scene_runs_stays_positive_and_writes_its_files() {
     }
     for scene in scenes {
         let out = tempfile::tempdir().unwrap();
-        let flags = Flags2d {
+        let cli = Layer {
             out: Some(out.path().to_path_buf()),
-            ..Flags2d::default()
+            ..Layer::default()
         };
-        let cfg = scene2d::resolve(&scene, flags, out.path())
-            .unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
+        let Scene::Plane(cfg) = config::read(Some(&scene), cli, None)
+            .unwrap_or_else(|e| panic!("{}: {e}", scene.display()))
+        else {
+            panic!("{}: a 2D scene", scene.display());
+        };
         let report = scene2d::execute(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
         assert!(
             report.failures().is_empty(),
@@ -56,7 +60,7 @@ fn every_2d_scene_runs_stays_positive_and_writes_its_files() {
         );
         assert_eq!(
             report.runs.len(),
-            cfg.flux.len() * cfg.order.len(),
+            cfg.numerics.flux.len() * cfg.numerics.order.len(),
             "{}",
             scene.display()
         );
@@ -65,7 +69,7 @@ fn every_2d_scene_runs_stays_positive_and_writes_its_files() {
             assert_eq!(r.t, cfg.t_end, "{what}");
             // Positivity at the default CFL for every flux (issue 5).
             assert!(r.min_rho > 0.0 && r.min_p > 0.0, "{what}: {r:?}");
-            for f in cfg.fields() {
+            for f in &cfg.images {
                 let png = out.path().join(format!("{}-{}.png", r.method, f.name()));
                 assert!(png.is_file(), "{what}: {}", png.display());
             }

@@ -82,26 +82,20 @@ use crate::grid::Grid;
 pub enum Mode {
     /// The three-point finite-volume scheme (with `particle_regions`, the hybrid).
     #[default]
+    #[serde(alias = "finite-volume")]
+    #[value(alias = "finite-volume")]
     Fv,
     /// Every cell runs as particles.
+    #[serde(alias = "particle")]
+    #[value(alias = "particle")]
     Particles,
 }
 
 impl Mode {
-    pub const VALID: &'static str = "fv, particles";
-
     pub fn as_str(self) -> &'static str {
         match self {
             Mode::Fv => "fv",
             Mode::Particles => "particles",
-        }
-    }
-
-    pub fn parse(name: &str) -> Option<Self> {
-        match name.trim().to_ascii_lowercase().as_str() {
-            "fv" | "finite-volume" => Some(Mode::Fv),
-            "particles" | "particle" => Some(Mode::Particles),
-            _ => None,
         }
     }
 }
@@ -137,24 +131,16 @@ pub enum Shape {
     /// width"): its cell moved by `v dt` overlaps two cells, and each gets the
     /// overlapping fraction. Position noise disappears; only the velocity
     /// sample is left, and the expectation is still the kinetic scheme.
+    #[serde(alias = "slab", alias = "cloud")]
+    #[value(alias = "slab", alias = "cloud")]
     Cell,
 }
 
 impl Shape {
-    pub const VALID: &'static str = "point, cell";
-
     pub fn as_str(self) -> &'static str {
         match self {
             Shape::Point => "point",
             Shape::Cell => "cell",
-        }
-    }
-
-    pub fn parse(name: &str) -> Option<Self> {
-        match name.trim().to_ascii_lowercase().as_str() {
-            "point" => Some(Shape::Point),
-            "cell" | "slab" | "cloud" => Some(Shape::Cell),
-            _ => None,
         }
     }
 }

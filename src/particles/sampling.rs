@@ -69,22 +69,11 @@ pub enum Sampling {
 }
 
 impl Sampling {
-    pub const VALID: &'static str = "random, halton, optimal";
-
     pub fn as_str(self) -> &'static str {
         match self {
             Sampling::Random => "random",
             Sampling::Halton => "halton",
             Sampling::Optimal => "optimal",
-        }
-    }
-
-    pub fn parse(name: &str) -> Option<Self> {
-        match name.trim().to_ascii_lowercase().as_str() {
-            "random" => Some(Sampling::Random),
-            "halton" => Some(Sampling::Halton),
-            "optimal" => Some(Sampling::Optimal),
-            _ => None,
         }
     }
 }

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::config::Scene2d;
+use crate::config::Scene2d;
 use crate::driver::method_label;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
@@ -48,7 +48,7 @@ impl Report2d {
             s.case_name(),
             s.nx,
             s.ny,
-            s.cfl,
+            s.numerics.cfl,
             s.t_end,
             s.gamma
         );
@@ -95,8 +95,8 @@ pub fn execute(scene: &Scene2d) -> Result<Report2d> {
     let gas = Gas::new(scene.gamma);
     let grid = Grid2d::new(scene.nx, scene.ny, scene.x_range, scene.y_range);
     let mut runs = Vec::new();
-    for &flux in &scene.flux {
-        for order in scene.orders() {
+    for &flux in &scene.numerics.flux {
+        for order in scene.numerics.orders() {
             let initial = scene.initial_state(gas, &grid)?;
             let summary = run_method(scene, gas, grid, initial, flux, order)?;
             runs.push(summary);
@@ -209,11 +209,11 @@ fn run_method(
     order: Order,
 ) -> Result<RunSummary> {
     // A hybrid (particle regions in an fv scene) is named as in 1D.
-    let hybrid = scene.mode == Mode::Fv && !scene.particle_regions.is_empty();
+    let hybrid = scene.numerics.mode == Mode::Fv && !scene.particle_regions.is_empty();
     let method = if hybrid {
         format!("{flux}-hybrid")
     } else {
-        method_label_2d(flux, order, scene.mode)
+        method_label_2d(flux, order, scene.numerics.mode)
     };
     let cells = (grid.nx * grid.ny) as f64;
     let totals0 = initial.totals(grid.dx, grid.dy);
@@ -225,11 +225,11 @@ fn run_method(
     let mut vti_files: Vec<(f64, String)> = Vec::new();
     let mut progress = Progress::new(&method, scene.t_end, cells);
     let mut params = RunParams {
-        threads: scene.threads,
-        ..RunParams::new(flux, scene.cfl, scene.t_end, scene.boundaries)
+        threads: scene.numerics.threads,
+        ..RunParams::new(flux, scene.numerics.cfl, scene.t_end, scene.boundaries)
     };
     if order == Order::Second {
-        params = params.second_order(scene.limiter);
+        params = params.second_order(scene.numerics.limiter);
     }
     let mut on_event = |e: Event<'_, State2d>| -> Result<()> {
         match e {
@@ -255,7 +255,7 @@ fn run_method(
         Ok(())
     };
     let start = Instant::now();
-    let kinds = match scene.mode {
+    let kinds = match scene.numerics.mode {
         Mode::Fv => CellKinds::from_rectangles(&grid, &scene.particle_regions),
         Mode::Particles => CellKinds::all(grid.nx * grid.ny, true),
     };
@@ -267,7 +267,7 @@ fn run_method(
             gas,
             grid,
             initial,
-            &ParticleParams2d::from_parts(&params, &scene.particle_params()),
+            &ParticleParams2d::from_parts(&params, &scene.numerics.particles),
             &kinds,
             scene.every,
             &mut on_event,
@@ -278,7 +278,7 @@ fn run_method(
     let wall = start.elapsed().as_secs_f64();
     let state = &result.state;
     write_state(scene, &scene.out, &method, gas, &grid, state, result.t)?;
-    for field in scene.fields() {
+    for &field in &scene.images {
         let title = image::field_title(
             &format!("{} {method} {} x {}", scene.case_name(), grid.nx, grid.ny),
             field,
@@ -309,7 +309,7 @@ fn run_method(
     };
     let mut summary = RunSummary::of(
         method,
-        scene.limiter,
+        scene.numerics.limiter,
         &result,
         grid.nx * grid.ny,
         wall,

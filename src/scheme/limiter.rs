@@ -90,12 +90,26 @@ impl Limiter for Superbee {
 
 /// The limiters by name, as on the command line and in TOML.
 #[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum LimiterName {
     Minmod,
+    #[serde(alias = "vanleer", alias = "van_leer")]
+    #[value(alias = "vanleer", alias = "van_leer")]
     VanLeer,
+    #[serde(alias = "monotonized-central")]
+    #[value(alias = "monotonized-central")]
     Mc,
     Superbee,
 }
@@ -107,7 +121,6 @@ impl LimiterName {
         LimiterName::Mc,
         LimiterName::Superbee,
     ];
-    pub const VALID: &'static str = "minmod, van-leer, mc, superbee";
 
     pub fn as_str(self) -> &'static str {
         match self {
@@ -115,16 +128,6 @@ impl LimiterName {
             LimiterName::VanLeer => VanLeer::NAME,
             LimiterName::Mc => MonotonizedCentral::NAME,
             LimiterName::Superbee => Superbee::NAME,
-        }
-    }
-
-    pub fn parse(name: &str) -> Option<Self> {
-        match name.trim().to_ascii_lowercase().as_str() {
-            "minmod" => Some(LimiterName::Minmod),
-            "van-leer" | "vanleer" | "van_leer" => Some(LimiterName::VanLeer),
-            "mc" | "monotonized-central" => Some(LimiterName::Mc),
-            "superbee" => Some(LimiterName::Superbee),
-            _ => None,
         }
     }
 }

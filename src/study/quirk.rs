@@ -314,7 +314,7 @@ pub fn quirk_study(
             "at least 2 cells across (the seed is in row ny / 2)",
         ));
     }
-    crate::scene2d::config::check_memory("--nx/--ny", nx, ny)?;
+    crate::config::check_memory("--nx/--ny", nx, ny)?;
     if !(1..=MAX_SAMPLES).contains(&samples) {
         return Err(KfvsError::invalid(
             "--samples",

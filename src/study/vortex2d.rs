@@ -299,7 +299,7 @@ pub fn vortex_study(common: &Common, args: &VortexArgs, progress: Progress<'_>) 
         ));
     }
     for &n in ladder {
-        crate::scene2d::config::check_memory("--ladder", n, n)?;
+        crate::config::check_memory("--ladder", n, n)?;
     }
     if let Some(t) = args.t_end {
         if !(t.is_finite() && t > 0.0) {

@@ -1,0 +1,669 @@
+//! The one scene reader, for 1D and 2D: layered run configuration, built-in
+//! defaults < case < scheme preset (`schemes/*.toml`) < scene file
+//! (`runs/*.toml`) < command line.
+//!
+//! Every layer is the same flat set of optional, typed keys ([`Layer`]: one
+//! list, written once, for the scene file, the command line and the
+//! `config.toml` a run writes); a scheme preset may only hold scheme keys
+//! ([`SchemeFile`]). Enums (flux, limiter, mode, sampling, shape, image
+//! fields) are parsed by serde and clap from their own definitions, aliases
+//! included. Files are parsed with `deny_unknown_fields`, and errors name the
+//! file, the line and the key. Every value is checked in the layer that gives
+//! it ([`check`], so the message names the flag or the file and line), then
+//! the merged configuration of the scene's dimension is checked as a whole:
+//! [`line`] (a 1D shock tube, [`RunConfig`]) or [`plane`] (a 2D scene,
+//! [`Scene2d`]). Both share [`Numerics`], the method keys with one set of
+//! defaults. Nothing is written before the whole configuration is valid.
+//!
+//! Mixing dimensions is refused: a key or flag of the other dimension
+//! ([`KEYS_1D`], [`KEYS_2D`]) is an error naming it.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::boundary::BoundarySpec;
+use crate::error::{KfvsError, Result};
+use crate::flux::FluxName;
+use crate::particles::{self, Mode, ParticleParams, Sampling, Shape};
+use crate::scheme::{LimiterName, Order};
+use crate::two_d::field::Field;
+use crate::two_d::regions::{Region, StateSpec};
+
+pub mod line;
+pub mod plane;
+
+pub use line::{warnings, RunConfig, MAX_CELLS};
+pub use plane::{available_bytes, check_memory, Scene2d, BYTES_PER_CELL_RUN};
+
+/// The defaults of every scene, 1D and 2D alike (the particle default is
+/// [`crate::particles::DEFAULT_PPC`], the flux default every flux):
+/// threads for the update (the results are the same bits for any count,
+/// tested; two is the cores of the design machine);
+pub const DEFAULT_THREADS: usize = 2;
+/// cells of a 1D run;
+pub const DEFAULT_N: usize = 100;
+/// the CFL number (against each flux's own largest speed; in 2D against the
+/// unsplit rate, see [`crate::two_d::solver`]).
+pub const DEFAULT_CFL: f64 = 0.8;
+pub const DEFAULT_CASE: &str = "seed";
+
+/// Keys that only a 1D scene has.
+/// (`particle_regions` is a key of both: intervals in 1D, rectangles in 2D.)
+pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain"];
+/// Keys that only a 2D scene has.
+pub const KEYS_2D: &[&str] = &[
+    "nx",
+    "ny",
+    "every",
+    "images",
+    "vtk",
+    "cuts",
+    "x_range",
+    "y_range",
+    "background",
+    "region",
+];
+
+/// A list of fluxes in a file: `"kaniel"`, `"kaniel,maxwell"`, `"all"` or an array.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum FluxList {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl FluxList {
+    /// The list as the user wrote it.
+    pub fn text(&self) -> String {
+        match self {
+            FluxList::One(s) => format!("{s:?}"),
+            FluxList::Many(v) => format!("{v:?}"),
+        }
+    }
+
+    pub(crate) fn parse(&self) -> std::result::Result<Vec<FluxName>, String> {
+        match self {
+            FluxList::One(s) => FluxName::parse_list(s),
+            FluxList::Many(v) => FluxName::parse_list(&v.join(",")),
+        }
+    }
+}
+
+/// Orders in a file: `2` or `[1, 2]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum OrderList {
+    One(i64),
+    Many(Vec<i64>),
+    /// From the command line: `"1,2"`.
+    Text(String),
+}
+
+impl OrderList {
+    pub(crate) fn text(&self) -> String {
+        match self {
+            OrderList::One(o) => o.to_string(),
+            OrderList::Many(v) => format!("{v:?}"),
+            OrderList::Text(s) => format!("{s:?}"),
+        }
+    }
+
+    pub(crate) fn parse(&self) -> std::result::Result<Vec<Order>, String> {
+        let numbers: Vec<i64> = match self {
+            OrderList::One(o) => vec![*o],
+            OrderList::Many(v) => v.clone(),
+            OrderList::Text(s) => s
+                .split(',')
+                .map(|p| {
+                    p.trim()
+                        .parse::<i64>()
+                        .map_err(|_| format!("{:?} is not 1 or 2", p.trim()))
+                })
+                .collect::<std::result::Result<_, _>>()?,
+        };
+        let mut out = Vec::new();
+        for n in numbers {
+            let o = u8::try_from(n)
+                .ok()
+                .and_then(Order::from_number)
+                .ok_or_else(|| format!("order {n}: valid orders are 1 and 2 (or a list, 1,2)"))?;
+            if !out.contains(&o) {
+                out.push(o);
+            }
+        }
+        if out.is_empty() {
+            return Err("empty order list: valid orders are 1 and 2".into());
+        }
+        Ok(out)
+    }
+}
+
+/// The keys of a layer, written once: the struct (every key optional), the
+/// list of keys it gives, and the overlay of one layer on another.
+macro_rules! layer {
+    ($($(#[$meta:meta])* $key:ident: $ty:ty,)*) => {
+        /// One layer of configuration: every key optional. The keys of a
+        /// scene file, of the command line and of a run's `config.toml`.
+        #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct Layer {
+            $($(#[$meta])* pub $key: Option<$ty>,)*
+        }
+
+        impl Layer {
+            /// The keys this layer gives.
+            pub fn keys(&self) -> Vec<&'static str> {
+                let mut keys = Vec::new();
+                $(if self.$key.is_some() {
+                    keys.push(stringify!($key));
+                })*
+                keys
+            }
+
+            /// Every key `top` gives replaces this layer's.
+            fn overlay(&mut self, top: &Layer) {
+                $(if top.$key.is_some() {
+                    self.$key = top.$key.clone();
+                })*
+            }
+        }
+    };
+}
+
+layer! {
+    /// 1 (the default) or 2.
+    dim: i64,
+    /// Free text, ignored by the solver.
+    description: String,
+    /// Built-in case whose problem is the starting point (1D or 2D catalogue).
+    case: String,
+    /// Scheme preset file (relative to the scene file).
+    scheme: PathBuf,
+    gamma: f64,
+    t_end: f64,
+    /// A name (all sides), `LEFT,RIGHT` in 1D, or a table of sides, each a
+    /// name or `{ inflow = [...] }`.
+    boundary: BoundarySpec,
+    /// 1D: primitive `(rho, u, p)` left of the diaphragm.
+    left: [f64; 3],
+    right: [f64; 3],
+    x0: f64,
+    domain: [f64; 2],
+    /// 1D: cells.
+    n: usize,
+    /// 2D: domain `[x0, x1]` and `[y0, y1]`.
+    x_range: [f64; 2],
+    y_range: [f64; 2],
+    /// 2D: the state everywhere before the regions, `[rho, u, v, p]`.
+    background: StateSpec,
+    /// 2D: regions painted over the case's data (or the background), in order.
+    region: Vec<Region>,
+    nx: usize,
+    ny: usize,
+    cfl: f64,
+    flux: FluxList,
+    /// Spatial order(s): 1, 2 or both.
+    order: OrderList,
+    /// Slope limiter of second order.
+    limiter: LimiterName,
+    threads: usize,
+    /// `fv` or `particles` (the whole domain as particles).
+    mode: Mode,
+    /// Particles per cell and step.
+    ppc: usize,
+    sampling: Sampling,
+    /// Seed of the particle streams.
+    seed: u64,
+    /// Moment matching of each cell's sample (mass, momentum, energy exact).
+    conserve: bool,
+    /// `point` or `cell` (particles spread over their cell).
+    shape: Shape,
+    /// Regions that run as particles in an `fv` run (the hybrid): intervals
+    /// `[[a, b], ...]` in 1D, rectangles `[[x0, x1, y0, y1], ...]` in 2D.
+    particle_regions: Vec<Vec<f64>>,
+    /// Output folder (relative to the working directory).
+    out: PathBuf,
+    /// 2D: fields drawn as PNG at the end.
+    images: Vec<Field>,
+    /// 2D: write VTK image data (.vti) of all fields.
+    vtk: bool,
+    /// 2D: line cuts written as CSV: `x@Y` (along x at y = Y), `y@X`, `diagonal`.
+    cuts: Vec<String>,
+    /// 2D: snapshot interval in time (VTK and cuts at t = every, 2 every, ...).
+    every: f64,
+}
+
+/// A scheme preset: only numerical-method keys.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SchemeFile {
+    pub description: Option<String>,
+    pub flux: Option<FluxList>,
+    pub cfl: Option<f64>,
+    pub order: Option<OrderList>,
+    pub limiter: Option<LimiterName>,
+}
+
+/// The method keys of every scene, resolved: one set of defaults for 1D and
+/// 2D, written flat into `config.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Numerics {
+    pub cfl: f64,
+    pub flux: Vec<FluxName>,
+    pub order: Vec<u8>,
+    pub limiter: LimiterName,
+    pub threads: usize,
+    pub mode: Mode,
+    #[serde(flatten)]
+    pub particles: ParticleParams,
+}
+
+impl Numerics {
+    /// The merged layer's method keys over the defaults (`cfl` is the case's
+    /// own CFL number or [`DEFAULT_CFL`]). Values were checked per layer.
+    fn of(merged: &Layer, cfl: f64) -> Self {
+        Numerics {
+            cfl: merged.cfl.unwrap_or(cfl),
+            flux: merged.flux.as_ref().map_or(FluxName::ALL.to_vec(), |f| {
+                f.parse().expect("checked per layer")
+            }),
+            order: merged.order.as_ref().map_or(vec![1], |o| {
+                let orders = o.parse().expect("checked per layer");
+                orders.iter().map(|o| o.number()).collect()
+            }),
+            limiter: merged.limiter.unwrap_or(LimiterName::VanLeer),
+            threads: merged.threads.unwrap_or(DEFAULT_THREADS),
+            mode: merged.mode.unwrap_or(Mode::Fv),
+            particles: ParticleParams {
+                ppc: merged.ppc.unwrap_or(particles::DEFAULT_PPC),
+                sampling: merged.sampling.unwrap_or(Sampling::Random),
+                seed: merged.seed.unwrap_or(particles::DEFAULT_SEED),
+                conserve: merged.conserve.unwrap_or(true),
+                shape: merged.shape.unwrap_or(Shape::Point),
+            },
+        }
+    }
+
+    pub fn orders(&self) -> Vec<Order> {
+        self.order
+            .iter()
+            .filter_map(|&o| Order::from_number(o))
+            .collect()
+    }
+}
+
+/// A resolved scene of either dimension (read once, so the size
+/// difference of the two does not matter).
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
+pub enum Scene {
+    Line(RunConfig),
+    Plane(Scene2d),
+}
+
+/// Read and check a run: the scene file (none for `kfvs riemann`), the
+/// scheme presets the layers name, and the command line. `default_out` is
+/// the output folder when no layer names one.
+pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Result<Scene> {
+    let mut layers = Vec::new();
+    if let Some(path) = scene {
+        let (layer, text): (Layer, String) = read_toml(path)?;
+        let origin = Origin::File {
+            path: path.to_path_buf(),
+            text,
+        };
+        Sourced { layer, origin }.push_onto(&mut layers)?;
+    }
+    Sourced {
+        layer: cli,
+        origin: Origin::CommandLine,
+    }
+    .push_onto(&mut layers)?;
+    let dim = dim_of(&layers)?;
+    for l in &layers {
+        check(&l.layer, &l.origin, dim)?;
+    }
+    let mut merged = Layer::default();
+    for l in &layers {
+        merged.overlay(&l.layer);
+    }
+    let layers = Layers(layers);
+    Ok(match dim {
+        1 => Scene::Line(line::resolve(&layers, &merged, default_out)?),
+        _ => Scene::Plane(plane::resolve(&layers, &merged, default_out)?),
+    })
+}
+
+/// Dimension of a scene file: `dim = 2` makes it 2D; otherwise 1D.
+pub fn scene_dim(path: &Path) -> Result<u8> {
+    let (layer, text): (Layer, String) = read_toml(path)?;
+    let origin = Origin::File {
+        path: path.to_path_buf(),
+        text,
+    };
+    dim_of(&[Sourced { layer, origin }])
+}
+
+/// The dimension the layers give (the last `dim`, else 1), each `dim` checked.
+fn dim_of(layers: &[Sourced]) -> Result<u8> {
+    let mut dim = 1;
+    for l in layers {
+        match l.layer.dim {
+            None => {}
+            Some(d @ (1 | 2)) => dim = d as u8,
+            Some(v) => return Err(l.origin.error(
+                "dim",
+                v,
+                format!(
+                    "dim = {v} is not valid: a scene is 1D (dim = 1, the default) or 2D (dim = 2)"
+                ),
+            )),
+        }
+    }
+    Ok(dim)
+}
+
+/// Read and parse a TOML file into `T`, with file and line in every error.
+pub(crate) fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, String)> {
+    let text = std::fs::read_to_string(path).map_err(|e| KfvsError::Config {
+        path: path.to_path_buf(),
+        line: None,
+        msg: format!("cannot read: {e}"),
+    })?;
+    match toml::from_str::<T>(&text) {
+        Ok(v) => Ok((v, text)),
+        Err(e) => Err(KfvsError::Config {
+            path: path.to_path_buf(),
+            line: e.span().map(|s| line_of(&text, s.start)),
+            msg: e.message().trim().to_string(),
+        }),
+    }
+}
+
+pub(crate) fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// Line of the first `key = ...` (or `[key]` table header) in a TOML text,
+/// for messages.
+pub(crate) fn line_of_key(text: &str, key: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start();
+            l.strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+                || l.trim_end() == format!("[{key}]")
+                || l.trim_end() == format!("[[{key}]]")
+        })
+        .map(|i| i + 1)
+}
+
+/// Where a layer came from, for messages: a flag prefix or a file.
+#[derive(Debug, Clone)]
+pub(crate) enum Origin {
+    CommandLine,
+    File { path: PathBuf, text: String },
+}
+
+impl Origin {
+    /// The key as the user wrote it: `--flag`, or `file:line: key`.
+    pub(crate) fn name(&self, key: &str) -> String {
+        match self {
+            Origin::CommandLine => format!("--{}", key.replace('_', "-")),
+            Origin::File { path, text } => match line_of_key(text, key) {
+                Some(line) => format!("{}:{line}: {key}", path.display()),
+                None => format!("{}: {key}", path.display()),
+            },
+        }
+    }
+
+    pub(crate) fn label(&self) -> String {
+        match self {
+            Origin::CommandLine => "command line".into(),
+            Origin::File { path, .. } => path.display().to_string(),
+        }
+    }
+
+    /// An error at `key`: `file:line: msg` in a file, `--flag = value: msg`
+    /// on the command line.
+    fn error(&self, key: &str, value: impl ToString, msg: String) -> KfvsError {
+        match self {
+            Origin::CommandLine => KfvsError::invalid(self.name(key), value, msg),
+            Origin::File { path, text } => KfvsError::Config {
+                path: path.clone(),
+                line: line_of_key(text, key),
+                msg,
+            },
+        }
+    }
+}
+
+/// A layer with its origin.
+#[derive(Debug, Clone)]
+pub(crate) struct Sourced {
+    layer: Layer,
+    origin: Origin,
+}
+
+impl Sourced {
+    /// Push this layer, after the scheme preset it names (resolved against
+    /// its own file's folder), which it overrides.
+    fn push_onto(self, layers: &mut Vec<Sourced>) -> Result<()> {
+        if let Some(scheme) = &self.layer.scheme {
+            let path = match &self.origin {
+                Origin::File { path, .. } if scheme.is_relative() => path
+                    .parent()
+                    .map(|d| d.join(scheme))
+                    .unwrap_or_else(|| scheme.clone()),
+                _ => scheme.clone(),
+            };
+            let (preset, text): (SchemeFile, String) = read_toml(&path)?;
+            let layer = Layer {
+                flux: preset.flux,
+                cfl: preset.cfl,
+                order: preset.order,
+                limiter: preset.limiter,
+                ..Layer::default()
+            };
+            let origin = Origin::File { path, text };
+            layers.push(Sourced { layer, origin });
+        }
+        layers.push(self);
+        Ok(())
+    }
+}
+
+/// The layers of a run, lowest precedence first.
+pub(crate) struct Layers(Vec<Sourced>);
+
+impl Layers {
+    /// The key as written in the last layer that gives it.
+    pub(crate) fn origin_of(&self, key: &str) -> Option<String> {
+        self.0
+            .iter()
+            .rev()
+            .find(|l| l.layer.keys().contains(&key))
+            .map(|l| l.origin.name(key))
+    }
+
+    /// The layers' labels, lowest precedence first, after `first`.
+    pub(crate) fn sources(&self, first: String) -> Vec<String> {
+        std::iter::once(first)
+            .chain(self.0.iter().map(|l| l.origin.label()))
+            .collect()
+    }
+}
+
+fn finite_positive(what: String, v: f64, msg: &str) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(KfvsError::invalid(what, v, msg))
+    }
+}
+
+/// Per-value checks of one layer of a `dim`-dimensional scene; each message
+/// names the flag or the file and line.
+fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
+    let name = |key: &str| origin.name(key);
+    let other = if dim == 1 { KEYS_2D } else { KEYS_1D };
+    if let Some(key) = layer.keys().into_iter().find(|k| other.contains(k)) {
+        let msg = match (dim, origin) {
+            (1, Origin::File { .. }) => format!(
+                "{key} is a 2D key and this scene is 1D: add dim = 2 (with a 2D case) or remove {key}"
+            ),
+            (1, Origin::CommandLine) => "a 2D flag does not apply to a 1D run: 2D scenes are scene files with dim = 2 (kfvs run runs/explosion.toml); a 1D run takes --n".into(),
+            (_, Origin::File { .. }) => format!(
+                "{key} is a 1D key and this scene has dim = 2: a 2D scene takes nx, ny, a boundary for all sides or a [boundary] table of left, right, bottom, top, and a 2D case ({})",
+                crate::two_d::cases::CASES_2D.join(", ")
+            ),
+            (_, Origin::CommandLine) => "a 1D flag does not apply to a 2D scene (dim = 2): use --nx/--ny for the grid; the initial data come from the 2D case or the scene's background and regions".into(),
+        };
+        return Err(origin.error(key, "given", msg));
+    }
+    if let Some(g) = layer.gamma {
+        if !(g.is_finite() && g > 1.0) {
+            return Err(KfvsError::invalid(
+                name("gamma"),
+                g,
+                "gamma must be a finite number > 1 (and <= 3 for the kinetic splittings)",
+            ));
+        }
+    }
+    if let Some(t) = layer.t_end {
+        finite_positive(name("t_end"), t, "t_end must be finite and > 0")?;
+    }
+    if let Some(c) = layer.cfl {
+        finite_positive(name("cfl"), c, "cfl must be finite and > 0")?;
+    }
+    if let Some(t) = layer.threads {
+        if !(1..=1024).contains(&t) {
+            return Err(KfvsError::invalid(
+                name("threads"),
+                t,
+                "threads must be 1 ... 1024",
+            ));
+        }
+    }
+    if let Some(ppc) = layer.ppc {
+        if ppc < 1 {
+            return Err(KfvsError::invalid(
+                name("ppc"),
+                ppc,
+                "ppc (particles per cell) must be >= 1",
+            ));
+        }
+    }
+    if let Some(list) = &layer.flux {
+        list.parse()
+            .map_err(|msg| KfvsError::invalid(name("flux"), list.text(), msg))?;
+    }
+    if let Some(list) = &layer.order {
+        list.parse()
+            .map_err(|msg| KfvsError::invalid(name("order"), list.text(), msg))?;
+    }
+    if let Some(e) = layer.every {
+        finite_positive(name("every"), e, "a snapshot interval, finite and > 0")?;
+    }
+    match dim {
+        1 => line::check(layer, &name),
+        _ => plane::check(layer, &name),
+    }
+}
+
+/// The particle regions of a layer as `N`-number boxes (`N` = 2 in 1D, 4 in
+/// 2D), or an error naming the key and the form a box takes.
+pub(crate) fn boxes<const N: usize>(
+    what: &str,
+    regions: &[Vec<f64>],
+    form: &str,
+) -> Result<Vec<[f64; N]>> {
+    regions
+        .iter()
+        .map(|r| {
+            <[f64; N]>::try_from(r.as_slice()).map_err(|_| {
+                KfvsError::invalid(
+                    what,
+                    format!("{r:?}"),
+                    format!("{N} numbers a region: particle_regions = {form}"),
+                )
+            })
+        })
+        .collect()
+}
+
+/// Cross checks of both dimensions on merged values: particle runs need a
+/// kinetic flux (`all_kinetic`: every listed flux, else at least one), and the
+/// kinetic splittings need gamma <= 3.
+pub(crate) fn check_numerics(
+    layers: &Layers,
+    numerics: &Numerics,
+    gamma: f64,
+    particles: bool,
+    all_kinetic: bool,
+    default_of: &dyn Fn(&str) -> String,
+) -> Result<()> {
+    let what = |key: &str| layers.origin_of(key).unwrap_or_else(|| default_of(key));
+    let flux = &numerics.flux;
+    if particles {
+        let refused: Vec<&str> = if all_kinetic {
+            flux.iter()
+                .filter(|f| !f.is_kinetic())
+                .take(1)
+                .map(|f| f.as_str())
+                .collect()
+        } else if flux.iter().any(|f| f.is_kinetic()) {
+            Vec::new()
+        } else {
+            flux.iter().map(|f| f.as_str()).collect()
+        };
+        if !refused.is_empty() {
+            let given = refused.join(",");
+            return Err(KfvsError::invalid(
+                what("flux"),
+                &given,
+                crate::flux::particle_refusal_reason(&given),
+            ));
+        }
+    }
+    if gamma > 3.0 {
+        if let Some(f) = flux.iter().find(|f| f.is_kinetic()) {
+            return Err(KfvsError::invalid(
+                what("gamma"),
+                gamma,
+                format!(
+                    "the kinetic splitting {f} needs 1 < gamma <= 3 (the internal energy I = T/(gamma-1) - T/2 of a molecule would be negative); only the Riemann-solver fluxes ({}) take gamma > 3",
+                    FluxName::names(false)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An effective configuration as a scene file that `kfvs run` takes as it is
+/// (and reproduces the run with): its keys in declaration order, the version
+/// and the layers as comments, without `omit` (keys a file leaves to its case).
+pub fn effective_toml<T: Serialize>(
+    value: &T,
+    version: &str,
+    sources: &[String],
+    omit: &[&str],
+) -> String {
+    let mut table = match toml::Table::try_from(value) {
+        Ok(t) => t,
+        Err(e) => return format!("# not serialisable: {e}\n"),
+    };
+    for key in ["kfvs_version", "sources"].iter().chain(omit) {
+        table.remove(*key);
+    }
+    let body = toml::to_string(&table).unwrap_or_else(|e| format!("# not serialisable: {e}\n"));
+    format!(
+        "# The effective configuration of a kfvs {version} run; `kfvs run` takes this file as it is.\n# Layers, lowest precedence first: {}\n{body}",
+        sources.join(" < ")
+    )
+}
+
+#[cfg(test)]
+mod tests;
