@@ -9,19 +9,25 @@
 //! rate minus a margin. Each test runs in a few seconds in release; the
 //! studies behind the tables of the report are `#[ignore]`d.
 
+mod support {
+    pub mod judges;
+    pub mod radial;
+}
+
 use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::riemann::ExactRiemann;
 use kfvs::scheme::limiter::LimiterName;
+use kfvs::study::quirk::{odd_even, odd_even_history};
 use kfvs::time_loop::{RunParams, RunResult};
 use kfvs::two_d::cases::{double_mach_shock_x, post_shock};
-use kfvs::two_d::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
-use kfvs::two_d::reference::{
-    diagonal_asymmetry, front_x, l1_rho_to_finer, min_rho_p, odd_even, odd_even_history,
-    planar_l1_rho, radial_l1_rho, radial_reference,
-};
 use kfvs::two_d::Boundaries2d;
 use kfvs::two_d::{case2d, run2d, Case2d, Grid2d, Initial2d, Primitive2d, CASES_2D};
+use support::judges::{
+    diagonal_asymmetry, front_x, l1_rho_to_finer, min_rho_p, planar_l1_rho, radial_l1_rho,
+    radial_reference,
+};
+use support::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
 
 fn case(name: &str) -> Case2d {
     case2d(name).unwrap_or_else(|| panic!("case {name}"))

@@ -352,13 +352,15 @@ fn dim_of(layers: &[Sourced]) -> Result<u8> {
         match l.layer.dim {
             None => {}
             Some(d @ (1 | 2)) => dim = d as u8,
-            Some(v) => return Err(l.origin.error(
-                "dim",
-                v,
-                format!(
+            Some(v) => {
+                return Err(l.origin.error(
+                    "dim",
+                    v,
+                    format!(
                     "dim = {v} is not valid: a scene is 1D (dim = 1, the default) or 2D (dim = 2)"
                 ),
-            )),
+                ))
+            }
         }
     }
     Ok(dim)

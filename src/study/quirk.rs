@@ -6,7 +6,7 @@
 //! grows the seed into the "carbuncle"-like corrugation of Quirk (Int. J.
 //! Numer. Meth. Fluids 18, 1994, sec. 3.4); a flux with enough dissipation
 //! across the shock damps it. Measured by
-//! [`crate::two_d::reference::odd_even_history`]: `max_rel_rho`, the largest
+//! [`odd_even_history`]: `max_rel_rho`, the largest
 //! relative departure of a cell's density from the mean of its column, and
 //! `max |v|`, at `samples` equal steps of the end time.
 //!
@@ -20,14 +20,14 @@ use std::time::Instant;
 use super::command::{check_cfl, Common};
 use super::report::write_csv;
 use super::{Method, Progress};
+use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
+use crate::gas::Gas;
 use crate::output::prepare_dir;
 use crate::plot::{draw_png, Figure, Series, Style};
 use crate::scheme::Order;
 use crate::time_loop::RunParams;
-use crate::two_d::reference::{odd_even_history, OddEven};
-use crate::two_d::Boundaries2d;
-use crate::two_d::Case2d;
+use crate::two_d::{run2d, Boundaries2d, Case2d, State2d};
 
 /// One sample of one method: a row of `quirk.csv`.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -345,6 +345,81 @@ pub fn write(
     let path = dir.join("quirk.txt");
     std::fs::write(&path, &text).map_err(|e| KfvsError::io("write", path, e))?;
     Ok(text)
+}
+
+/// How far a channel flow has left y-independence.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OddEven {
+    /// `max |v|` over the cells (zero for the unperturbed planar shock).
+    pub max_abs_v: f64,
+    /// `max |rho_ij - mean_j rho_ij| / mean_j rho_ij`: the largest relative
+    /// departure of a cell from the mean of its column.
+    pub max_rel_rho: f64,
+}
+
+/// The [`OddEven`] measures of `state`.
+pub fn odd_even(gas: Gas, state: &State2d) -> OddEven {
+    let mut m = OddEven::default();
+    for i in 0..state.nx {
+        let mean = (0..state.ny).map(|j| state.get(i, j).rho).sum::<f64>() / state.ny as f64;
+        for j in 0..state.ny {
+            let w = state.get(i, j).primitive(gas);
+            m.max_abs_v = m.max_abs_v.max(w.v.abs());
+            m.max_rel_rho = m.max_rel_rho.max((w.rho - mean).abs() / mean);
+        }
+    }
+    m
+}
+
+/// Run `case` with `flux` on `nx x ny` cells in `samples` equal pieces of its
+/// end time, and record the [`OddEven`] measures at the start and after each
+/// piece: `(t, measures)`. Each piece restarts [`run2d`] from the last state
+/// (first order carries nothing else across). Errors: bad input, or a piece
+/// that stopped on a non-physical state.
+pub fn odd_even_history(
+    case: &Case2d,
+    params: RunParams<Boundaries2d>,
+    nx: usize,
+    ny: usize,
+    samples: usize,
+) -> Result<Vec<(f64, OddEven)>> {
+    let moving = [
+        case.boundaries.left,
+        case.boundaries.right,
+        case.boundaries.bottom,
+        case.boundaries.top,
+    ]
+    .iter()
+    .any(|side| matches!(side, Side::Split(split) if split.speed != 0.0));
+    if moving {
+        return Err(KfvsError::invalid(
+            "case for a history in pieces",
+            case.name,
+            "boundaries that do not move (each piece restarts at t = 0)",
+        ));
+    }
+    let (gas, grid, mut state, _) = case.build(nx, ny)?;
+    let samples = samples.max(1);
+    let mut history = vec![(0.0, odd_even(gas, &state))];
+    for k in 1..=samples {
+        let t_end = case.t_end * k as f64 / samples as f64;
+        let t_start = history.last().map_or(0.0, |h| h.0);
+        let piece = RunParams {
+            t_end: t_end - t_start,
+            ..params
+        };
+        let r = run2d(gas, grid, state, &piece)?;
+        if let Some(f) = r.failure {
+            return Err(KfvsError::invalid(
+                format!("{} with {}", case.name, params.flux),
+                f,
+                "a run that stays physical",
+            ));
+        }
+        state = r.state;
+        history.push((t_end, odd_even(gas, &state)));
+    }
+    Ok(history)
 }
 
 #[cfg(test)]

@@ -20,9 +20,6 @@
 //!   solution for convergence tests;
 //! - [`cases`]: the named 2D scenes (Sod at three angles, the explosion,
 //!   Lax-Liu, double Mach, the vortex, Quirk's channel) and their builder;
-//! - [`radial`]: the fine 1D radial reference of the explosion;
-//! - [`mod@reference`]: what the scenes are judged by (errors, symmetry, shock
-//!   positions, odd-even growth).
 //!
 //! The faces normal to x and to y use the same code with the components
 //! swapped: for the splittings the same split-flux assembly
@@ -43,8 +40,6 @@ pub mod field;
 pub mod grid;
 pub mod image;
 pub mod output;
-pub mod radial;
-pub mod reference;
 pub mod regions;
 pub mod scheme;
 pub mod solver;

@@ -24,7 +24,7 @@
 //! the face at `r = 0` has zero area (no flux, no singular `1/r`).
 //!
 //! Second order: MUSCL reconstruction of the primitive variables with van Leer's
-//! limiter ([`crate::scheme::limiter`]), the HLLC flux ([`Hllc`]) or the
+//! limiter ([`kfvs::scheme::limiter`]), the HLLC flux ([`Hllc`]) or the
 //! exact-solver Godunov flux ([`Godunov`]) on the faces
 //! ([`RadialFlux`]), Heun's two-stage SSP Runge-Kutta in
 //! time (Shu & Osher 1988), `dt = CFL dr / max(|u| + c)`. Mirror ghosts at
@@ -34,10 +34,10 @@
 //! reference is first order at the shock and contact like any capturing
 //! scheme, so it has to be much finer than what it judges).
 
-use crate::error::{KfvsError, Result};
-use crate::flux::{flux_1d, Godunov, Hllc, InterfaceFlux};
-use crate::gas::{Conserved, Gas, Primitive};
-use crate::scheme::limiter::{Limiter, VanLeer};
+use kfvs::error::{KfvsError, Result};
+use kfvs::flux::{flux_1d, Godunov, Hllc, InterfaceFlux};
+use kfvs::gas::{Conserved, Gas, Primitive};
+use kfvs::scheme::limiter::{Limiter, VanLeer};
 
 /// The symmetry of the flow: the power `alpha` of `r` in the face area.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

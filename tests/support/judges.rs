@@ -3,7 +3,7 @@
 //! odd-even perturbation.
 //!
 //! - planar Riemann problems (the Sod cases): a line cut along the normal
-//!   against [`crate::riemann::ExactRiemann`] with the normal velocity;
+//!   against [`kfvs::riemann::ExactRiemann`] with the normal velocity;
 //! - the explosion: the density against the fine radial solution of
 //!   [`super::radial`] at each cell's radius, over a disc;
 //! - the Lax-Liu problems: the distance to the transposed solution (they are
@@ -11,22 +11,18 @@
 //!   averaged onto the coarse cells;
 //! - the double Mach reflection: the incident shock's position in a row
 //!   against `x_s(t)`;
-//! - Quirk's test: how far the solution has left y-independence.
+//! - Quirk's test: how far the solution has left y-independence
+//!   ([`kfvs::study::quirk::odd_even`], in the library for the Quirk study).
 //!
 //! All L1 measures are absolute (`sum |q - q_ref| * cell size`), as in
-//! [`crate::analysis`].
+//! [`kfvs::analysis`].
 
-use super::boundary::Boundaries2d;
-
-use super::cases::{Case2d, Initial2d};
-use super::grid::{Grid2d, Primitive2d, State2d};
 use super::radial::{solve_radial, Geometry, RadialFlux, RadialParams, RadialSolution};
-use super::solver::run2d;
-use crate::boundary::Side;
-use crate::error::{KfvsError, Result};
-use crate::gas::{Gas, Primitive};
-use crate::riemann::ExactRiemann;
-use crate::time_loop::RunParams;
+use kfvs::error::{KfvsError, Result};
+use kfvs::gas::{Gas, Primitive};
+use kfvs::riemann::ExactRiemann;
+use kfvs::two_d::cases::{Case2d, Initial2d};
+use kfvs::two_d::grid::{Grid2d, Primitive2d, State2d};
 
 /// The cells of a line cut along the normal of a planar problem: for each,
 /// its signed distance `s` from the diaphragm along the normal and its
@@ -292,79 +288,4 @@ pub fn front_x(grid: &Grid2d, state: &State2d, j: usize, level: f64) -> Option<f
         .find(|&i| state.get(i, j).rho > level)?;
     let (a, b) = (state.get(i, j).rho, state.get(i + 1, j).rho);
     Some(grid.x(i) + grid.dx * (a - level) / (a - b))
-}
-
-/// How far a channel flow has left y-independence.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct OddEven {
-    /// `max |v|` over the cells (zero for the unperturbed planar shock).
-    pub max_abs_v: f64,
-    /// `max |rho_ij - mean_j rho_ij| / mean_j rho_ij`: the largest relative
-    /// departure of a cell from the mean of its column.
-    pub max_rel_rho: f64,
-}
-
-/// The [`OddEven`] measures of `state`.
-pub fn odd_even(gas: Gas, state: &State2d) -> OddEven {
-    let mut m = OddEven::default();
-    for i in 0..state.nx {
-        let mean = (0..state.ny).map(|j| state.get(i, j).rho).sum::<f64>() / state.ny as f64;
-        for j in 0..state.ny {
-            let w = state.get(i, j).primitive(gas);
-            m.max_abs_v = m.max_abs_v.max(w.v.abs());
-            m.max_rel_rho = m.max_rel_rho.max((w.rho - mean).abs() / mean);
-        }
-    }
-    m
-}
-
-/// Run `case` with `flux` on `nx x ny` cells in `samples` equal pieces of its
-/// end time, and record the [`OddEven`] measures at the start and after each
-/// piece: `(t, measures)`. Each piece restarts [`run2d`] from the last state
-/// (first order carries nothing else across). Errors: bad input, or a piece
-/// that stopped on a non-physical state.
-pub fn odd_even_history(
-    case: &Case2d,
-    params: RunParams<Boundaries2d>,
-    nx: usize,
-    ny: usize,
-    samples: usize,
-) -> Result<Vec<(f64, OddEven)>> {
-    let moving = [
-        case.boundaries.left,
-        case.boundaries.right,
-        case.boundaries.bottom,
-        case.boundaries.top,
-    ]
-    .iter()
-    .any(|side| matches!(side, Side::Split(split) if split.speed != 0.0));
-    if moving {
-        return Err(KfvsError::invalid(
-            "case for a history in pieces",
-            case.name,
-            "boundaries that do not move (each piece restarts at t = 0)",
-        ));
-    }
-    let (gas, grid, mut state, _) = case.build(nx, ny)?;
-    let samples = samples.max(1);
-    let mut history = vec![(0.0, odd_even(gas, &state))];
-    for k in 1..=samples {
-        let t_end = case.t_end * k as f64 / samples as f64;
-        let t_start = history.last().map_or(0.0, |h| h.0);
-        let piece = RunParams {
-            t_end: t_end - t_start,
-            ..params
-        };
-        let r = run2d(gas, grid, state, &piece)?;
-        if let Some(f) = r.failure {
-            return Err(KfvsError::invalid(
-                format!("{} with {}", case.name, params.flux),
-                f,
-                "a run that stays physical",
-            ));
-        }
-        state = r.state;
-        history.push((t_end, odd_even(gas, &state)));
-    }
-    Ok(history)
 }
