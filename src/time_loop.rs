@@ -1,7 +1,8 @@
-//! The one time loop of the finite-volume runs, for every dimension: the time
-//! step from the CFL number, forward Euler or SSP-RK2 stages, admissibility
-//! after every stage, a structured stop on a non-physical state
-//! ([`NonPhysical`]), and observers for snapshots at fixed times and progress.
+//! The one time loop of every run (finite volume, particles, their hybrid),
+//! for every dimension: the time step from the CFL number, forward Euler or
+//! SSP-RK2 stages, admissibility after every stage, a structured stop on a
+//! non-physical state ([`NonPhysical`]), and observers for snapshots at fixed
+//! times and progress.
 //!
 //! A dimension supplies a [`Mesh`] (its grid, with the state, boundary and
 //! cell-index types) and a [`Stepper`]: one monomorphized scheme on that mesh
@@ -20,7 +21,9 @@
 //!   takes the forward-Euler time step;
 //! - a stage whose new state has a cell that is not finite with `rho > 0` and
 //!   `p > 0` stops the run: the result keeps the last good state and names the
-//!   step, the time it would have reached, the first bad cell and its state.
+//!   step, the time it would have reached, the first bad cell and its state;
+//! - a state in which nothing moves (speed measure 0, which only particle
+//!   cells can reach: vacuum, or cold gas at rest) ends the run cleanly.
 //!
 //! Limits: the time step is explicit and global (no local time stepping); the
 //! observers are called once per step, never per cell.
@@ -184,7 +187,8 @@ pub trait Stepper {
     /// Fill the ghost cells of `s` for time `t`.
     fn fill(&self, t: f64, s: &mut <Self::Mesh as Mesh>::State);
     /// The speed measure of the interior of `s`: positive, `+inf` if a cell is
-    /// not admissible.
+    /// not admissible, 0 if nothing moves any more (a particle state of
+    /// vacuum or cold gas at rest): the run ends there.
     fn measure(&self, s: &<Self::Mesh as Mesh>::State) -> f64;
     /// One forward-Euler stage `out = E(input)` of length `dt` (ghosts of
     /// `input` filled), or with `base`, the SSP-RK2 completion
@@ -207,9 +211,10 @@ pub trait Stepper {
     ) -> NonPhysical<Self::Mesh>;
 }
 
+/// Whether a speed measure is that of an admissible state (0 included).
 #[inline]
 fn admissible(speed: f64) -> bool {
-    speed > 0.0 && speed < f64::INFINITY
+    (0.0..f64::INFINITY).contains(&speed)
 }
 
 /// Run `stepper` from `start` with the order, CFL number, end time and step
@@ -237,7 +242,7 @@ pub fn run<St: Stepper, B>(
     let mut failure = (!admissible(speed)).then(|| stepper.non_physical(&old, 0, 0.0));
     let max_steps = params.max_steps.unwrap_or(usize::MAX);
     let clock = Instant::now();
-    while failure.is_none() && t < params.t_end && steps < max_steps {
+    while failure.is_none() && t < params.t_end && steps < max_steps && speed > 0.0 {
         let (dt, t_new) = schedule.clamp(t, stepper.time_step(params.cfl, speed));
         let last = match stage.as_mut() {
             None => stepper.stage(&old, None, &mut new, dt),

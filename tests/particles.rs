@@ -445,3 +445,74 @@ fn particle_mode_writes_files_beside_the_finite_volume_ones() {
         "{line}"
     );
 }
+
+/// A state in which nothing moves (vacuum, or cold gas at rest: rate 0) ends
+/// a particle run cleanly, in both dimensions; a bad initial state is a
+/// failure at step 0 on a line and an error in a plane.
+#[test]
+fn nothing_moving_ends_the_run_and_a_bad_start_is_reported() {
+    use kfvs::two_d::{run_particles2d, Boundaries2d, Grid2d, ParticleParams2d, Primitive2d};
+    let gas = Gas::new(1.4);
+    let grid = Grid::new(20, 0.0, 1.0);
+    let kinds = CellKinds::all(20, true);
+    let params = RunParams::new(
+        FluxName::Kaniel,
+        0.8,
+        0.1,
+        Boundaries::both(Side::Reflective),
+    );
+    let cold: Vec<Primitive> = (0..20)
+        .map(|i| prim(if i < 10 { 1.0 } else { 0.0 }, 0.0, 0.0))
+        .collect();
+    let r = run_particles(
+        gas,
+        grid,
+        &cold,
+        &params,
+        &pp(10, Sampling::Random, 1, true),
+        &kinds,
+    )
+    .unwrap();
+    assert!(r.result.failure.is_none(), "{:?}", r.result.failure);
+    assert_eq!((r.result.steps, r.result.t), (0, 0.0));
+    assert_eq!(r.stats.empty_cells_final, 10);
+    let mut bad = cold.clone();
+    bad[3] = prim(-1.0, 0.0, 1.0);
+    let r = run_particles(
+        gas,
+        grid,
+        &bad,
+        &params,
+        &pp(10, Sampling::Random, 1, true),
+        &kinds,
+    )
+    .unwrap();
+    let f = r.result.failure.expect("a bad initial state");
+    assert_eq!((f.step, f.t, f.cell, r.result.steps), (0, 0.0, [3], 0));
+
+    let grid2 = Grid2d::new(8, 8, [0.0, 1.0], [0.0, 1.0]);
+    let p2 = ParticleParams2d {
+        ppc: 10,
+        ..ParticleParams2d::new(
+            FluxName::Kaniel,
+            0.8,
+            0.1,
+            Boundaries2d::all(Side::Reflective),
+        )
+    };
+    let vacuum = kfvs::two_d::State2d::from_fn(gas, &grid2, |_, _| Primitive2d::default());
+    let r = run_particles2d(gas, grid2, vacuum, &p2).unwrap();
+    assert!(r.result.failure.is_none(), "{:?}", r.result.failure);
+    assert_eq!((r.result.steps, r.stats.empty_cells_final), (0, 64));
+    let bad = kfvs::two_d::State2d::from_fn(gas, &grid2, |x, y| match x < 0.2 && y > 0.8 {
+        true => Primitive2d::new(1.0, 0.0, 0.0, -1.0),
+        false => Primitive2d::new(1.0, 0.0, 0.0, 1.0),
+    });
+    let e = run_particles2d(gas, grid2, bad, &p2)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("initial state") && e.contains("at cell (0, 6)"),
+        "{e}"
+    );
+}

@@ -6,8 +6,6 @@
 //! three-point scheme's cells ([`emit_fv`]) and the particle cells
 //! ([`emit_particles`]) are [`super::emit`]'s.
 
-use std::time::Instant;
-
 use crate::boundary::{Boundaries, Side};
 use crate::error::{KfvsError, Result};
 use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
@@ -15,7 +13,7 @@ use crate::gas::{Conserved, Gas, Primitive};
 use crate::grid::{Grid, State};
 use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
 use crate::particles::sampling::PointTables;
-use crate::particles::step::{time_loop, Clock, Edge, Frame, Measured, Space, Target};
+use crate::particles::step::{self, Edge, Frame, Measured, Space, Target};
 use crate::particles::{CellKinds, ParticleParams, ParticleStats};
 use crate::simd::Variant;
 use crate::time_loop::{Mesh, NonPhysical, RunParams, RunResult};
@@ -80,36 +78,17 @@ pub fn run_particles(
     impl FluxVisitor for Particles<'_> {
         type Output = Result<ParticleRun>;
         fn splitting<S: Splitting>(self) -> Self::Output {
-            let Particles {
-                gas, grid, params, ..
-            } = self;
-            let clock = Instant::now();
-            let line = Line::new::<S>(gas, grid, params, self.particles, self.kinds);
-            let out = time_loop::<S, _>(
-                &line,
-                State::from_primitive(gas, self.initial),
-                params.cfl,
-                params.t_end,
-                params.max_steps,
-                params.threads,
-                Variant::detect(),
-                &mut ToEnd(params.t_end),
-            )?;
-            Ok(ParticleRun {
-                result: RunResult {
-                    flux: params.flux,
-                    order: params.order,
-                    fallbacks: 0,
-                    grid,
-                    gas,
-                    state: out.state,
-                    t: out.t,
-                    steps: out.steps,
-                    wall_seconds: clock.elapsed().as_secs_f64(),
-                    failure: out.failure,
-                },
-                stats: out.stats,
-            })
+            let line = Line::new::<S>(
+                self.gas,
+                self.grid,
+                self.params.boundaries,
+                self.particles,
+                self.kinds,
+            );
+            let initial = State::from_primitive(self.gas, self.initial);
+            let (result, stats) =
+                step::run::<S, _, _>(&line, initial, self.params, None, None, Variant::detect())?;
+            Ok(ParticleRun { result, stats })
         }
         fn interface<F: InterfaceFlux>(self) -> Self::Output {
             Err(particle_refusal(F::NAME))
@@ -132,7 +111,6 @@ struct Line<'a> {
     gas: Gas,
     grid: Grid,
     frame: Frame<'a, Conserved>,
-    cfl: f64,
     particles: ParticleParams,
     tables: PointTables,
     constants: SplitConstants,
@@ -155,11 +133,10 @@ impl<'a> Line<'a> {
     fn new<S: Splitting>(
         gas: Gas,
         grid: Grid,
-        params: &RunParams<Boundaries>,
+        boundaries: Boundaries,
         particles: &ParticleParams,
         kinds: &'a CellKinds,
     ) -> Self {
-        let boundaries = params.boundaries;
         Self {
             gas,
             grid,
@@ -172,7 +149,6 @@ impl<'a> Line<'a> {
                 kinds,
                 volume: grid.dx,
             },
-            cfl: params.cfl,
             particles: *particles,
             tables: PointTables::new(
                 particles.sampling,
@@ -190,8 +166,8 @@ impl Space for Line<'_> {
     type Moments = [f64; 3];
     type Cell = Conserved;
     type State = State;
+    type Mesh = Grid;
     type Scratch = Scratch;
-    type Failure = NonPhysical<Grid>;
     type Context<'c>
         = StepContext<'c>
     where
@@ -203,6 +179,12 @@ impl Space for Line<'_> {
 
     fn frame(&self) -> &Frame<'_, Conserved> {
         &self.frame
+    }
+    fn mesh(&self) -> Grid {
+        self.grid
+    }
+    fn gas(&self) -> Gas {
+        self.gas
     }
     fn scratch(&self) -> Scratch {
         Scratch::new(self.particles.ppc)
@@ -248,8 +230,8 @@ impl Space for Line<'_> {
         m
     }
 
-    fn dt(&self, max_speed: f64) -> f64 {
-        self.cfl * self.grid.dx / max_speed
+    fn dt(&self, cfl: f64, max_speed: f64) -> f64 {
+        cfl * self.grid.dx / max_speed
     }
 
     fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext<'_> {
@@ -288,25 +270,5 @@ impl Space for Line<'_> {
 
     fn failure(&self, s: &State, cell: usize, step: usize, t: f64) -> NonPhysical<Grid> {
         self.grid.non_physical(self.gas, s, [cell], step, t)
-    }
-
-    fn initial_failure(&self, s: &State, cell: usize) -> Result<NonPhysical<Grid>> {
-        Ok(self.grid.non_physical(self.gas, s, [cell], 0, 0.0))
-    }
-}
-
-/// The 1D clock: steps are cut to land on `t_end`; nothing is observed.
-struct ToEnd(f64);
-
-impl Clock<State> for ToEnd {
-    fn clamp(&self, t: f64, dt: f64) -> (f64, f64) {
-        if t + dt >= self.0 {
-            (self.0 - t, self.0)
-        } else {
-            (dt, t + dt)
-        }
-    }
-    fn after_step(&mut self, _steps: usize, _t: f64, _state: &State) -> Result<()> {
-        Ok(())
     }
 }

@@ -40,7 +40,8 @@
 //! no allocation in the step): ghost sources of transmissive and inflow
 //! sides, deposit buffers in fixed bands, the gather in a fixed order,
 //! boundary folding (periodic, reflective, transmissive, inflow), the redo
-//! with a larger reach, the time loop, the thread pool. The per-dimension
+//! with a larger reach, and the [`crate::time_loop::Stepper`] through which
+//! the one time loop ([`crate::time_loop::run`]) runs it. The per-dimension
 //! part is [`line`] and [`plane`] (what a cell holds, the time-step rate,
 //! admissibility, failures, validation) and the emission kernels, [`emit`]
 //! (line) and [`emit2d`] (plane): their arithmetic differs (the 1D kernel
@@ -50,7 +51,7 @@
 //!
 //! Modules: [`sampling`] (point sets and seeded streams, both dimensions),
 //! [`emit`], [`emit2d`] (what one source cell deposits where), [`step`] (one
-//! step: every source, then the gather with boundaries, and the time loop),
+//! step: every source, then the gather with boundaries; its stepper and run),
 //! [`line`], [`plane`] (the two [`step::Space`]s and their run functions),
 //! [`study`] (the noise study).
 

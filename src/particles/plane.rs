@@ -81,8 +81,6 @@
 //! that vary along one axis only, and cannot be removed without giving up the
 //! particles' free flight.
 
-use std::time::Instant;
-
 use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
 use crate::flux::{
@@ -92,12 +90,12 @@ use crate::gas::Gas;
 use crate::particles::emit::EmitInfo;
 use crate::particles::emit2d::{beam_count, emit_cell, emit_fv2d, Scratch2d, StepContext2d};
 use crate::particles::sampling::{lattice_multiplier, PointTables2d};
-use crate::particles::step::{time_loop, Clock, Edge, Frame, Measured, Space, Target};
+use crate::particles::step::{self, Edge, Frame, Measured, Space, Target};
 use crate::particles::{
     CellKinds, ParticleParams, ParticleStats, Sampling, Shape, MEMORY_BUDGET_BYTES,
 };
 use crate::simd::Variant;
-use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams, RunResult, Schedule};
+use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams, RunResult};
 use crate::two_d::grid::Conserved2d;
 use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, State2d};
 
@@ -333,7 +331,7 @@ pub fn run_variant(
     kinds: &CellKinds,
     variant: Variant,
     every: Option<f64>,
-    mut observer: Option<Observer<'_, State2d>>,
+    observer: Option<Observer<'_, State2d>>,
 ) -> Result<ParticleRun2d> {
     validate(gas, &grid, &initial, params)?;
     if kinds.particle.len() != grid.nx * grid.ny {
@@ -352,7 +350,8 @@ pub fn run_variant(
         kinds: &'a CellKinds,
         edges: [[Edge<Conserved2d>; 2]; 2],
         variant: Variant,
-        clock: Observed<'a, 'o>,
+        every: Option<f64>,
+        observer: Option<Observer<'o, State2d>>,
     }
     impl FluxVisitor for Particles<'_, '_> {
         type Output = Result<ParticleRun2d>;
@@ -360,53 +359,48 @@ pub fn run_variant(
             let Particles {
                 gas,
                 grid,
-                initial,
-                params,
-                kinds,
+                params: p,
                 edges: [cols, rows],
-                variant,
-                mut clock,
+                ..
             } = self;
-            let plane = Plane::new::<S>(gas, grid, params, kinds, cols, rows);
-            let start = Instant::now();
-            let out = time_loop::<S, _>(
+            let plane = Plane::new::<S>(gas, grid, p, self.kinds, cols, rows);
+            let run = RunParams {
+                threads: p.threads,
+                max_steps: p.max_steps,
+                ..RunParams::new(p.flux, p.cfl, p.t_end, ())
+            };
+            let (mut result, stats) = step::run::<S, _, _>(
                 &plane,
-                initial,
-                params.cfl,
-                params.t_end,
-                params.max_steps,
-                params.threads,
-                variant,
-                &mut clock,
+                self.initial,
+                &run,
+                self.every,
+                self.observer,
+                self.variant,
             )?;
-            let wall_seconds = start.elapsed().as_secs_f64();
-            let mut state = out.state;
-            params.boundaries.fill(gas, &grid, out.t, &mut state);
-            Ok(ParticleRun2d {
-                result: RunResult {
-                    flux: params.flux,
-                    order: crate::scheme::Order::First,
-                    grid,
-                    gas,
-                    state,
-                    t: out.t,
-                    steps: out.steps,
-                    wall_seconds,
-                    // No reconstruction: the particle mode is first order.
-                    fallbacks: 0,
-                    failure: out.failure,
-                },
-                stats: out.stats,
-            })
+            // A bad initial state is an error in 2D, as in the finite-volume runs.
+            if let Some(NonPhysical {
+                step: 0,
+                cell: [i, j],
+                ..
+            }) = result.failure
+            {
+                return Err(KfvsError::invalid(
+                    "initial state",
+                    format!(
+                        "{:?} at cell ({i}, {j})",
+                        result.state.get(i, j).primitive(gas)
+                    ),
+                    "finite with rho > 0 and p >= 0 everywhere (or exact vacuum)",
+                ));
+            }
+            // The ghosts, which the particle step does not read, for the result.
+            p.boundaries.fill(gas, &grid, result.t, &mut result.state);
+            Ok(ParticleRun2d { result, stats })
         }
         fn interface<F: InterfaceFlux>(self) -> Self::Output {
             Err(particle_refusal(F::NAME))
         }
     }
-    let clock = Observed {
-        schedule: Schedule::new(every, params.t_end),
-        observer: &mut observer,
-    };
     crate::time_loop::with_threads(params.threads, move || {
         params.flux.visit(Particles {
             gas,
@@ -416,24 +410,10 @@ pub fn run_variant(
             kinds,
             edges: [cols, rows],
             variant,
-            clock,
+            every,
+            observer,
         })
     })
-}
-
-/// The 2D clock: the snapshot schedule cuts the steps and sees the states.
-struct Observed<'a, 'o> {
-    schedule: Schedule,
-    observer: &'a mut Option<Observer<'o, State2d>>,
-}
-
-impl Clock<State2d> for Observed<'_, '_> {
-    fn clamp(&self, t: f64, dt: f64) -> (f64, f64) {
-        self.schedule.clamp(t, dt)
-    }
-    fn after_step(&mut self, steps: usize, t: f64, state: &State2d) -> Result<()> {
-        self.schedule.after_step(steps, t, state, self.observer)
-    }
 }
 
 /// A plane of cells as [`Space`] sees it.
@@ -489,8 +469,8 @@ impl Space for Plane<'_> {
     type Moments = [f64; 4];
     type Cell = Conserved2d;
     type State = State2d;
+    type Mesh = Grid2d;
     type Scratch = Scratch2d;
-    type Failure = NonPhysical<Grid2d>;
     type Context<'c>
         = StepContext2d<'c>
     where
@@ -502,6 +482,12 @@ impl Space for Plane<'_> {
 
     fn frame(&self) -> &Frame<'_, Conserved2d> {
         &self.frame
+    }
+    fn mesh(&self) -> Grid2d {
+        self.grid
+    }
+    fn gas(&self) -> Gas {
+        self.gas
     }
     fn scratch(&self) -> Scratch2d {
         Scratch2d::new(self.params.ppc)
@@ -573,8 +559,8 @@ impl Space for Plane<'_> {
         m
     }
 
-    fn dt(&self, rate: f64) -> f64 {
-        self.params.cfl / rate
+    fn dt(&self, cfl: f64, rate: f64) -> f64 {
+        cfl / rate
     }
 
     fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext2d<'_> {
@@ -621,14 +607,5 @@ impl Space for Plane<'_> {
     fn failure(&self, s: &State2d, cell: usize, step: usize, t: f64) -> NonPhysical<Grid2d> {
         let (i, j) = (cell % s.nx, cell / s.nx);
         self.grid.non_physical(self.gas, s, [i, j], step, t)
-    }
-
-    fn initial_failure(&self, s: &State2d, cell: usize) -> Result<NonPhysical<Grid2d>> {
-        let (i, j) = (cell % s.nx, cell / s.nx);
-        Err(KfvsError::invalid(
-            "initial state",
-            format!("{:?} at cell ({i}, {j})", s.get(i, j).primitive(self.gas)),
-            "finite with rho > 0 and p >= 0 everywhere (or exact vacuum)",
-        ))
     }
 }

@@ -1,4 +1,5 @@
-//! One particle (or hybrid) step and the time loop, for a line and a plane.
+//! One particle (or hybrid) step, for a line and a plane, and the
+//! [`Stepper`] that runs it on the one time loop ([`crate::time_loop`]).
 //!
 //! The domain is seen as `rows x cols` cells, row by row: a plane is `ny` rows
 //! of `nx` columns; a line is `n` rows of one column (so a line's cells are
@@ -33,13 +34,18 @@
 //! farther than the bins reach is redone with a larger reach (the same streams
 //! give the same particles).
 
+use std::marker::PhantomData;
+
 use rayon::prelude::*;
 
 use crate::error::Result;
 use crate::flux::Splitting;
+use crate::gas::Gas;
 use crate::particles::emit::EmitInfo;
 use crate::particles::{CellKinds, ParticleStats};
+use crate::scheme::Order;
 use crate::simd::Variant;
+use crate::time_loop::{self, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper};
 
 /// One side of an axis as the particles see it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,6 +119,17 @@ pub struct Measured {
     pub empty: usize,
 }
 
+impl Measured {
+    /// The speed measure of the time loop ([`Stepper::measure`]): the rate,
+    /// `+inf` with a bad cell.
+    fn speed(&self) -> f64 {
+        match self.bad_cell {
+            Some(_) => f64::INFINITY,
+            None => self.rate,
+        }
+    }
+}
+
 /// The domain as the step sees it.
 pub struct Frame<'a, C> {
     pub cols: usize,
@@ -133,8 +150,9 @@ pub trait Space: Sync {
     /// Conservative state of one cell (per unit volume).
     type Cell: Copy + Send + Sync;
     type State: Clone + Send + Sync;
+    /// The grid the cells are on, for the time loop.
+    type Mesh: Mesh<State = Self::State>;
     type Scratch: Send + Sync;
-    type Failure;
     /// Per-step constants handed to [`Space::emit`].
     type Context<'a>: Sync
     where
@@ -151,12 +169,14 @@ pub trait Space: Sync {
     const ACROSS: bool;
 
     fn frame(&self) -> &Frame<'_, Self::Cell>;
+    fn mesh(&self) -> Self::Mesh;
+    fn gas(&self) -> Gas;
     fn scratch(&self) -> Self::Scratch;
     fn cell(state: &Self::State, i: usize, j: usize) -> Self::Cell;
     fn store(state: &mut Self::State, i: usize, j: usize, m: &Self::Moments, volume: f64);
     fn measure(&self, state: &Self::State) -> Measured;
-    /// The time step for the largest rate of the state.
-    fn dt(&self, rate: f64) -> f64;
+    /// The time step `cfl` allows for the largest rate of a state.
+    fn dt(&self, cfl: f64, rate: f64) -> f64;
     fn context(&self, reach: usize, dt: f64, step: u64) -> Self::Context<'_>;
     /// What source cell `(i, j)` with state `cell` emits (as particles or as
     /// a finite-volume cell) into `target`.
@@ -170,9 +190,13 @@ pub trait Space: Sync {
         target: &mut Target<'_>,
     ) -> EmitInfo;
     /// The run's failure record for bad cell `cell` of `state`.
-    fn failure(&self, state: &Self::State, cell: usize, step: usize, t: f64) -> Self::Failure;
-    /// A bad initial state: a failure at step 0, or an error.
-    fn initial_failure(&self, state: &Self::State, cell: usize) -> Result<Self::Failure>;
+    fn failure(
+        &self,
+        state: &Self::State,
+        cell: usize,
+        step: usize,
+        t: f64,
+    ) -> NonPhysical<Self::Mesh>;
 }
 
 /// The deposit buffers of one reach: bands back to back, `band_len` values
@@ -551,87 +575,121 @@ fn step<S: Splitting, Sp: Space>(
     info
 }
 
-/// The run's clock: how a step is cut to land on a stop time, and what
-/// happens after each step (snapshots, progress).
-pub trait Clock<State> {
-    /// `(dt, t_new)` for a step from `t` that would take `dt`.
-    fn clamp(&self, t: f64, dt: f64) -> (f64, f64);
-    fn after_step(&mut self, steps: usize, t: f64, state: &State) -> Result<()>;
-}
-
-/// A finished time loop: the last good state and what the run did.
-pub struct Outcome<Sp: Space> {
-    pub state: Sp::State,
-    pub t: f64,
-    pub steps: usize,
-    pub failure: Option<Sp::Failure>,
-    pub stats: ParticleStats,
-}
-
-/// The time loop of both dimensions: measure, step (redone with a larger
-/// reach when a particle flew farther than the bins), measure again, until
-/// `t_end`, `max_steps`, a bad state, or a state in which nothing moves.
-#[allow(clippy::too_many_arguments)]
-pub fn time_loop<S: Splitting, Sp: Space>(
-    sp: &Sp,
-    initial: Sp::State,
-    cfl: f64,
-    t_end: f64,
-    max_steps: Option<usize>,
-    threads: usize,
+/// Space `Sp` with splitting `S` as a [`Stepper`] of the one time loop: a
+/// stage is one forward-Euler particle step (the particle mode is first
+/// order), redone with a larger reach when a particle flew farther than the
+/// bins; `stats` counts what the steps did.
+struct Particles<'a, S, Sp: Space> {
+    space: &'a Sp,
+    buffers: Buffers<Sp>,
+    workers: usize,
     variant: Variant,
-    clock: &mut impl Clock<Sp::State>,
-) -> Result<Outcome<Sp>> {
-    let workers = threads.max(1);
-    let mut buffers = Buffers::new(sp, initial_reach::<S>(cfl), workers);
-    let mut old = initial;
-    let mut measured = sp.measure(&old);
-    let mut failure = match measured.bad_cell {
-        Some(c) => Some(sp.initial_failure(&old, c)?),
-        None => None,
-    };
-    let mut new = old.clone();
-    let mut stats = ParticleStats {
-        particle_cells: sp.frame().kinds.count(),
-        ..ParticleStats::default()
-    };
-    let (mut t, mut steps) = (0.0f64, 0usize);
-    let max_steps = max_steps.unwrap_or(usize::MAX);
-    while failure.is_none() && t < t_end && steps < max_steps {
-        if measured.rate <= 0.0 {
-            // Everything is vacuum or at rest and cold: nothing moves any more.
-            break;
-        }
-        let (dt, t_new) = clock.clamp(t, sp.dt(measured.rate));
+    /// Steps taken: the step key of the streams.
+    steps: u64,
+    stats: ParticleStats,
+    splitting: PhantomData<S>,
+}
+
+impl<S: Splitting, Sp: Space> Stepper for Particles<'_, S, Sp> {
+    type Mesh = Sp::Mesh;
+    fn mesh(&self) -> Sp::Mesh {
+        self.space.mesh()
+    }
+    fn gas(&self) -> Gas {
+        self.space.gas()
+    }
+    /// Nothing: the step reads the interior only and builds the ghost sources
+    /// from the sides.
+    fn fill(&self, _t: f64, _s: &mut Sp::State) {}
+    fn measure(&self, s: &Sp::State) -> f64 {
+        self.space.measure(s).speed()
+    }
+    fn stage(
+        &mut self,
+        input: &Sp::State,
+        base: Option<&Sp::State>,
+        out: &mut Sp::State,
+        dt: f64,
+    ) -> Stage {
+        assert!(base.is_none(), "the particle step is first order");
+        let (sp, workers) = (self.space, self.workers);
         let info = loop {
-            let ctx = sp.context(buffers.reach, dt, steps as u64);
-            let info = step::<S, Sp>(sp, &ctx, &old, &mut new, &mut buffers, workers, variant);
-            if info.max_offset <= buffers.reach {
+            let ctx = sp.context(self.buffers.reach, dt, self.steps);
+            let info = step::<S, Sp>(
+                sp,
+                &ctx,
+                input,
+                out,
+                &mut self.buffers,
+                workers,
+                self.variant,
+            );
+            if info.max_offset <= self.buffers.reach {
                 break info;
             }
-            buffers = Buffers::new(sp, info.max_offset, workers);
+            self.buffers = Buffers::new(sp, info.max_offset, workers);
         };
-        stats.particles_moved += info.particles;
-        stats.reach_cells = stats.reach_cells.max(info.max_offset);
-        measured = sp.measure(&new);
-        if let Some(c) = measured.bad_cell {
-            failure = Some(sp.failure(&new, c, steps + 1, t_new));
-            break;
+        self.steps += 1;
+        self.stats.particles_moved += info.particles;
+        self.stats.reach_cells = self.stats.reach_cells.max(info.max_offset);
+        let measured = sp.measure(out);
+        if measured.bad_cell.is_none() {
+            self.stats.empty_cell_events += measured.empty as u64;
         }
-        stats.empty_cell_events += measured.empty as u64;
-        std::mem::swap(&mut old, &mut new);
-        t = t_new;
-        steps += 1;
-        clock.after_step(steps, t, &old)?;
+        Stage {
+            speed: measured.speed(),
+            fallbacks: 0,
+        }
     }
-    stats.empty_cells_final = sp.measure(&old).empty;
-    Ok(Outcome {
-        state: old,
-        t,
-        steps,
-        failure,
-        stats,
-    })
+    fn time_step(&self, cfl: f64, rate: f64) -> f64 {
+        self.space.dt(cfl, rate)
+    }
+    fn non_physical(&self, s: &Sp::State, step: usize, t: f64) -> NonPhysical<Sp::Mesh> {
+        let cell = self
+            .space
+            .measure(s)
+            .bad_cell
+            .expect("an inadmissible cell");
+        self.space.failure(s, cell, step, t)
+    }
+}
+
+/// Run `sp` with splitting `S` from `initial` on the one time loop
+/// ([`time_loop::run`]) with the flux, CFL number, end time, threads and step
+/// limit of `params`, at first order whatever its order, snapshots every
+/// `every`: the result and what the particles did. A state in which nothing
+/// moves (rate 0: vacuum, or cold gas at rest) ends the run.
+pub fn run<S: Splitting, Sp: Space, B: Copy>(
+    sp: &Sp,
+    initial: Sp::State,
+    params: &RunParams<B>,
+    every: Option<f64>,
+    observer: Option<Observer<'_, Sp::State>>,
+    variant: Variant,
+) -> Result<(RunResult<Sp::Mesh>, ParticleStats)> {
+    let workers = params.threads.max(1);
+    let mut particles = Particles::<S, Sp> {
+        space: sp,
+        buffers: Buffers::new(sp, initial_reach::<S>(params.cfl), workers),
+        workers,
+        variant,
+        steps: 0,
+        stats: ParticleStats {
+            particle_cells: sp.frame().kinds.count(),
+            ..ParticleStats::default()
+        },
+        splitting: PhantomData,
+    };
+    let first = RunParams {
+        order: Order::First,
+        ..*params
+    };
+    let result = time_loop::run(&mut particles, initial, &first, every, observer)?;
+    let stats = ParticleStats {
+        empty_cells_final: sp.measure(&result.state).empty,
+        ..particles.stats
+    };
+    Ok((result, stats))
 }
 
 #[cfg(test)]
