@@ -228,6 +228,15 @@ fn a_2d_scene_runs_in_particle_mode() {
             assert!(d.abs() < 1e-14, "{name}: total {k} changed by {d}");
         }
         assert!(out.join(format!("{name}-rho.png")).is_file());
+        // The particle record, as in 1D: every cell of the grid (sod-x is
+        // 100 x 4) ran as particles, and every one emitted in every step.
+        let p = &run["particles"];
+        assert_eq!(p["particle_cells"], 400, "{name}: {p}");
+        let steps = run["steps"].as_u64().unwrap();
+        assert!(
+            p["particles_moved"].as_u64().unwrap() >= 400 * steps,
+            "{name}: {p}"
+        );
     }
     // Particle mode is first order and kinetic only.
     refused(&["run", &file, "--order", "2"], &["order", "first-order"]);
@@ -501,7 +510,7 @@ fn a_2d_hybrid_runs_particle_rectangles_in_a_finite_volume_plane() {
     );
 
     // Refused before anything is written: exit 2, the value and what is valid.
-    let bad: [(&str, &[&str]); 7] = [
+    let bad: [(&str, &[&str]); 8] = [
         (
             "particle_regions = [[0.0, 0.5, 0.0, 0.5], [0.4, 0.8, 0.4, 0.8]]\n",
             &["particle_regions", "[0.4, 0.8, 0.4, 0.8]", "overlap"],
@@ -532,6 +541,12 @@ fn a_2d_hybrid_runs_particle_rectangles_in_a_finite_volume_plane() {
         ),
         (
             "particle_regions = [[0.5, 0.7, 0.0, 1.0]]\ngamma = 2.5\n",
+            &["gamma", "2.5", "gamma <= 2"],
+        ),
+        // The whole plane as particles is checked as early (it was refused
+        // only at run time, after config.toml had been written).
+        (
+            "mode = \"particles\"\ngamma = 2.5\n",
             &["gamma", "2.5", "gamma <= 2"],
         ),
     ];

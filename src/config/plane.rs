@@ -246,13 +246,6 @@ pub(super) fn resolve(
                 "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
             ));
         }
-        if !(s.gamma > 1.0 && s.gamma <= 2.0) {
-            return Err(KfvsError::invalid(
-                what("gamma"),
-                s.gamma,
-                "1 < gamma <= 2 with particle_regions: a particle of a plane has two translational degrees of freedom, so its remaining internal energy T/(gamma-1) - T is negative for gamma > 2",
-            ));
-        }
         let b = s.boundaries;
         if [b.left, b.right, b.bottom, b.top]
             .iter()
@@ -266,6 +259,13 @@ pub(super) fn resolve(
         }
     }
     let particles = s.numerics.mode == Mode::Particles || hybrid;
+    if particles && !(s.gamma > 1.0 && s.gamma <= 2.0) {
+        return Err(KfvsError::invalid(
+            what("gamma"),
+            s.gamma,
+            "1 < gamma <= 2 with particles (mode = particles or particle_regions): a particle of a plane has two translational degrees of freedom, so its remaining internal energy T/(gamma-1) - T is negative for gamma > 2",
+        ));
+    }
     check_numerics(layers, &s.numerics, s.gamma, particles, true, &|key| {
         format!("{key} (from case {case_name})")
     })?;

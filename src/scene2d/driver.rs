@@ -260,10 +260,12 @@ fn run_method(
         Mode::Particles => CellKinds::all(grid.nx * grid.ny, true),
     };
     // Without a particle cell the run is the finite-volume solver itself.
-    let result = if kinds.count() == 0 {
-        crate::two_d::run2d_observed(gas, grid, initial, &params, scene.every, &mut on_event)?
+    let (result, particle_stats) = if kinds.count() == 0 {
+        let r =
+            crate::two_d::run2d_observed(gas, grid, initial, &params, scene.every, &mut on_event)?;
+        (r, None)
     } else {
-        crate::two_d::run_particles2d_observed(
+        let p = crate::two_d::run_particles2d_observed(
             gas,
             grid,
             initial,
@@ -271,8 +273,8 @@ fn run_method(
             &kinds,
             scene.every,
             &mut on_event,
-        )?
-        .result
+        )?;
+        (p.result, Some(p.stats))
     };
     progress.finish();
     let wall = start.elapsed().as_secs_f64();
@@ -317,5 +319,6 @@ fn run_method(
         change,
     );
     summary.snapshots = snapshots;
+    summary.particles = particle_stats;
     Ok(summary)
 }
