@@ -24,7 +24,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use ab_glyph::{Font as _, FontRef};
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged};
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -196,18 +197,12 @@ fn valid_points<'s>(
 
 /// Runs of consecutive drawable points: a line is broken at unusable ones.
 fn segments(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
-    let mut out = vec![Vec::new()];
-    for (&x, &y) in s.x.iter().zip(s.y) {
-        if usable(x, log_x) && usable(y, log_y) {
-            if let Some(last) = out.last_mut() {
-                last.push((x, y));
-            }
-        } else if out.last().is_some_and(|v| !v.is_empty()) {
-            out.push(Vec::new());
-        }
-    }
-    out.retain(|v| !v.is_empty());
-    out
+    let points: Vec<(f64, f64)> = s.x.iter().copied().zip(s.y.iter().copied()).collect();
+    points
+        .split(|&(x, y)| !(usable(x, log_x) && usable(y, log_y)))
+        .filter(|run| !run.is_empty())
+        .map(<[_]>::to_vec)
+        .collect()
 }
 
 /// Range of the x (`want_x`) or y axis over all drawable points, padded by 5%
@@ -246,11 +241,10 @@ fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Ra
     } else {
         (a, b)
     };
-    let ok = |v: f64| v.is_finite() && (!log || v > 0.0);
     let unlog = |v: f64| if log { 10f64.powf(v) } else { v };
-    let a = if ok(a) { a } else { unlog(lo) };
-    let b = if ok(b) { b } else { unlog(hi) };
-    (ok(a) && ok(b) && a < b).then_some(a..b)
+    let a = if usable(a, log) { a } else { unlog(lo) };
+    let b = if usable(b, log) { b } else { unlog(hi) };
+    (usable(a, log) && usable(b, log) && a < b).then_some(a..b)
 }
 
 /// A 1, 2 or 5 times a power of ten, giving about `target` steps over `span`.
@@ -258,16 +252,8 @@ fn nice_step(span: f64, target: usize) -> f64 {
     let raw = span / target.max(1) as f64;
     let mag = 10f64.powf(raw.log10().floor());
     let norm = raw / mag;
-    let m = if norm <= 1.0 {
-        1.0
-    } else if norm <= 2.0 {
-        2.0
-    } else if norm <= 5.0 {
-        5.0
-    } else {
-        10.0
-    };
-    m * mag
+    let m = [1.0, 2.0, 5.0].into_iter().find(|&m| norm <= m);
+    m.unwrap_or(10.0) * mag
 }
 
 /// Multiples of a nice step inside `[lo, hi]`, with their labels.
@@ -315,21 +301,10 @@ fn minus(s: &str) -> String {
 
 /// The digits of `e` as superscripts.
 fn superscript(e: i32) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
     e.to_string()
         .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            '0' => '⁰',
-            '1' => '¹',
-            '2' => '²',
-            '3' => '³',
-            '4' => '⁴',
-            '5' => '⁵',
-            '6' => '⁶',
-            '7' => '⁷',
-            '8' => '⁸',
-            _ => '⁹',
-        })
+        .map(|c| c.to_digit(10).map_or('⁻', |d| DIGITS[d as usize]))
         .collect()
 }
 
@@ -392,8 +367,8 @@ pub(crate) fn shortest(v: f64) -> String {
 /// `10⁻⁴` or `5×10⁻⁴` for a positive `v`.
 fn power_label(v: f64) -> String {
     let e = (v.log10() + 1e-9).floor() as i32;
-    let m: f64 = format!("{:.6e}", v / 10f64.powi(e)).parse().unwrap_or(1.0);
-    if m == 1.0 {
+    let m = shortest(v / 10f64.powi(e));
+    if m == "1" {
         format!("10{}", superscript(e))
     } else {
         format!("{m}×10{}", superscript(e))
@@ -411,8 +386,6 @@ struct Axis {
     major: Vec<(f64, String)>,
     /// Unlabelled ticks (log axes only).
     minor: Vec<f64>,
-    /// All ticks, sorted.
-    ticks: Vec<f64>,
 }
 
 impl Axis {
@@ -423,20 +396,24 @@ impl Axis {
         } else {
             (linear_ticks(lo, hi, target), Vec::new())
         };
-        let mut ticks: Vec<f64> = major
-            .iter()
-            .map(|t| t.0)
-            .chain(minor.iter().copied())
-            .collect();
-        ticks.sort_by(f64::total_cmp);
         Self {
             log,
             lo,
             hi,
             major,
             minor,
-            ticks,
         }
+    }
+
+    /// The labels of the major ticks.
+    fn labels(&self) -> impl Iterator<Item = &str> {
+        self.major.iter().map(|t| t.1.as_str())
+    }
+
+    /// Every tick, major ones first, each with whether it is major.
+    fn marks(&self) -> impl Iterator<Item = (f64, bool)> + '_ {
+        let major = self.major.iter().map(|t| (t.0, true));
+        major.chain(self.minor.iter().map(|&t| (t, false)))
     }
 
     /// Position of `v` along the axis, 0 at `lo` and 1 at `hi`.
@@ -459,26 +436,15 @@ impl Ranged for Axis {
         p.round() as i32 // saturating; NaN gives 0
     }
 
+    /// All ticks, sorted.
     fn key_points<Hint: KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
-        self.ticks.clone()
+        let mut ticks: Vec<f64> = self.marks().map(|t| t.0).collect();
+        ticks.sort_by(f64::total_cmp);
+        ticks
     }
 
     fn range(&self) -> Range<f64> {
         self.lo..self.hi
-    }
-}
-
-impl ValueFormatter<f64> for Axis {
-    fn format(value: &f64) -> String {
-        shortest(*value)
-    }
-
-    fn format_ext(&self, value: &f64) -> String {
-        self.major
-            .iter()
-            .find(|(t, _)| t == value)
-            .map(|(_, s)| s.clone())
-            .unwrap_or_default()
     }
 }
 
@@ -492,185 +458,51 @@ pub(crate) type DrawResult =
 // plotters 0.3.7's ab_glyph renderer places every glyph's ink box at the pen
 // position, dropping the glyph's left side bearing, which makes the letter
 // spacing visibly uneven. So text is laid out here from the font's own
-// metrics (cmap, hmtx, kern tables) and drawn one glyph at a time, each at
+// metrics (advances, side bearings, kerning) and drawn one glyph at a time, each at
 // the position its bearing asks for.
 
-/// Horizontal metrics of the embedded TrueType font.
+/// Horizontal metrics of the embedded font, read with `ab_glyph` (the
+/// library plotters draws it with).
 pub(crate) struct Metrics {
-    data: &'static [u8],
-    /// Offset of the format-4 (Unicode BMP) cmap subtable.
-    cmap: usize,
-    hmtx: usize,
-    n_hmetrics: usize,
-    /// Offset of the first kerning pair and the number of pairs.
-    kern: Option<(usize, usize)>,
-    /// Ascender and descender distance in font units: ab_glyph's pixel size
-    /// maps this height to `size` pixels.
+    font: FontRef<'static>,
+    /// Ascender to descender in font units: ab_glyph's pixel size maps this
+    /// height to `size` pixels.
     height: f64,
     ascender: f64,
 }
 
-fn be_u16(d: &[u8], o: usize) -> Option<u16> {
-    Some(u16::from_be_bytes([*d.get(o)?, *d.get(o + 1)?]))
-}
-
-fn be_i16(d: &[u8], o: usize) -> Option<i16> {
-    be_u16(d, o).map(|v| v as i16)
-}
-
-fn be_u32(d: &[u8], o: usize) -> Option<u32> {
-    Some(u32::from_be_bytes([
-        *d.get(o)?,
-        *d.get(o + 1)?,
-        *d.get(o + 2)?,
-        *d.get(o + 3)?,
-    ]))
-}
-
 impl Metrics {
-    fn parse(data: &'static [u8]) -> Option<Self> {
-        let n_tables = usize::from(be_u16(data, 4)?);
-        let table = |tag: &[u8; 4]| {
-            (0..n_tables).find_map(|i| {
-                let rec = 12 + 16 * i;
-                if data.get(rec..rec + 4)? == tag {
-                    be_u32(data, rec + 8).map(|o| o as usize)
-                } else {
-                    None
-                }
-            })
-        };
-        let hhea = table(b"hhea")?;
-        let ascender = f64::from(be_i16(data, hhea + 4)?);
-        let descender = f64::from(be_i16(data, hhea + 6)?);
-        let n_hmetrics = usize::from(be_u16(data, hhea + 34)?);
-        let hmtx = table(b"hmtx")?;
-        let cm = table(b"cmap")?;
-        let cmap = (0..usize::from(be_u16(data, cm + 2)?)).find_map(|i| {
-            let rec = cm + 4 + 8 * i;
-            let (p, e) = (be_u16(data, rec)?, be_u16(data, rec + 2)?);
-            let sub = cm + be_u32(data, rec + 4)? as usize;
-            ((p == 3 && e == 1 || p == 0 && e == 3) && be_u16(data, sub)? == 4).then_some(sub)
-        })?;
-        // Version 0 'kern' table whose first subtable is format 0, horizontal.
-        let kern = table(b"kern").and_then(|k| {
-            let sub = k + 4;
-            let coverage = be_u16(data, sub + 4)?;
-            (be_u16(data, k)? == 0 && coverage & 0xff07 == 0x0001)
-                .then_some((sub + 14, usize::from(be_u16(data, sub + 6)?)))
-        });
-        (n_hmetrics > 0 && ascender > descender).then_some(Self {
-            data,
-            cmap,
-            hmtx,
-            n_hmetrics,
-            kern,
-            height: ascender - descender,
-            ascender,
-        })
-    }
-
-    /// Glyph index of `c` (0, the missing glyph, if the font lacks it).
-    fn glyph(&self, c: char) -> u16 {
-        self.glyph_opt(c).unwrap_or(0)
-    }
-
-    fn glyph_opt(&self, c: char) -> Option<u16> {
-        let code = u16::try_from(u32::from(c)).ok()?;
-        let d = self.data;
-        let seg_x2 = usize::from(be_u16(d, self.cmap + 6)?);
-        let ends = self.cmap + 14;
-        let starts = ends + seg_x2 + 2;
-        let deltas = starts + seg_x2;
-        let offsets = deltas + seg_x2;
-        // First segment whose end code is >= code.
-        let (mut lo, mut hi) = (0, seg_x2 / 2);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            if be_u16(d, ends + 2 * mid)? < code {
-                lo = mid + 1;
-            } else {
-                hi = mid;
-            }
-        }
-        let i = lo;
-        let start = be_u16(d, starts + 2 * i)?;
-        if code < start {
-            return None;
-        }
-        let delta = be_u16(d, deltas + 2 * i)?;
-        let ro = usize::from(be_u16(d, offsets + 2 * i)?);
-        if ro == 0 {
-            return Some(code.wrapping_add(delta));
-        }
-        let g = be_u16(d, offsets + 2 * i + ro + 2 * usize::from(code - start))?;
-        (g != 0).then(|| g.wrapping_add(delta))
-    }
-
-    /// Advance width and left side bearing of glyph `g`, in font units.
-    fn h_metrics(&self, g: u16) -> (f64, f64) {
-        let g = usize::from(g);
-        let d = self.data;
-        let n = self.n_hmetrics;
-        let (adv, lsb) = if g < n {
-            (
-                be_u16(d, self.hmtx + 4 * g),
-                be_i16(d, self.hmtx + 4 * g + 2),
-            )
-        } else {
-            (
-                be_u16(d, self.hmtx + 4 * (n - 1)),
-                be_i16(d, self.hmtx + 4 * n + 2 * (g - n)),
-            )
-        };
-        (f64::from(adv.unwrap_or(0)), f64::from(lsb.unwrap_or(0)))
-    }
-
-    /// Kerning between glyphs `l` and `r`, in font units.
-    fn kerning(&self, l: u16, r: u16) -> f64 {
-        let Some((base, n)) = self.kern else {
-            return 0.0;
-        };
-        let key = (u32::from(l) << 16) | u32::from(r);
-        let (mut lo, mut hi) = (0, n);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            let Some(k) = be_u32(self.data, base + 6 * mid) else {
-                return 0.0;
-            };
-            match k.cmp(&key) {
-                std::cmp::Ordering::Less => lo = mid + 1,
-                std::cmp::Ordering::Greater => hi = mid,
-                std::cmp::Ordering::Equal => {
-                    return f64::from(be_i16(self.data, base + 6 * mid + 4).unwrap_or(0));
-                }
-            }
-        }
-        0.0
-    }
-
     /// Ink start of each glyph along the line and the total advance, in
     /// pixels, for text of pixel size `size`.
     fn layout(&self, text: &str, size: f64) -> (Vec<(char, f64)>, f64) {
+        let f = &self.font;
         let k = size / self.height;
         let mut pen = 0.0;
         let mut prev = None;
         let mut out = Vec::with_capacity(text.len());
         for c in text.chars() {
-            let g = self.glyph(c);
+            let g = f.glyph_id(c);
             if let Some(p) = prev {
-                pen += self.kerning(p, g) * k;
+                pen += f64::from(f.kern_unscaled(p, g)) * k;
             }
-            let (adv, lsb) = self.h_metrics(g);
-            out.push((c, pen + lsb * k));
-            pen += adv * k;
+            out.push((c, pen + f64::from(f.h_side_bearing_unscaled(g)) * k));
+            pen += f64::from(f.h_advance_unscaled(g)) * k;
             prev = Some(g);
         }
         (out, pen)
     }
 
+    /// Advance width of `text` at pixel size `size`.
     pub(crate) fn width(&self, text: &str, size: f64) -> f64 {
         self.layout(text, size).1
+    }
+
+    /// The largest [`width`](Self::width) of `texts` (0 for none).
+    pub(crate) fn widest<'t>(&self, texts: impl IntoIterator<Item = &'t str>, size: f64) -> f64 {
+        texts
+            .into_iter()
+            .map(|t| self.width(t, size))
+            .fold(0.0, f64::max)
     }
 }
 
@@ -681,7 +513,14 @@ pub(crate) fn font() -> Option<&'static Metrics> {
     FONT_STATE
         .get_or_init(|| {
             plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).ok()?;
-            Metrics::parse(FONT_BYTES)
+            let font = FontRef::try_from_slice(FONT_BYTES).ok()?;
+            let height = f64::from(font.height_unscaled());
+            let ascender = f64::from(font.ascent_unscaled());
+            (height > 0.0).then_some(Metrics {
+                font,
+                height,
+                ascender,
+            })
         })
         .as_ref()
 }
@@ -749,6 +588,40 @@ pub(crate) fn draw_label(root: &Area, m: &Metrics, l: &Label, at: (i32, i32)) ->
         root.draw(&Text::new(&*c.encode_utf8(&mut buf), pos, style.clone()))?;
     }
     Ok(())
+}
+
+/// Draws a black title with its top at `margin`, centred on `mid_x` but
+/// kept inside the image if it can be; one too wide for the image is
+/// shrunk, down to half of `size`. An empty title draws nothing.
+fn draw_title(
+    root: &Area,
+    m: &Metrics,
+    title: &str,
+    size: f64,
+    mid_x: i32,
+    margin: i32,
+) -> DrawResult {
+    if title.is_empty() {
+        return Ok(());
+    }
+    let w = root.dim_in_pixel().0 as i32;
+    let natural = m.width(title, size);
+    let fitted = size * (f64::from(w - 2 * margin) / natural).clamp(0.5, 1.0);
+    let half = (natural * fitted / size / 2.0).ceil() as i32;
+    let x = if 2 * half >= w - 2 * margin {
+        w / 2
+    } else {
+        mid_x.clamp(margin + half, w - margin - half)
+    };
+    let l = Label {
+        text: title,
+        size: fitted,
+        color: BLACK,
+        along: Align::Middle,
+        across: Align::Start,
+        upward: false,
+    };
+    draw_label(root, m, &l, (x, margin))
 }
 
 // ---------------------------------------------------------------------------
@@ -844,16 +717,11 @@ fn legend_corner(
             .filter(|(x, y)| (x0..=x1).contains(x) && (y0..=y1).contains(y))
             .count()
     };
-    let mut best = candidates[0];
-    let mut best_n = hidden(&best);
-    for c in &candidates[1..] {
-        let n = hidden(c);
-        if n < best_n {
-            best = *c;
-            best_n = n;
-        }
-    }
-    best
+    // The first of the least hidden.
+    candidates
+        .into_iter()
+        .min_by_key(hidden)
+        .unwrap_or(candidates[0])
 }
 
 // ---------------------------------------------------------------------------
@@ -891,19 +759,8 @@ fn render(
     // Layout, from the outside in.
     let margin = px(16.0);
     let (major_len, minor_len, tick_gap) = (px(6.0), px(3.0), px(4.0));
-    let y_label_w = ya
-        .major
-        .iter()
-        .map(|(_, s)| m.width(s, tick_size))
-        .fold(0.0, f64::max)
-        .ceil() as i32;
-    let x_label_half = xa
-        .major
-        .iter()
-        .map(|(_, s)| m.width(s, tick_size))
-        .fold(0.0, f64::max)
-        .ceil() as i32
-        / 2;
+    let y_label_w = m.widest(ya.labels(), tick_size).ceil() as i32;
+    let x_label_half = m.widest(xa.labels(), tick_size).ceil() as i32 / 2;
     let top = if fig.title.is_empty() {
         margin + px(8.0)
     } else {
@@ -938,25 +795,18 @@ fn render(
     // Grid: light minor lines, then major ones.
     let minor_style = RGBColor(236, 236, 236).stroke_width(1);
     let major_style = RGBColor(210, 210, 210).stroke_width(1);
-    for (ticks, style) in [
-        (xa.minor.clone(), minor_style),
-        (xa.major.iter().map(|t| t.0).collect(), major_style),
-    ] {
-        chart.draw_series(
-            ticks
-                .into_iter()
-                .map(|t| PathElement::new(vec![(t, y_lo), (t, y_hi)], style)),
-        )?;
-    }
-    for (ticks, style) in [
-        (ya.minor.clone(), minor_style),
-        (ya.major.iter().map(|t| t.0).collect(), major_style),
-    ] {
-        chart.draw_series(
-            ticks
-                .into_iter()
-                .map(|t| PathElement::new(vec![(x_lo, t), (x_hi, t)], style)),
-        )?;
+    for (axis, vertical) in [(&xa, true), (&ya, false)] {
+        for (major, style) in [(false, minor_style), (true, major_style)] {
+            let lines = axis.marks().filter(|t| t.1 == major).map(|(t, _)| {
+                let ends = if vertical {
+                    vec![(t, y_lo), (t, y_hi)]
+                } else {
+                    vec![(x_lo, t), (x_hi, t)]
+                };
+                PathElement::new(ends, style)
+            });
+            chart.draw_series(lines)?;
+        }
     }
 
     // Data.
@@ -1003,12 +853,7 @@ fn render(
         [(frame_l, frame_t), (frame_r, frame_b)],
         axis_style,
     ))?;
-    for (t, major) in xa
-        .major
-        .iter()
-        .map(|t| (t.0, true))
-        .chain(xa.minor.iter().map(|&t| (t, false)))
-    {
+    for (t, major) in xa.marks() {
         let x = to_px(t, y_lo).0;
         let len = if major { major_len } else { minor_len };
         root.draw(&PathElement::new(
@@ -1016,12 +861,7 @@ fn render(
             axis_style,
         ))?;
     }
-    for (t, major) in ya
-        .major
-        .iter()
-        .map(|t| (t.0, true))
-        .chain(ya.minor.iter().map(|&t| (t, false)))
-    {
+    for (t, major) in ya.marks() {
         let y = to_px(x_lo, t).1;
         let len = if major { major_len } else { minor_len };
         root.draw(&PathElement::new(
@@ -1051,21 +891,7 @@ fn render(
     // Title and axis labels, centred on the plot.
     let mid_x = (frame_l + frame_r) / 2;
     let mid_y = (frame_t + frame_b) / 2;
-    if !fig.title.is_empty() {
-        // A title too wide for the image is shrunk, down to half size.
-        let room = f64::from(w - 2 * margin);
-        let natural = m.width(&fig.title, title_size);
-        let size = title_size * (room / natural).clamp(0.5, 1.0);
-        let l = label(&fig.title, size, Align::Middle, Align::Start, false);
-        // Centred on the plot, but kept inside the image if it can be.
-        let half = (natural * size / title_size / 2.0).ceil() as i32;
-        let x = if 2 * half >= w - 2 * margin {
-            w / 2
-        } else {
-            mid_x.clamp(margin + half, w - margin - half)
-        };
-        draw_label(root, m, &l, (x, margin))?;
-    }
+    draw_title(root, m, &fig.title, title_size, mid_x, margin)?;
     if !fig.x_label.is_empty() {
         let l = label(&fig.x_label, desc_size, Align::Middle, Align::End, false);
         draw_label(root, m, &l, (mid_x, h - margin))?;
@@ -1081,11 +907,7 @@ fn render(
         let sample_w = px(30.0);
         let gap = px(10.0);
         let row_h = (legend_size * 1.4).round() as i32;
-        let text_w = legend
-            .iter()
-            .map(|(s, _)| m.width(s, legend_size))
-            .fold(0.0, f64::max)
-            .ceil() as i32;
+        let text_w = m.widest(legend.iter().map(|l| l.0), legend_size).ceil() as i32;
         let size = (
             2 * pad + sample_w + gap + text_w,
             2 * pad + row_h * legend.len() as i32 - (row_h - legend_size.round() as i32) / 2,
@@ -1223,7 +1045,7 @@ fn text_colour_on(bg: RGBColor) -> RGBColor {
 
 /// The largest size up to `size` at which every text is at most `room` wide.
 pub(crate) fn fit_size(m: &Metrics, texts: &[&str], size: f64, room: f64) -> f64 {
-    let widest = texts.iter().map(|t| m.width(t, 1.0)).fold(0.0, f64::max);
+    let widest = m.widest(texts.iter().copied(), 1.0);
     if widest > 0.0 {
         size.min(room / widest)
     } else {
@@ -1269,11 +1091,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let row_texts: Vec<&str> = hm.row_labels.iter().map(String::as_str).collect();
     let col_texts: Vec<&str> = hm.column_labels.iter().map(String::as_str).collect();
     let row_size = fit_size(m, &row_texts, sz(15.0), fw / 3.0);
-    let row_w = row_texts
-        .iter()
-        .map(|t| m.width(t, row_size))
-        .fold(0.0, f64::max)
-        .ceil() as i32;
+    let row_w = m.widest(row_texts.iter().copied(), row_size).ceil() as i32;
 
     // Colour bar and its tick labels on the right.
     let bar_w = px(22.0);
@@ -1284,10 +1102,8 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
         hm.value_range.0.max(hm.value_range.1),
     );
     let provisional = linear_ticks(lo, hi, 6);
-    let tick_w = provisional
-        .iter()
-        .map(|(_, s)| m.width(s, tick_size))
-        .fold(0.0, f64::max)
+    let tick_w = m
+        .widest(provisional.iter().map(|t| t.1.as_str()), tick_size)
         .ceil() as i32;
     let desc_w = if hm.colour_label.is_empty() {
         0
@@ -1300,18 +1116,12 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let grid_w_max = w - 2 * margin - row_w - gap - bar_block;
     let mut cw = f64::from(grid_w_max) / cols as f64;
     let col_size0 = sz(14.0);
-    let col_widest = col_texts
-        .iter()
-        .map(|t| m.width(t, col_size0))
-        .fold(0.0, f64::max);
+    let col_widest = m.widest(col_texts.iter().copied(), col_size0);
     let upright = col_widest + sz(6.0) > cw;
     let (col_size, col_h) = if upright {
         // Read upwards, ending just under the grid; at most 40% of the height.
         let size = fit_size(m, &col_texts, col_size0, 0.4 * fh);
-        let ext = col_texts
-            .iter()
-            .map(|t| m.width(t, size))
-            .fold(0.0, f64::max);
+        let ext = m.widest(col_texts.iter().copied(), size);
         (size, ext.ceil() as i32 + gap)
     } else {
         (col_size0, col_size0.ceil() as i32 + gap)
@@ -1453,19 +1263,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
 
     // Title and note.
     let mid_x = (gx + xs[cols]) / 2;
-    if !hm.title.is_empty() {
-        let room = f64::from(w - 2 * margin);
-        let natural = m.width(&hm.title, title_size);
-        let size = title_size * (room / natural).clamp(0.5, 1.0);
-        let half = (natural * size / title_size / 2.0).ceil() as i32;
-        let x = if 2 * half >= w - 2 * margin {
-            w / 2
-        } else {
-            mid_x.clamp(margin + half, w - margin - half)
-        };
-        let l = label(&hm.title, size, black, Align::Middle, Align::Start, false);
-        draw_label(root, m, &l, (x, margin))?;
-    }
+    draw_title(root, m, &hm.title, title_size, mid_x, margin)?;
     if let Some(note) = note {
         let size = fit_size(m, &[note], note_size, f64::from(w - 2 * margin));
         let l = label(
@@ -1492,24 +1290,8 @@ mod tests {
     use super::*;
 
     /// A fresh directory under the system temp dir, removed when dropped.
-    struct TempDir(PathBuf);
-
-    impl TempDir {
-        fn join(&self, name: impl AsRef<Path>) -> PathBuf {
-            self.0.join(name)
-        }
-    }
-
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-
-    fn scratch_dir(name: &str) -> TempDir {
-        let d = std::env::temp_dir().join(format!("kfvs-plot-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&d).expect("create temp dir");
-        TempDir(d)
+    fn scratch_dir() -> tempfile::TempDir {
+        tempfile::tempdir().expect("create temp dir")
     }
 
     /// Width and height from the IHDR chunk, after checking the signature.
@@ -1581,8 +1363,8 @@ mod tests {
     fn draws_three_series_png() {
         let d = data(100);
         let fig = shock_figure(&d);
-        let dir = scratch_dir("three");
-        let path = dir.join("shock.png");
+        let dir = scratch_dir();
+        let path = dir.path().join("shock.png");
         draw_png(&fig, &path, 1000, 700).expect("draw");
         assert_eq!(png_size(&path), (1000, 700));
         draw_png(&fig, &path, 640, 480).expect("draw smaller");
@@ -1625,8 +1407,8 @@ mod tests {
         let (h, e1, mut e2) = convergence_data();
         e2[2] = 0.0; // skipped on a log axis
         let fig = convergence_figure(&h, &e1, &e2);
-        let dir = scratch_dir("loglog");
-        let path = dir.join("conv.png");
+        let dir = scratch_dir();
+        let path = dir.path().join("conv.png");
         draw_png(&fig, &path, 800, 600).expect("draw");
         assert_eq!(png_size(&path), (800, 600));
     }
@@ -1636,7 +1418,7 @@ mod tests {
         let x = [1.0, 2.0, 3.0];
         let y = [5.0, 5.0, 5.0];
         let zero = [0.0];
-        let dir = scratch_dir("const");
+        let dir = scratch_dir();
         for (log, xs, ys) in [
             (false, &x[..], &y[..]),
             (true, &x[..], &y[..]),
@@ -1655,7 +1437,7 @@ mod tests {
                 log_x: log,
                 log_y: log,
             };
-            let path = dir.join(format!("c{log}{}.png", xs.len()));
+            let path = dir.path().join(format!("c{log}{}.png", xs.len()));
             draw_png(&fig, &path, 300, 200).expect("draw");
             assert_eq!(png_size(&path), (300, 200));
         }
@@ -1691,8 +1473,8 @@ mod tests {
     fn bad_path_is_an_error() {
         let d = data(20);
         let fig = shock_figure(&d);
-        let dir = scratch_dir("bad");
-        let path = dir.join("no/such/dir/plot.png");
+        let dir = scratch_dir();
+        let path = dir.path().join("no/such/dir/plot.png");
         match draw_png(&fig, &path, 400, 300) {
             Err(PlotError::Draw { path: p, msg }) => {
                 assert_eq!(p, path);
@@ -1721,8 +1503,8 @@ mod tests {
             log_x: false,
             log_y: false,
         };
-        let dir = scratch_dir("nan");
-        let path = dir.join("nan.png");
+        let dir = scratch_dir();
+        let path = dir.path().join("nan.png");
         match draw_png(&fig, &path, 400, 300) {
             Err(PlotError::NoData { title }) => assert_eq!(title, "empty"),
             other => panic!("expected NoData, got {other:?}"),
@@ -1766,7 +1548,7 @@ mod tests {
 
     #[test]
     fn extreme_inputs_do_not_panic() {
-        let dir = scratch_dir("extreme");
+        let dir = scratch_dir();
         let huge = [-1e308, 0.0, 1e308];
         let tiny = [5e-324, 1e-300, 1e300];
         let mismatched = [1.0, 2.0];
@@ -1792,7 +1574,7 @@ mod tests {
                 log_y: log,
             };
             for (w, h) in [(100, 100), (1000, 700)] {
-                let path = dir.join(format!("e{i}_{w}.png"));
+                let path = dir.path().join(format!("e{i}_{w}.png"));
                 draw_png(&fig, &path, w, h).expect("draw");
                 assert_eq!(png_size(&path), (w, h));
             }
@@ -1803,16 +1585,16 @@ mod tests {
     fn bad_size_or_extension_is_an_error() {
         let d = data(10);
         let fig = shock_figure(&d);
-        let dir = scratch_dir("ext");
+        let dir = scratch_dir();
         for (name, w, h) in [("a.jpg", 400, 300), ("noext", 400, 300), ("b.png", 0, 300)] {
-            let path = dir.join(name);
+            let path = dir.path().join(name);
             assert!(matches!(
                 draw_png(&fig, &path, w, h),
                 Err(PlotError::Draw { .. })
             ));
             assert!(!path.exists());
         }
-        draw_png(&fig, &dir.join("c.PNG"), 400, 300).expect("upper-case extension");
+        draw_png(&fig, &dir.path().join("c.PNG"), 400, 300).expect("upper-case extension");
     }
 
     #[test]
@@ -1835,7 +1617,7 @@ mod tests {
     fn text_layout_matches_plotters() {
         let m = font().expect("embedded font");
         for c in ['A', 'g', 'ρ', '×', '⁻', '⁴'] {
-            assert_ne!(m.glyph(c), 0, "glyph for {c:?}");
+            assert_ne!(m.font.glyph_id(c).0, 0, "glyph for {c:?}");
         }
         for s in ["Grid convergence", "KFVS, 1st order", "AV Te 10⁻⁴ 5×10³"] {
             let ours = m.width(s, 100.0);
@@ -1926,8 +1708,8 @@ mod tests {
     fn draws_heatmap_png() {
         let hm = cfl_heatmap();
         assert!(hm.values.iter().flatten().any(Option::is_none));
-        let dir = scratch_dir("heatmap");
-        let path = dir.join("cfl.png");
+        let dir = scratch_dir();
+        let path = dir.path().join("cfl.png");
         draw_heatmap_png(&hm, &path, 1000, 700).expect("draw");
         assert_eq!(png_size(&path), (1000, 700));
         // Small, and with labels that fit across without turning.
@@ -1945,8 +1727,8 @@ mod tests {
 
     #[test]
     fn heatmap_bad_input_is_an_error() {
-        let dir = scratch_dir("heatmap-bad");
-        let path = dir.join("bad.png");
+        let dir = scratch_dir();
+        let path = dir.path().join("bad.png");
         let mut hm = cfl_heatmap();
         hm.values[3].pop();
         assert!(matches!(
@@ -2000,10 +1782,10 @@ mod tests {
             Err(PlotError::NoData { .. })
         ));
         assert!(matches!(
-            draw_heatmap_png(&cfl_heatmap(), &dir.join("a.jpg"), 400, 300),
+            draw_heatmap_png(&cfl_heatmap(), &dir.path().join("a.jpg"), 400, 300),
             Err(PlotError::Draw { .. })
         ));
-        let missing = dir.join("no/such/dir/h.png");
+        let missing = dir.path().join("no/such/dir/h.png");
         match draw_heatmap_png(&cfl_heatmap(), &missing, 400, 300) {
             Err(PlotError::Draw { path: p, .. }) => assert_eq!(p, missing),
             other => panic!("expected Draw error, got {other:?}"),
@@ -2013,7 +1795,7 @@ mod tests {
 
     #[test]
     fn heatmap_extreme_inputs_do_not_panic() {
-        let dir = scratch_dir("heatmap-extreme");
+        let dir = scratch_dir();
         let one = Heatmap {
             title: "t ".repeat(200),
             row_labels: vec!["r".repeat(300)],
@@ -2034,7 +1816,7 @@ mod tests {
         };
         for (i, hm) in [one, wide].iter().enumerate() {
             for (w, h) in [(100, 100), (1000, 700)] {
-                let path = dir.join(format!("h{i}_{w}.png"));
+                let path = dir.path().join(format!("h{i}_{w}.png"));
                 draw_heatmap_png(hm, &path, w, h).expect("draw");
                 assert_eq!(png_size(&path), (w, h));
             }
