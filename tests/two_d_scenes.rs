@@ -1,19 +1,24 @@
 //! The 2D scenes (src/two_d/cases.rs) against their references
-//! (src/two_d/reference.rs, src/two_d/radial.rs): exact 1D solutions along
+//! (tests/support/judges.rs, tests/support/radial.rs): exact 1D solutions along
 //! the normal for Sod at three angles, the fine radial solution for the
 //! explosion, symmetry and a finer run for Lax-Liu, the exact incident shock
 //! for the double Mach reflection, and the odd-even growth in Quirk's channel.
 //!
-//! Bounds are the measured value (first order, default CFL 0.8, one thread,
-//! quoted in each comment) plus the stated margin; rates are the measured
-//! rate minus a margin. Each test runs in a few seconds in release; the
-//! studies behind the tables of the report are `#[ignore]`d.
+//! Errors on two grids are golden data (`tests/golden/two_d_*.csv`, recorded
+//! by `KFVS_BLESS=1 cargo test --release --test two_d_scenes`, the one way
+//! to change them): each error at most its golden value + 5%, the rate at
+//! least the golden rate minus a margin (one-sided, so an improvement
+//! passes). Other bounds are stated in each test. Each test runs in a few
+//! seconds in release; the studies behind the tables of the report are
+//! `#[ignore]`d.
 
+mod common;
 mod support {
     pub mod judges;
     pub mod radial;
 }
 
+use common::golden;
 use kfvs::flux::FluxName;
 use kfvs::gas::{Gas, Primitive};
 use kfvs::riemann::ExactRiemann;
@@ -96,19 +101,14 @@ fn mach_10_shock_state_is_woodward_and_colellas() {
     assert!((before.v + 8.25 * 0.5).abs() < 1e-13);
 }
 
-/// Measured L1(rho) on the cut at n = 100 and 200 along the tube, 4 cells
-/// across: kaniel 0.02112, 0.01328 (rate 0.670); maxwell 0.02167, 0.01372
-/// (0.659); sanders-prendergast 0.01888, 0.01172 (0.688). Bounds: +5%;
-/// rate >= measured - 0.05.
+/// L1(rho) on the cut at n = 100 and 200 along the tube, 4 cells across,
+/// every kinetic flux (golden `two_d_sod.csv`; a rate of about 0.67);
+/// rate >= golden - 0.05.
 #[test]
 fn sod_along_x_and_y_match_the_exact_solution_with_a_rate() {
-    let measured = [
-        (FluxName::Kaniel, 0.02112, 0.01328, 0.670),
-        (FluxName::Maxwell, 0.02167, 0.01372, 0.659),
-        (FluxName::SandersPrendergast, 0.01888, 0.01172, 0.688),
-    ];
+    let mut measured = vec![];
     let (x, y) = (case("sod-x"), case("sod-y"));
-    for (flux, e100, e200, r) in measured {
+    for flux in FluxName::kinetic() {
         let mut errors = vec![];
         for n in [100, 200] {
             let (gas, grid, along_x) = run(&x, x.params(flux), n, 4);
@@ -120,37 +120,36 @@ fn sod_along_x_and_y_match_the_exact_solution_with_a_rate() {
             assert_eq!(e, e_y, "{flux} n = {n}");
             errors.push(e);
         }
-        assert!(errors[0] <= 1.05 * e100, "{flux}: {errors:?}");
-        assert!(errors[1] <= 1.05 * e200, "{flux}: {errors:?}");
-        assert!(rate(errors[0], errors[1]) >= r - 0.05, "{flux}: {errors:?}");
+        measured.push((flux.to_string(), errors[0], errors[1]));
     }
+    golden::check_two_grids("two_d_sod.csv", "two_d_scenes", &measured, rate, 0.05);
 }
 
 /// The 45 degree tube on n x n cells, cut along the diagonal (coordinate
-/// along the normal, spacing dx sqrt2). Measured L1(rho) at n = 64, 128:
-/// kaniel 0.02402, 0.01642 (rate 0.548); maxwell 0.02451, 0.01676 (0.549);
-/// sanders-prendergast 0.02123, 0.01457 (0.544), each about 15% above the
-/// tube along x at comparable resolution (the diagonal smears more).
-/// Bounds +5%, rate >= measured - 0.05; symmetric about the diagonal bitwise.
+/// along the normal, spacing dx sqrt2): L1(rho) at n = 64, 128 for every
+/// kinetic flux (golden `two_d_sod_diagonal.csv`; the diagonal smears about
+/// 15% more than the tube along x at comparable resolution). Rate >= golden
+/// - 0.05; symmetric about the diagonal bitwise.
 #[test]
 fn sod_on_the_diagonal_matches_the_exact_solution_with_a_rate() {
-    let measured = [
-        (FluxName::Kaniel, 0.02402, 0.01642, 0.548),
-        (FluxName::Maxwell, 0.02451, 0.01676, 0.549),
-        (FluxName::SandersPrendergast, 0.02123, 0.01457, 0.544),
-    ];
+    let mut measured = vec![];
     let c = case("sod-diagonal");
-    for (flux, e64, e128, r) in measured {
+    for flux in FluxName::kinetic() {
         let mut errors = vec![];
         for n in [64, 128] {
             let (gas, grid, res) = run(&c, c.params(flux), n, n);
             assert_eq!(diagonal_asymmetry(&res.state), 0.0, "{flux} n = {n}");
             errors.push(planar_l1_rho(gas, &grid, &res.state, &c.initial, res.t).unwrap());
         }
-        assert!(errors[0] <= 1.05 * e64, "{flux}: {errors:?}");
-        assert!(errors[1] <= 1.05 * e128, "{flux}: {errors:?}");
-        assert!(rate(errors[0], errors[1]) >= r - 0.05, "{flux}: {errors:?}");
+        measured.push((flux.to_string(), errors[0], errors[1]));
     }
+    golden::check_two_grids(
+        "two_d_sod_diagonal.csv",
+        "two_d_scenes",
+        &measured,
+        rate,
+        0.05,
+    );
 }
 
 /// The radial scheme with alpha = 0 is a 1D MUSCL-HLLC scheme with a wall
@@ -225,22 +224,17 @@ fn explosion_reference(c: &Case2d) -> RadialSolution {
 }
 
 /// 2D density against the radial reference at each cell's radius, over the
-/// disc r < 0.9 (the whole solution but the corners). Measured at n x n,
-/// n = 100, 200: kaniel 0.0744, 0.0491 (rate 0.60); maxwell 0.0767, 0.0508
-/// (0.59); sanders-prendergast 0.0707, 0.0467 (0.60). Bounds +5%, rate >=
-/// measured - 0.05. Positive everywhere at the default CFL (min rho = 0.125,
+/// disc r < 0.9 (the whole solution but the corners), at n x n, n = 100, 200,
+/// every kinetic flux (golden `two_d_explosion.csv`; a rate of about 0.6),
+/// rate >= golden - 0.05. Positive everywhere at the default CFL (min rho = 0.125,
 /// min p = 0.1: the outer gas; nothing undershoots it), symmetric about the
 /// diagonal bitwise.
 #[test]
 fn explosion_matches_the_radial_reference_with_a_rate_and_stays_positive() {
     let c = case("explosion");
     let reference = explosion_reference(&c);
-    let measured = [
-        (FluxName::Kaniel, 0.0744, 0.0491, 0.60),
-        (FluxName::Maxwell, 0.0767, 0.0508, 0.59),
-        (FluxName::SandersPrendergast, 0.0707, 0.0467, 0.60),
-    ];
-    for (flux, e100, e200, r) in measured {
+    let mut measured = vec![];
+    for flux in FluxName::kinetic() {
         let mut errors = vec![];
         for n in [100, 200] {
             let (gas, grid, res) = run(&c, c.params(flux), n, n);
@@ -259,10 +253,9 @@ fn explosion_matches_the_radial_reference_with_a_rate_and_stays_positive() {
                 0.9,
             ));
         }
-        assert!(errors[0] <= 1.05 * e100, "{flux}: {errors:?}");
-        assert!(errors[1] <= 1.05 * e200, "{flux}: {errors:?}");
-        assert!(rate(errors[0], errors[1]) >= r - 0.05, "{flux}: {errors:?}");
+        measured.push((flux.to_string(), errors[0], errors[1]));
     }
+    golden::check_two_grids("two_d_explosion.csv", "two_d_scenes", &measured, rate, 0.05);
 }
 
 /// Both Lax-Liu configurations at 100 x 100 with every kinetic flux at the
@@ -294,15 +287,13 @@ fn lax_liu_stay_positive_and_symmetric_about_the_diagonal() {
 }
 
 /// L1(rho) distance of 32^2 and 64^2 runs to a 256^2 run (averaged onto the
-/// coarse cells), kaniel. Measured: configuration 3, 0.0467 and 0.0244
-/// (ratio 1.92); configuration 12, 0.0320 and 0.0189 (ratio 1.70). The
-/// distance halves, or nearly, per refinement. Bounds +5%, ratio >= measured - 0.15.
+/// coarse cells), kaniel, configurations 3 and 12 (golden
+/// `two_d_lax_liu.csv`): the distance halves, or nearly, per refinement;
+/// ratio >= golden - 0.15.
 #[test]
 fn lax_liu_distance_to_a_finer_run_halves_with_refinement() {
-    for (name, d32, d64, ratio) in [
-        ("lax-liu-3", 0.0467, 0.0244, 1.92),
-        ("lax-liu-12", 0.0320, 0.0189, 1.70),
-    ] {
+    let mut measured = vec![];
+    for name in ["lax-liu-3", "lax-liu-12"] {
         let c = case(name);
         let params = c.params(FluxName::Kaniel);
         let (_, fine_grid, fine) = run(&c, params, 256, 256);
@@ -311,9 +302,15 @@ fn lax_liu_distance_to_a_finer_run_halves_with_refinement() {
             let (_, grid, res) = run(&c, params, n, n);
             d.push(l1_rho_to_finer(&grid, &res.state, &fine_grid, &fine.state).unwrap());
         }
-        assert!(d[0] <= 1.05 * d32 && d[1] <= 1.05 * d64, "{name}: {d:?}");
-        assert!(d[0] / d[1] >= ratio - 0.15, "{name}: {d:?}");
+        measured.push((name.to_string(), d[0], d[1]));
     }
+    golden::check_two_grids(
+        "two_d_lax_liu.csv",
+        "two_d_scenes",
+        &measured,
+        |a, b| a / b,
+        0.15,
+    );
 }
 
 /// The incident shock in the rows above y = 1/2 (above the Mach stem and
@@ -400,20 +397,14 @@ fn quirk_godunov_grows_the_odd_even_perturbation() {
     );
 }
 
-/// Second order (MUSCL with van Leer's limiter + SSP-RK2, branch order2d) on
-/// the Sod strip, n = 100 and 200. Measured L1(rho): kaniel 5.87e-3, 3.12e-3
-/// (rate 0.91); maxwell 5.64e-3, 2.98e-3 (0.92); sanders-prendergast 5.38e-3,
-/// 2.84e-3 (0.92); godunov 4.95e-3, 2.72e-3 (0.86), a third to a quarter of
-/// first order. Bounds +5%, rate >= measured - 0.05.
+/// Second order (MUSCL with van Leer's limiter + SSP-RK2) on the Sod strip,
+/// n = 100 and 200, every flux (golden `two_d_sod_o2.csv`: a third to a
+/// quarter of first order, a rate of about 0.9); rate >= golden - 0.05.
 #[test]
 fn sod_strip_at_second_order_matches_the_exact_solution_with_a_rate() {
     let c = case("sod-x");
-    for (flux, e100, e200, r) in [
-        (FluxName::Kaniel, 5.87e-3, 3.12e-3, 0.91),
-        (FluxName::Maxwell, 5.64e-3, 2.98e-3, 0.92),
-        (FluxName::SandersPrendergast, 5.38e-3, 2.84e-3, 0.92),
-        (FluxName::Godunov, 4.95e-3, 2.72e-3, 0.86),
-    ] {
+    let mut measured = vec![];
+    for flux in FluxName::ALL.iter().copied() {
         let params = c.params(flux).second_order(LimiterName::VanLeer);
         let errors: Vec<f64> = [100, 200]
             .iter()
@@ -422,18 +413,15 @@ fn sod_strip_at_second_order_matches_the_exact_solution_with_a_rate() {
                 planar_l1_rho(gas, &grid, &res.state, &c.initial, res.t).unwrap()
             })
             .collect();
-        assert!(
-            errors[0] <= 1.05 * e100 && errors[1] <= 1.05 * e200,
-            "{flux}: {errors:?}"
-        );
-        assert!(rate(errors[0], errors[1]) >= r - 0.05, "{flux}: {errors:?}");
+        measured.push((flux.to_string(), errors[0], errors[1]));
     }
+    golden::check_two_grids("two_d_sod_o2.csv", "two_d_scenes", &measured, rate, 0.05);
 }
 
 /// The explosion at second order with kaniel against the radial reference
-/// (disc r < 0.9). Measured: n = 100, 200: 0.0277, 0.0142 (rate 0.96;
-/// first order at 100: 0.0743). Bounds +5%, rate >= 0.9. Still positive
-/// and symmetric about the diagonal bitwise.
+/// (disc r < 0.9) at n = 100, 200 (golden `two_d_explosion_o2.csv`: a rate
+/// of about 1, well below first order's errors); rate >= golden - 0.06.
+/// Still positive and symmetric about the diagonal bitwise.
 #[test]
 fn explosion_at_second_order_matches_the_radial_reference_with_a_rate() {
     let c = case("explosion");
@@ -458,11 +446,13 @@ fn explosion_at_second_order_matches_the_radial_reference_with_a_rate() {
             0.9,
         ));
     }
-    assert!(
-        errors[0] <= 1.05 * 0.0277 && errors[1] <= 1.05 * 0.0142,
-        "{errors:?}"
+    golden::check_two_grids(
+        "two_d_explosion_o2.csv",
+        "two_d_scenes",
+        &[("kaniel-o2".to_string(), errors[0], errors[1])],
+        rate,
+        0.06,
     );
-    assert!(rate(errors[0], errors[1]) >= 0.9, "{errors:?}");
 }
 
 /// Every 2D flux, both orders, on Lax-Liu at 48^2 and the double Mach

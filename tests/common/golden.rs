@@ -56,3 +56,46 @@ pub fn write(name: &str, header: &[&str], rows: &[Vec<String>]) {
     std::fs::rename(&tmp, &p).unwrap();
     eprintln!("blessed {}", p.display());
 }
+
+/// Errors measured on a coarse and a fine grid, one row per `key` (a flux,
+/// a case), against golden file `name` of test file `test`: with
+/// `KFVS_BLESS=1` they are recorded; otherwise each error must be at most its
+/// golden value + 5% (one-sided: an improvement passes, and is reported), and
+/// the convergence measure `rate(coarse, fine)` at least the golden one's
+/// minus `slack`. A key the file lacks fails with the command that records it.
+pub fn check_two_grids(
+    name: &str,
+    test: &str,
+    measured: &[(String, f64, f64)],
+    rate: fn(f64, f64) -> f64,
+    slack: f64,
+) {
+    if blessing() {
+        let rows: Vec<Vec<String>> = measured
+            .iter()
+            .map(|(k, a, b)| vec![k.clone(), format!("{a:.6e}"), format!("{b:.6e}")])
+            .collect();
+        write(name, &["key", "coarse", "fine"], &rows);
+        return;
+    }
+    let table = read(name, &["key"]);
+    for (key, coarse, fine) in measured {
+        let row = table.get(key).unwrap_or_else(|| {
+            panic!("{key}: not in tests/golden/{name}; record it with KFVS_BLESS=1 cargo test --release --test {test}")
+        });
+        let (a, b) = (row["coarse"], row["fine"]);
+        assert!(
+            *coarse <= 1.05 * a && *fine <= 1.05 * b,
+            "{name} {key}: errors {coarse}, {fine} above the golden {a}, {b} + 5%"
+        );
+        assert!(
+            rate(*coarse, *fine) >= rate(a, b) - slack,
+            "{name} {key}: rate {} below the golden {} - {slack}",
+            rate(*coarse, *fine),
+            rate(a, b)
+        );
+        if *coarse < 0.95 * a || *fine < 0.95 * b {
+            eprintln!("{name} {key}: errors {coarse}, {fine} more than 5% below the golden {a}, {b}: re-bless to record the improvement");
+        }
+    }
+}
