@@ -94,7 +94,7 @@ fn mach_10_shock_state_is_woodward_and_colellas() {
         assert!((got - want).abs() <= 1e-13 * want.max(1.0), "{w:?}");
     }
     // The double Mach case carries it at 30 degrees below the x axis.
-    let Initial2d::Planar { before, .. } = case("double-mach").initial else {
+    let Initial2d::Painted { base: before, .. } = case("double-mach").initial else {
         panic!("planar data")
     };
     assert!((before.u - 8.25 * 0.75f64.sqrt()).abs() < 1e-13);

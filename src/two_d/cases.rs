@@ -21,6 +21,7 @@
 use super::boundary::Boundaries2d;
 
 use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
+use super::regions::{spec, Region};
 use crate::boundary::{Segment, Side, Split};
 
 use super::vortex::IsentropicVortex;
@@ -47,30 +48,11 @@ pub const CASES_2D: &[&str] = &[
 /// case is `Copy` and can be printed).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Initial2d {
-    /// `before` where `normal . (x - through) < 0`, `after` elsewhere: a
-    /// Riemann problem along `normal` (a unit vector).
-    Planar {
-        normal: [f64; 2],
-        through: [f64; 2],
-        before: Primitive2d,
-        after: Primitive2d,
-    },
-    /// `inside` where `|x - centre| < radius`, `outside` elsewhere.
-    Disc {
-        centre: [f64; 2],
-        radius: f64,
-        inside: Primitive2d,
-        outside: Primitive2d,
-    },
-    /// Four constant states around `centre`: `upper_right` for `x >= cx, y >= cy`,
-    /// then counter-clockwise (Lax and Liu's quadrants 1, 2, 3, 4).
-    Quadrants {
-        centre: [f64; 2],
-        upper_right: Primitive2d,
-        upper_left: Primitive2d,
-        lower_left: Primitive2d,
-        lower_right: Primitive2d,
-    },
+    /// `base` with `region` painted over it, as a scene's `[[region]]`
+    /// ([`Region::at`]): a planar Riemann problem is the half-plane ahead
+    /// over the state behind, the explosion a disc over the outer gas,
+    /// Lax-Liu four quadrants (which cover every point).
+    Painted { base: Primitive2d, region: Region },
     /// The isentropic vortex at `t = 0` ([`IsentropicVortex::state`]; its
     /// own gamma, which the case's must equal).
     Vortex(IsentropicVortex),
@@ -95,45 +77,7 @@ impl Initial2d {
     /// The unperturbed state at `(x, y)`.
     pub fn at(&self, x: f64, y: f64) -> Primitive2d {
         match *self {
-            Initial2d::Planar {
-                normal,
-                through,
-                before,
-                after,
-            } => {
-                // Both terms rounded the same way for (x, y) and (y, x): a
-                // diagonal normal gives data symmetric about the diagonal bitwise.
-                if (x - through[0]) * normal[0] + (y - through[1]) * normal[1] < 0.0 {
-                    before
-                } else {
-                    after
-                }
-            }
-            Initial2d::Disc {
-                centre,
-                radius,
-                inside,
-                outside,
-            } => {
-                let (dx, dy) = (x - centre[0], y - centre[1]);
-                if dx * dx + dy * dy < radius * radius {
-                    inside
-                } else {
-                    outside
-                }
-            }
-            Initial2d::Quadrants {
-                centre,
-                upper_right,
-                upper_left,
-                lower_left,
-                lower_right,
-            } => match (x >= centre[0], y >= centre[1]) {
-                (true, true) => upper_right,
-                (false, true) => upper_left,
-                (false, false) => lower_left,
-                (true, false) => lower_right,
-            },
+            Initial2d::Painted { base, region } => region.at(x, y).unwrap_or(base),
             Initial2d::Vortex(vortex) => vortex.state(x, y, 0.0),
             Initial2d::PerturbedShock {
                 x_shock, pre, post, ..
@@ -318,11 +262,13 @@ fn sod(along_x: bool) -> Case2d {
         t_end: 0.2,
         cfl: None,
         boundaries,
-        initial: Initial2d::Planar {
-            normal,
-            through,
-            before: SOD_LEFT,
-            after: SOD_RIGHT,
+        initial: Initial2d::Painted {
+            base: SOD_LEFT,
+            region: Region::HalfPlane {
+                normal,
+                through,
+                state: spec(SOD_RIGHT),
+            },
         },
     }
 }
@@ -345,12 +291,15 @@ fn lax_liu(
         t_end,
         cfl: None,
         boundaries: Boundaries2d::all(Side::Transmissive),
-        initial: Initial2d::Quadrants {
-            centre: [0.5, 0.5],
-            upper_right: quadrants[0],
-            upper_left: quadrants[1],
-            lower_left: quadrants[2],
-            lower_right: quadrants[3],
+        initial: Initial2d::Painted {
+            base: quadrants[0],
+            region: Region::Quadrants {
+                centre: [0.5, 0.5],
+                upper_right: spec(quadrants[0]),
+                upper_left: spec(quadrants[1]),
+                lower_left: spec(quadrants[2]),
+                lower_right: spec(quadrants[3]),
+            },
         },
     }
 }
@@ -395,11 +344,13 @@ fn double_mach() -> Case2d {
                 after: Segment::Inflow(STILL_AIR),
             }),
         },
-        initial: Initial2d::Planar {
-            normal,
-            through: [x0, 0.0],
-            before: post,
-            after: STILL_AIR,
+        initial: Initial2d::Painted {
+            base: post,
+            region: Region::HalfPlane {
+                normal,
+                through: [x0, 0.0],
+                state: spec(STILL_AIR),
+            },
         },
     }
 }
@@ -461,11 +412,13 @@ pub fn case2d(name: &str) -> Option<Case2d> {
             t_end: 0.2,
             cfl: None,
             boundaries: Boundaries2d::all(Side::Transmissive),
-            initial: Initial2d::Planar {
-                normal: [std::f64::consts::FRAC_1_SQRT_2; 2],
-                through: [0.5, 0.5],
-                before: SOD_LEFT,
-                after: SOD_RIGHT,
+            initial: Initial2d::Painted {
+                base: SOD_LEFT,
+                region: Region::HalfPlane {
+                    normal: [std::f64::consts::FRAC_1_SQRT_2; 2],
+                    through: [0.5, 0.5],
+                    state: spec(SOD_RIGHT),
+                },
             },
         },
         "explosion" => Case2d {
@@ -479,11 +432,13 @@ pub fn case2d(name: &str) -> Option<Case2d> {
             t_end: 0.25,
             cfl: None,
             boundaries: Boundaries2d::all(Side::Transmissive),
-            initial: Initial2d::Disc {
-                centre: [0.0, 0.0],
-                radius: 0.4,
-                inside: q(1.0, 0.0, 0.0, 1.0),
-                outside: q(0.125, 0.0, 0.0, 0.1),
+            initial: Initial2d::Painted {
+                base: q(0.125, 0.0, 0.0, 0.1),
+                region: Region::Disc {
+                    centre: [0.0, 0.0],
+                    radius: 0.4,
+                    state: [1.0, 0.0, 0.0, 1.0],
+                },
             },
         },
         "lax-liu-3" => lax_liu(

@@ -44,7 +44,7 @@ use crate::gas::Gas;
 pub type StateSpec = [f64; 4];
 
 /// One region of a scene file (`[[region]]`).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Region {
     /// `x[0] <= x < x[1]` and `y[0] <= y < y[1]`.
@@ -76,8 +76,14 @@ pub enum Region {
     },
 }
 
-fn primitive(s: &StateSpec) -> Primitive2d {
+/// The state a file's `[rho, u, v, p]` stands for.
+pub fn primitive(s: &StateSpec) -> Primitive2d {
     Primitive2d::new(s[0], s[1], s[2], s[3])
+}
+
+/// A state as a file writes it, `[rho, u, v, p]`.
+pub fn spec(w: Primitive2d) -> StateSpec {
+    [w.rho, w.u, w.v, w.p]
 }
 
 /// `s` is an admissible state: finite, `rho > 0`, `p > 0`.
@@ -124,8 +130,12 @@ impl Region {
                 normal,
                 through,
                 state,
-            } => ((x - through[0]) * normal[0] + (y - through[1]) * normal[1] >= 0.0)
-                .then(|| primitive(state)),
+            } => {
+                // Both terms rounded the same way for (x, y) and (y, x): a
+                // diagonal normal gives data symmetric about the diagonal bitwise.
+                ((x - through[0]) * normal[0] + (y - through[1]) * normal[1] >= 0.0)
+                    .then(|| primitive(state))
+            }
             Region::Quadrants {
                 centre,
                 upper_right,
@@ -308,7 +318,7 @@ mod tests {
         };
         assert_eq!(rect.at(0.25, 0.5), Some(primitive(&a)));
         assert_eq!(rect.at(0.5, 0.5), None, "half-open on the right");
-        let regions = [rect.clone(), disc];
+        let regions = [rect, disc];
         assert_eq!(paint(&regions, 0.45, 0.5, None), Some(primitive(&b)));
         assert_eq!(paint(&regions, 0.75, 0.1, None), None);
         let half = Region::HalfPlane {

@@ -23,6 +23,7 @@ use kfvs::gas::{Gas, Primitive};
 use kfvs::riemann::ExactRiemann;
 use kfvs::two_d::cases::{Case2d, Initial2d};
 use kfvs::two_d::grid::{Grid2d, Primitive2d, State2d};
+use kfvs::two_d::regions::{primitive, Region};
 
 /// The cells of a line cut along the normal of a planar problem: for each,
 /// its signed distance `s` from the diaphragm along the normal and its
@@ -88,11 +89,9 @@ pub fn normal_cut(
 /// normal velocity as the 1D velocity (the tangential one is carried).
 /// Errors for other initial data.
 pub fn planar_exact(gas: Gas, initial: &Initial2d) -> Result<ExactRiemann> {
-    let Initial2d::Planar {
-        normal,
-        before,
-        after,
-        ..
+    let Initial2d::Painted {
+        base: before,
+        region: Region::HalfPlane { normal, state, .. },
     } = *initial
     else {
         return Err(KfvsError::invalid(
@@ -102,7 +101,7 @@ pub fn planar_exact(gas: Gas, initial: &Initial2d) -> Result<ExactRiemann> {
         ));
     };
     let along = |w: Primitive2d| Primitive::new(w.rho, w.u * normal[0] + w.v * normal[1], w.p);
-    ExactRiemann::new(gas, along(before), along(after))
+    ExactRiemann::new(gas, along(before), along(primitive(&state)))
         .map_err(|e| KfvsError::invalid("planar Riemann problem", e, "a solvable problem"))
 }
 
@@ -116,8 +115,11 @@ pub fn planar_l1_rho(
     t: f64,
 ) -> Result<f64> {
     let exact = planar_exact(gas, initial)?;
-    let Initial2d::Planar {
-        normal, through, ..
+    let Initial2d::Painted {
+        region: Region::HalfPlane {
+            normal, through, ..
+        },
+        ..
     } = *initial
     else {
         unreachable!("checked by planar_exact")
@@ -141,11 +143,9 @@ pub fn radial_reference(
     cells: usize,
     flux: RadialFlux,
 ) -> Result<RadialSolution> {
-    let Initial2d::Disc {
-        radius,
-        inside,
-        outside,
-        ..
+    let Initial2d::Painted {
+        base: outside,
+        region: Region::Disc { radius, state, .. },
     } = case.initial
     else {
         return Err(KfvsError::invalid(
@@ -154,6 +154,7 @@ pub fn radial_reference(
             "a disc (radially symmetric data)",
         ));
     };
+    let inside = primitive(&state);
     let radial = |w: Primitive2d| Primitive::new(w.rho, 0.0, w.p);
     if inside.u != 0.0 || inside.v != 0.0 || outside.u != 0.0 || outside.v != 0.0 {
         return Err(KfvsError::invalid(
