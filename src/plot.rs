@@ -158,12 +158,7 @@ pub(crate) fn paint(
     height: u32,
     draw: impl FnOnce(&Area, &Metrics, f64) -> DrawResult,
 ) -> Result<(), PlotError> {
-    let Some(metrics) = font() else {
-        return Err(draw_error(
-            path,
-            "the embedded font could not be loaded".into(),
-        ));
-    };
+    let metrics = font_for(path)?;
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     let scale = (f64::from(width) / 1000.0)
         .min(f64::from(height) / 700.0)
@@ -176,6 +171,25 @@ pub(crate) fn paint(
         return Err(draw_error(path, e.to_string()));
     }
     Ok(())
+}
+
+/// The embedded font's metrics, or the error of drawing `path` without it.
+pub(crate) fn font_for(path: &Path) -> Result<&'static Metrics, PlotError> {
+    font().ok_or_else(|| draw_error(path, "the embedded font could not be loaded".into()))
+}
+
+/// Position of `v` between `lo` (0) and `hi` (1), not clamped; halved so
+/// that even a range of +-f64::MAX does not overflow.
+pub(crate) fn frac(v: f64, lo: f64, hi: f64) -> f64 {
+    (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0)
+}
+
+/// The smallest and largest of `values`; `None` for none.
+pub(crate) fn min_max(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    values.into_iter().fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((a, b)) => Some((a.min(v), b.max(v))),
+    })
 }
 
 /// Whether a coordinate may be plotted on a (log or linear) axis.
@@ -209,16 +223,13 @@ fn segments(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
 /// (in log space for a log axis) and never empty.
 fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Range<f64>> {
     let log = if want_x { log_x } else { log_y };
-    let (lo, hi) = fig
-        .series
-        .iter()
-        .flat_map(|s| valid_points(s, log_x, log_y))
-        .map(|(x, y)| if want_x { x } else { y })
-        .map(|v| if log { v.log10() } else { v })
-        .fold(None, |acc: Option<(f64, f64)>, v| match acc {
-            None => Some((v, v)),
-            Some((a, b)) => Some((a.min(v), b.max(v))),
-        })?;
+    let (lo, hi) = min_max(
+        fig.series
+            .iter()
+            .flat_map(|s| valid_points(s, log_x, log_y))
+            .map(|(x, y)| if want_x { x } else { y })
+            .map(|v| if log { v.log10() } else { v }),
+    )?;
     // Half the span, which cannot overflow.
     let half = hi / 2.0 - lo / 2.0;
     let (a, b) = if half <= 0.5e-12 * lo.abs().max(hi.abs()) {
@@ -405,11 +416,6 @@ impl Axis {
         }
     }
 
-    /// The labels of the major ticks.
-    fn labels(&self) -> impl Iterator<Item = &str> {
-        self.major.iter().map(|t| t.1.as_str())
-    }
-
     /// Every tick, major ones first, each with whether it is major.
     fn marks(&self) -> impl Iterator<Item = (f64, bool)> + '_ {
         let major = self.major.iter().map(|t| (t.0, true));
@@ -421,8 +427,7 @@ impl Axis {
         if self.log {
             (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10())
         } else {
-            // Halved so that even a range of +-f64::MAX does not overflow.
-            (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
+            frac(v, self.lo, self.hi)
         }
     }
 }
@@ -506,6 +511,11 @@ impl Metrics {
     }
 }
 
+/// The width in whole pixels of the widest label of `ticks`.
+pub(crate) fn ticks_width(m: &Metrics, ticks: &[(f64, String)], size: f64) -> i32 {
+    m.widest(ticks.iter().map(|t| t.1.as_str()), size).ceil() as i32
+}
+
 /// The embedded font, registered with plotters, and its metrics; `None` if
 /// it could not be loaded.
 pub(crate) fn font() -> Option<&'static Metrics> {
@@ -557,6 +567,20 @@ pub(crate) struct Label<'t> {
     pub(crate) upward: bool,
 }
 
+impl<'t> Label<'t> {
+    /// A black label.
+    pub(crate) fn new(text: &'t str, size: f64, along: Align, across: Align, upward: bool) -> Self {
+        Self {
+            text,
+            size,
+            color: BLACK,
+            along,
+            across,
+            upward,
+        }
+    }
+}
+
 /// Draws `l` anchored at `at`, glyph by glyph.
 pub(crate) fn draw_label(root: &Area, m: &Metrics, l: &Label, at: (i32, i32)) -> DrawResult {
     let (glyphs, width) = m.layout(l.text, l.size);
@@ -592,8 +616,9 @@ pub(crate) fn draw_label(root: &Area, m: &Metrics, l: &Label, at: (i32, i32)) ->
 
 /// Draws a black title with its top at `margin`, centred on `mid_x` but
 /// kept inside the image if it can be; one too wide for the image is
-/// shrunk, down to half of `size`. An empty title draws nothing.
-fn draw_title(
+/// shrunk, down to half of `size`, and starts at the left margin if it is
+/// still too wide. An empty title draws nothing.
+pub(crate) fn draw_title(
     root: &Area,
     m: &Metrics,
     title: &str,
@@ -605,22 +630,11 @@ fn draw_title(
         return Ok(());
     }
     let w = root.dim_in_pixel().0 as i32;
-    let natural = m.width(title, size);
-    let fitted = size * (f64::from(w - 2 * margin) / natural).clamp(0.5, 1.0);
-    let half = (natural * fitted / size / 2.0).ceil() as i32;
-    let x = if 2 * half >= w - 2 * margin {
-        w / 2
-    } else {
-        mid_x.clamp(margin + half, w - margin - half)
-    };
-    let l = Label {
-        text: title,
-        size: fitted,
-        color: BLACK,
-        along: Align::Middle,
-        across: Align::Start,
-        upward: false,
-    };
+    let room = f64::from(w - 2 * margin);
+    let fitted = fit_size(m, &[title], size, room).max(size / 2.0);
+    let half = (m.width(title, fitted) / 2.0).ceil() as i32;
+    let x = mid_x.clamp(margin + half, (w - margin - half).max(margin + half));
+    let l = Label::new(title, fitted, Align::Middle, Align::Start, false);
     draw_label(root, m, &l, (x, margin))
 }
 
@@ -738,15 +752,7 @@ fn render(
     let sz = move |v: f64| v * scale;
     let px = move |v: f64| (v * scale).round().max(1.0) as i32;
     let (title_size, tick_size, desc_size, legend_size) = (sz(26.0), sz(15.0), sz(19.0), sz(16.0));
-    let text_color = RGBColor(0, 0, 0);
-    let label = |text, size, along, across, upward| Label {
-        text,
-        size,
-        color: text_color,
-        along,
-        across,
-        upward,
-    };
+    let label = Label::new;
 
     root.fill(&WHITE)?;
     let (w, h) = root.dim_in_pixel();
@@ -759,8 +765,8 @@ fn render(
     // Layout, from the outside in.
     let margin = px(16.0);
     let (major_len, minor_len, tick_gap) = (px(6.0), px(3.0), px(4.0));
-    let y_label_w = m.widest(ya.labels(), tick_size).ceil() as i32;
-    let x_label_half = m.widest(xa.labels(), tick_size).ceil() as i32 / 2;
+    let y_label_w = ticks_width(m, &ya.major, tick_size);
+    let x_label_half = ticks_width(m, &xa.major, tick_size) / 2;
     let top = if fig.title.is_empty() {
         margin + px(8.0)
     } else {
@@ -1020,7 +1026,7 @@ pub fn draw_heatmap_png(
 
 /// Colour of a value: viridis from `range.0` (0) to `range.1` (1), clamped.
 fn heat_colour(v: f64, range: (f64, f64)) -> RGBColor {
-    let t = (v / 2.0 - range.0 / 2.0) / (range.1 / 2.0 - range.0 / 2.0);
+    let t = frac(v, range.0, range.1);
     ViridisRGB::get_color(if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) })
 }
 
@@ -1053,16 +1059,100 @@ pub(crate) fn fit_size(m: &Metrics, texts: &[&str], size: f64, room: f64) -> f64
     }
 }
 
+/// Draws RGB `pixels`, top row first, as a `size` block with its top-left
+/// corner at `at`.
+pub(crate) fn blit(root: &Area, at: (i32, i32), size: (u32, u32), pixels: Vec<u8>) -> DrawResult {
+    match BitMapElement::with_owned_buffer(at, size, pixels) {
+        Some(bitmap) => root.draw(&bitmap),
+        None => Ok(()),
+    }
+}
+
+/// A colour bar `w` x `h` pixels with its top-left corner at `at`, each row
+/// in `colour(f)`, `f` from 0 on the bottom row to 1 on the top one.
+pub(crate) fn draw_colour_bar(
+    root: &Area,
+    at: (i32, i32),
+    (w, h): (i32, i32),
+    colour: impl Fn(f64) -> [u8; 3],
+) -> DrawResult {
+    let mut pixels = Vec::with_capacity(3 * (w * h).max(0) as usize);
+    for y in 0..h {
+        let c = colour(f64::from(h - 1 - y) / f64::from((h - 1).max(1)));
+        (0..w).for_each(|_| pixels.extend_from_slice(&c));
+    }
+    blit(root, at, (w as u32, h as u32), pixels)
+}
+
+/// Marks `len` long and labels (`size`, `gap` after the mark) of `ticks`
+/// to the right of a colour bar's edge at `x` whose rows are `top..top + h`,
+/// each at `frac(value)` up the bar, 0 on the bottom row and 1 on the top.
+pub(crate) fn draw_bar_ticks(
+    root: &Area,
+    m: &Metrics,
+    ticks: &[(f64, String)],
+    frac: impl Fn(f64) -> f64,
+    (x, top, h): (i32, i32, i32),
+    (len, gap, size): (i32, i32, f64),
+) -> DrawResult {
+    for (v, s) in ticks {
+        let y = top + h - 1 - (frac(*v) * f64::from(h - 1)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(x, y), (x + len, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        let l = Label::new(s, size, Align::Start, Align::Middle, false);
+        draw_label(root, m, &l, (x + len + gap, y))?;
+    }
+    Ok(())
+}
+
+/// `text` read upwards, its top at `at.0` and centred on `at.1`, shrunk
+/// from `size` to at most `room` long (a colour bar's label). An empty text
+/// draws nothing.
+pub(crate) fn draw_upward(
+    root: &Area,
+    m: &Metrics,
+    text: &str,
+    size: f64,
+    room: f64,
+    at: (i32, i32),
+) -> DrawResult {
+    if text.is_empty() {
+        return Ok(());
+    }
+    let size = fit_size(m, &[text], size, room);
+    draw_label(
+        root,
+        m,
+        &Label::new(text, size, Align::Middle, Align::Start, true),
+        at,
+    )
+}
+
+/// A `side` pixel square of `colour` with its top-left corner at `at`, and
+/// `text` (`size`) `gap` to the right of it: a colour bar's key for cells
+/// off the scale.
+pub(crate) fn draw_swatch(
+    root: &Area,
+    m: &Metrics,
+    at: (i32, i32),
+    side: i32,
+    colour: RGBColor,
+    (text, size, gap): (&str, f64, i32),
+) -> DrawResult {
+    let corner = (at.0 + side - 1, at.1 + side - 1);
+    root.draw(&Rectangle::new([at, corner], colour.filled()))?;
+    let l = Label::new(text, size, Align::Start, Align::Middle, false);
+    draw_label(root, m, &l, (at.0 + side + gap, at.1 + side / 2))
+}
+
 fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawResult {
     let sz = move |v: f64| v * scale;
     let px = move |v: f64| (v * scale).round().max(1.0) as i32;
     let label = |text, size, color, along, across, upward| Label {
-        text,
-        size,
         color,
-        along,
-        across,
-        upward,
+        ..Label::new(text, size, along, across, upward)
     };
     let (rows, cols) = (hm.row_labels.len(), hm.column_labels.len());
     root.fill(&WHITE)?;
@@ -1101,10 +1191,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
         hm.value_range.0.min(hm.value_range.1),
         hm.value_range.0.max(hm.value_range.1),
     );
-    let provisional = linear_ticks(lo, hi, 6);
-    let tick_w = m
-        .widest(provisional.iter().map(|t| t.1.as_str()), tick_size)
-        .ceil() as i32;
+    let tick_w = ticks_width(m, &linear_ticks(lo, hi, 6), tick_size);
     let desc_w = if hm.colour_label.is_empty() {
         0
     } else {
@@ -1209,56 +1296,39 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let (bt, bb) = (gy, grid_b);
     let bar_h = (bb - bt).max(1);
     let (v0, v1) = hm.value_range;
-    for y in bt..bb {
-        let t = f64::from(bb - 1 - y) / f64::from((bar_h - 1).max(1));
+    draw_colour_bar(root, (bx, bt), (bar_w, bb - bt), |t| {
         let c = heat_colour(v0 + t * (v1 - v0), (v0, v1));
-        root.draw(&PathElement::new(vec![(bx, y), (bx + bar_w - 1, y)], c))?;
-    }
+        [c.0, c.1, c.2]
+    })?;
     let frame = BLACK.stroke_width(1);
     root.draw(&Rectangle::new([(bx, bt), (bx + bar_w - 1, bb - 1)], frame))?;
     let n_ticks = (f64::from(bar_h) / sz(50.0)).clamp(2.0, 8.0) as usize;
     let ticks = linear_ticks(lo, hi, n_ticks);
     let tx = bx + bar_w - 1;
-    for (v, s) in &ticks {
-        let t = (v / 2.0 - v0 / 2.0) / (v1 / 2.0 - v0 / 2.0);
-        let y = bb - 1 - (t * f64::from(bar_h - 1)).round() as i32;
-        root.draw(&PathElement::new(vec![(tx, y), (tx + tick_len, y)], frame))?;
-        let l = label(s, tick_size, black, Align::Start, Align::Middle, false);
-        draw_label(root, m, &l, (tx + tick_len + tick_gap, y))?;
-    }
-    if !hm.colour_label.is_empty() {
-        // Read upwards beside the tick labels, shrunk to the bar's height.
-        let size = fit_size(m, &[&hm.colour_label], desc_size, f64::from(bar_h));
-        let l = label(
-            &hm.colour_label,
-            size,
-            black,
-            Align::Middle,
-            Align::Start,
-            true,
-        );
-        let x = tx + tick_len + tick_gap + tick_w + gap;
-        draw_label(root, m, &l, (x, (bt + bb) / 2))?;
-    }
-    if any_none {
-        // A "no data" swatch under the bar.
-        let sy = grid_b + gap;
-        let side = bar_w.min(px(16.0));
-        if sy + side < h - margin - note_h {
-            root.draw(&Rectangle::new(
-                [(bx, sy), (bx + side - 1, sy + side - 1)],
-                none_bg.filled(),
-            ))?;
-            let l = label(
-                "no data",
-                tick_size,
-                black,
-                Align::Start,
-                Align::Middle,
-                false,
-            );
-            draw_label(root, m, &l, (bx + side + tick_gap, sy + side / 2))?;
-        }
+    let tick_style = (tick_len, tick_gap, tick_size);
+    draw_bar_ticks(
+        root,
+        m,
+        &ticks,
+        |v| frac(v, v0, v1),
+        (tx, bt, bar_h),
+        tick_style,
+    )?;
+    let x = tx + tick_len + tick_gap + tick_w + gap;
+    let room = f64::from(bar_h);
+    draw_upward(
+        root,
+        m,
+        &hm.colour_label,
+        desc_size,
+        room,
+        (x, (bt + bb) / 2),
+    )?;
+    // A "no data" swatch under the bar.
+    let (sy, side) = (grid_b + gap, bar_w.min(px(16.0)));
+    if any_none && sy + side < h - margin - note_h {
+        let key = ("no data", tick_size, tick_gap);
+        draw_swatch(root, m, (bx, sy), side, none_bg, key)?;
     }
 
     // Title and note.
@@ -1286,7 +1356,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A fresh directory under the system temp dir, removed when dropped.
@@ -1295,7 +1365,7 @@ mod tests {
     }
 
     /// Width and height from the IHDR chunk, after checking the signature.
-    fn png_size(path: &Path) -> (u32, u32) {
+    pub(crate) fn png_size(path: &Path) -> (u32, u32) {
         let b = std::fs::read(path).expect("read png");
         assert!(b.len() > 24, "file too short");
         assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");

@@ -16,8 +16,9 @@
 //! zero). Non-finite values (NaN, +-inf) are drawn in [`NON_FINITE`] magenta,
 //! which viridis does not contain, with a "non-finite" swatch under the bar.
 //!
-//! Text, ticks and errors come from [`crate::plot`] (embedded font, same tick
-//! choice, [`PlotError`]).
+//! Text, ticks, the title, the colour bar's pieces and errors come from
+//! [`crate::plot`] (embedded font, same tick choice, [`PlotError`]), as the
+//! heatmaps there draw them.
 
 use std::path::{Path, PathBuf};
 
@@ -28,7 +29,8 @@ use super::field::Field;
 use super::grid::{Grid2d, State2d};
 use crate::gas::Gas;
 use crate::plot::{
-    check_target, draw_error, draw_label, fit_size, linear_ticks, paint, shortest, Align, Area,
+    blit, check_target, draw_bar_ticks, draw_colour_bar, draw_label, draw_swatch, draw_title,
+    draw_upward, font_for, frac, linear_ticks, min_max, paint, shortest, ticks_width, Align, Area,
     DrawResult, Label, Metrics, PlotError,
 };
 
@@ -65,14 +67,7 @@ impl ColourScale {
     /// `value +- 10 %` (`+- 1` for zero), as [`crate::plot`] pads a constant
     /// axis. `None` when no value is finite.
     pub fn of_values(values: &[f64]) -> Option<Self> {
-        let (lo, hi) =
-            values
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold(None, |acc: Option<(f64, f64)>, &v| match acc {
-                    None => Some((v, v)),
-                    Some((a, b)) => Some((a.min(v), b.max(v))),
-                })?;
+        let (lo, hi) = min_max(values.iter().copied().filter(|v| v.is_finite()))?;
         if lo < hi {
             return Self::new(lo, hi);
         }
@@ -89,7 +84,7 @@ impl ColourScale {
     /// so that a range of `+-f64::MAX` does not overflow.
     #[inline]
     pub fn frac(&self, v: f64) -> f64 {
-        ((v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)).clamp(0.0, 1.0)
+        frac(v, self.lo, self.hi).clamp(0.0, 1.0)
     }
 
     /// Colour of `v`: the nearest of the 256 levels; [`NON_FINITE`] for NaN
@@ -189,13 +184,7 @@ pub fn draw_field_png(
         title,
         colour_label: field.label(),
     };
-    let Some(m) = crate::plot::font() else {
-        return Err(draw_error(
-            path,
-            "the embedded font could not be loaded".into(),
-        ));
-    };
-    let layout = image.layout(m);
+    let layout = image.layout(font_for(path)?);
     check_target(path, layout.width, layout.height)?;
     paint(path, layout.width, layout.height, |root, m, _| {
         image.render(root, m, &layout)
@@ -269,14 +258,6 @@ const TICK_GAP: i32 = 4;
 const BAR_GAP: i32 = 24;
 const BAR_W: i32 = 22;
 
-fn widest(m: &Metrics, ticks: &[(f64, String)], size: f64) -> i32 {
-    ticks
-        .iter()
-        .map(|(_, s)| m.width(s, size))
-        .fold(0.0, f64::max)
-        .ceil() as i32
-}
-
 impl FieldImage<'_> {
     fn layout(&self, m: &Metrics) -> Layout {
         let g = self.grid;
@@ -287,7 +268,7 @@ impl FieldImage<'_> {
         let x_ticks = linear_ticks(g.x_min, g.x_max, n_x);
         let y_ticks = linear_ticks(g.y_min, g.y_max, n_y);
         let bar_ticks = linear_ticks(self.scale.lo, self.scale.hi, n_bar);
-        let bar_tick_w = widest(m, &bar_ticks, TICK_SIZE);
+        let bar_tick_w = ticks_width(m, &bar_ticks, TICK_SIZE);
         let tick_h = TICK_SIZE.ceil() as i32;
         let desc_h = DESC_SIZE.ceil() as i32;
         let title_h = if self.title.is_empty() {
@@ -296,13 +277,13 @@ impl FieldImage<'_> {
             TITLE_SIZE.ceil() as i32 + 14
         };
         let top = MARGIN + title_h;
-        let left = MARGIN + desc_h + 12 + widest(m, &y_ticks, TICK_SIZE) + TICK_GAP + TICK_LEN;
+        let left = MARGIN + desc_h + 12 + ticks_width(m, &y_ticks, TICK_SIZE) + TICK_GAP + TICK_LEN;
         let right = BAR_GAP + BAR_W + TICK_LEN + TICK_GAP + bar_tick_w + GAP + desc_h + MARGIN;
         // Under the plot: ticks, tick labels, the x label, and room for the
         // non-finite swatch beside it.
         let bottom = TICK_LEN + TICK_GAP + tick_h + GAP + desc_h + MARGIN;
         // A last x tick label may stick out past the plot's right edge.
-        let right = right.max(widest(m, &x_ticks, TICK_SIZE) / 2 + MARGIN);
+        let right = right.max(ticks_width(m, &x_ticks, TICK_SIZE) / 2 + MARGIN);
         Layout {
             width: (left + pw as i32 + right) as u32,
             height: (top + ph as i32 + bottom) as u32,
@@ -317,15 +298,7 @@ impl FieldImage<'_> {
     }
 
     fn render(&self, root: &Area, m: &Metrics, l: &Layout) -> DrawResult {
-        let black = RGBColor(0, 0, 0);
-        let label = |text, size, along, across, upward| Label {
-            text,
-            size,
-            color: black,
-            along,
-            across,
-            upward,
-        };
+        let label = Label::new;
         root.fill(&WHITE)?;
         let (pw, ph) = (l.plot.0 as i32, l.plot.1 as i32);
         let (x0, y0) = (l.left, l.top);
@@ -333,17 +306,14 @@ impl FieldImage<'_> {
 
         // The cells.
         let pixels = raster(self.values, self.grid.nx, self.grid.ny, &self.scale, l.plot);
-        if let Some(bitmap) = BitMapElement::with_owned_buffer((x0, y0), l.plot, pixels) {
-            root.draw(&bitmap)?;
-        }
-        let frame = black.stroke_width(1);
+        blit(root, (x0, y0), l.plot, pixels)?;
+        let frame = BLACK.stroke_width(1);
         root.draw(&Rectangle::new([(x0 - 1, y0 - 1), (x1, y1)], frame))?;
 
         // Axes: x ticks below, y ticks to the left, outside the frame.
         let g = self.grid;
         let px_of = |v: f64, lo: f64, hi: f64, n: i32| {
-            let f = (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0);
-            ((f * f64::from(n)).round() as i32).clamp(0, n - 1)
+            ((frac(v, lo, hi) * f64::from(n)).round() as i32).clamp(0, n - 1)
         };
         for (v, s) in &l.x_ticks {
             let x = x0 + px_of(*v, g.x_min, g.x_max, pw);
@@ -368,68 +338,36 @@ impl FieldImage<'_> {
 
         // Colour bar: lo at the bottom, hi at the top, as tall as the plot.
         let bx = x1 + BAR_GAP;
-        let bar_h = ph.max(2);
-        let mut bar = Vec::with_capacity(3 * (BAR_W * bar_h) as usize);
-        for y in 0..bar_h {
-            let f = f64::from(bar_h - 1 - y) / f64::from(bar_h - 1);
-            let c = self
-                .scale
-                .colour(self.scale.lo + f * (self.scale.hi - self.scale.lo));
-            (0..BAR_W).for_each(|_| bar.extend_from_slice(&c));
-        }
-        if let Some(bitmap) =
-            BitMapElement::with_owned_buffer((bx, y0), (BAR_W as u32, bar_h as u32), bar)
-        {
-            root.draw(&bitmap)?;
-        }
+        let (scale, bar_h) = (&self.scale, ph.max(2));
+        draw_colour_bar(root, (bx, y0), (BAR_W, bar_h), |f| {
+            scale.colour(scale.lo + f * (scale.hi - scale.lo))
+        })?;
         root.draw(&Rectangle::new(
             [(bx - 1, y0 - 1), (bx + BAR_W, y0 + bar_h)],
             frame,
         ))?;
         let tx = bx + BAR_W;
-        for (v, s) in &l.bar_ticks {
-            let y = y0 + bar_h - 1 - (self.scale.frac(*v) * f64::from(bar_h - 1)).round() as i32;
-            root.draw(&PathElement::new(vec![(tx, y), (tx + TICK_LEN, y)], frame))?;
-            let t = label(s, TICK_SIZE, Align::Start, Align::Middle, false);
-            draw_label(root, m, &t, (tx + TICK_LEN + TICK_GAP, y))?;
-        }
-        if !self.colour_label.is_empty() {
-            let size = fit_size(m, &[self.colour_label], DESC_SIZE, f64::from(bar_h));
-            let t = label(self.colour_label, size, Align::Middle, Align::Start, true);
-            let x = tx + TICK_LEN + TICK_GAP + l.bar_tick_w + GAP;
-            draw_label(root, m, &t, (x, y0 + bar_h / 2))?;
-        }
+        let tick_style = (TICK_LEN, TICK_GAP, TICK_SIZE);
+        let at = (tx, y0, bar_h);
+        draw_bar_ticks(root, m, &l.bar_ticks, |v| scale.frac(v), at, tick_style)?;
+        let x = tx + TICK_LEN + TICK_GAP + l.bar_tick_w + GAP;
+        let (room, at) = (f64::from(bar_h), (x, y0 + bar_h / 2));
+        draw_upward(root, m, self.colour_label, DESC_SIZE, room, at)?;
         if self.values.iter().any(|v| !v.is_finite()) {
-            // A swatch under the bar.
-            let side = 14;
-            let sy = y1 + GAP;
             let [r, g, b] = NON_FINITE;
-            root.draw(&Rectangle::new(
-                [(bx, sy), (bx + side - 1, sy + side - 1)],
-                RGBColor(r, g, b).filled(),
-            ))?;
-            let t = label("non-finite", TICK_SIZE, Align::Start, Align::Middle, false);
-            draw_label(root, m, &t, (bx + side + TICK_GAP, sy + side / 2))?;
+            let key = ("non-finite", TICK_SIZE, TICK_GAP);
+            draw_swatch(root, m, (bx, y1 + GAP), 14, RGBColor(r, g, b), key)?;
         }
 
         // Title, centred on the plot where it fits.
-        if !self.title.is_empty() {
-            let (w, _) = root.dim_in_pixel();
-            let room = f64::from(w as i32 - 2 * MARGIN);
-            let size = fit_size(m, &[self.title], TITLE_SIZE, room);
-            let half = (m.width(self.title, size) / 2.0).ceil() as i32;
-            let x =
-                ((x0 + x1) / 2).clamp(MARGIN + half, (w as i32 - MARGIN - half).max(MARGIN + half));
-            let t = label(self.title, size, Align::Middle, Align::Start, false);
-            draw_label(root, m, &t, (x, MARGIN))?;
-        }
-        Ok(())
+        draw_title(root, m, self.title, TITLE_SIZE, (x0 + x1) / 2, MARGIN)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plot::tests::png_size;
     use crate::two_d::Primitive2d;
 
     #[test]
@@ -527,12 +465,15 @@ mod tests {
         })
     }
 
-    /// Width and height from a PNG's IHDR chunk.
-    fn png_size(path: &Path) -> (u32, u32) {
-        let b = std::fs::read(path).unwrap();
-        assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n");
-        let be = |o: usize| u32::from_be_bytes(b[o..o + 4].try_into().unwrap());
-        (be(16), be(20))
+    /// The density image of `values` on `grid`.
+    fn rho_image<'a>(grid: &'a Grid2d, values: &'a [f64], title: &'a str) -> FieldImage<'a> {
+        FieldImage {
+            grid,
+            values,
+            scale: ColourScale::of_values(values).unwrap(),
+            title,
+            colour_label: Field::Rho.label(),
+        }
     }
 
     #[test]
@@ -541,13 +482,7 @@ mod tests {
         let grid = Grid2d::new(40, 20, [0.0, 2.0], [0.0, 1.0]);
         let s = state(&grid);
         let values = Field::Rho.values(gas(), &s);
-        let image = FieldImage {
-            grid: &grid,
-            values: &values,
-            scale: ColourScale::of_values(&values).unwrap(),
-            title: "test: density rho, t = 0",
-            colour_label: Field::Rho.label(),
-        };
+        let image = rho_image(&grid, &values, "test: density rho, t = 0");
         let m = crate::plot::font().unwrap();
         let l = image.layout(m);
         assert_eq!(l.plot, (600, 300)); // 2:1, 15 x 15 pixels per cell
@@ -599,13 +534,7 @@ mod tests {
         // The plot is 600 x 300 (20 x 20 pixels per cell), plus the frame.
         let values = Field::Rho.values(gas(), &s);
         let title = field_title("test", Field::Rho, 0.25);
-        let image = FieldImage {
-            grid: &grid,
-            values: &values,
-            scale: ColourScale::of_values(&values).unwrap(),
-            title: &title,
-            colour_label: Field::Rho.label(),
-        };
+        let image = rho_image(&grid, &values, &title);
         let l = image.layout(crate::plot::font().unwrap());
         assert_eq!(l.plot, (600, 300));
         assert_eq!(png_size(&files[0]), (l.width, l.height));
