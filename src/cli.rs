@@ -166,14 +166,8 @@ pub struct QuirkArgs {
 /// Flags of `kfvs study vortex`.
 #[derive(Debug, Args)]
 pub struct VortexArgs {
-    #[arg(long, default_value = "all", help = FluxName::help("Fluxes (comma list or all)"))]
-    pub flux: String,
-    /// Orders: 1, 2 or 1,2.
-    #[arg(long, default_value = "1,2")]
-    pub order: String,
-    /// Limiter at second order.
-    #[arg(long, default_value = "van-leer")]
-    pub limiter: LimiterName,
+    #[command(flatten)]
+    pub common: StudyArgs,
     /// Cells per side of the n x n grids, comma-separated (at least two).
     #[arg(long, default_value = "32,64,128", value_delimiter = ',', value_parser = parse_ladder)]
     pub ladder: Vec<usize>,
@@ -191,9 +185,6 @@ pub struct VortexArgs {
     /// Timed repeats per point; the median wall time is used.
     #[arg(long, default_value_t = 3)]
     pub repeats: usize,
-    /// Output folder (default out/study-vortex).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
 }
 
 /// Flags every study takes.
@@ -663,7 +654,7 @@ fn run_study(
             progress,
         ),
         StudyCommand::Vortex(a) => command::vortex_study(
-            &study_common(&a.flux, &a.order, a.limiter, &a.out, "vortex")?,
+            &a.common.common("vortex")?,
             &command::VortexArgs {
                 ladder: a.ladder,
                 t_end: a.t_end,
