@@ -11,7 +11,6 @@ use crate::driver;
 use crate::error::KfvsError;
 use crate::flux::FluxName;
 use crate::particles::{Mode, Sampling, Shape};
-use crate::scene2d;
 use crate::scheme::{LimiterName, Order};
 use crate::study::command::{self, Common};
 use crate::study::scenario::STABILITY_CASES;
@@ -556,48 +555,30 @@ fn no_output(e: KfvsError) -> (KfvsError, Outcome) {
     )
 }
 
+/// Run a scene of either dimension: its table and `wrote <out>` on stdout; a
+/// run that stopped on a non-physical state is an error (exit 3) after its
+/// outputs.
 fn solve(scene: Scene) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
-    match scene {
-        Scene::Line(cfg) => {
-            let warnings = config::warnings(&cfg);
-            let report = driver::execute(&cfg).map(|r| (r.table(), r.failures()));
-            finish(report, &cfg.out, warnings)
-        }
+    let (report, out, warnings) = match &scene {
+        Scene::Line(cfg) => (driver::execute(cfg), &cfg.out, config::warnings(cfg)),
         Scene::Plane(scene) => {
-            let warnings = if scene.numerics.cfl > 1.0 {
-                vec![format!(
-                    "cfl = {} is above 1, the bound of the unsplit 2D update (see README): expect blow-up",
-                    scene.numerics.cfl
-                )]
-            } else {
-                vec![]
-            };
-            let report = scene2d::execute(&scene).map(|r| (r.table(), r.failures()));
-            finish(report, &scene.out, warnings)
-        }
-    }
-}
-
-/// The outcome of a run command from its table and failures: a run that
-/// stopped on a non-physical state is an error (exit 3) after its outputs.
-fn finish(
-    report: crate::error::Result<(String, Vec<String>)>,
-    out: &std::path::Path,
-    warnings: Vec<String>,
-) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
-    let (table, failures) = match report {
-        Ok(r) => r,
-        Err(e) => {
-            return Err((
-                e,
-                Outcome {
-                    stdout: String::new(),
-                    warnings,
-                },
-            ))
+            let cfl = scene.numerics.cfl;
+            let warning = format!(
+                "cfl = {cfl} is above 1, the bound of the unsplit 2D update (see README): expect blow-up"
+            );
+            let warnings = (cfl > 1.0).then_some(warning).into_iter().collect();
+            (driver::execute(scene), &scene.out, warnings)
         }
     };
-    let stdout = table + &format!("wrote {}\n", out.display());
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => {
+            let stdout = String::new();
+            return Err((e, Outcome { stdout, warnings }));
+        }
+    };
+    let failures = report.failures();
+    let stdout = report.table + &format!("wrote {}\n", out.display());
     let outcome = Outcome { stdout, warnings };
     if failures.is_empty() {
         Ok(outcome)

@@ -34,7 +34,6 @@ pub mod output;
 pub mod particles;
 pub mod plot;
 pub mod riemann;
-pub mod scene2d;
 pub mod scheme;
 pub mod simd;
 pub mod solver;

@@ -1,15 +1,15 @@
-//! Files a run writes: per-flux and exact CSV profiles, the three figures,
-//! `summary.json` (one [`RunSummary`] per method, the same record in 1D and
-//! 2D) and the effective `config.toml`.
+//! Files a run writes in every dimension: the output folder, `summary.json`
+//! (one [`RunSummary`] per method, the same record in 1D and 2D), the
+//! effective `config.toml`, CSV files ([`write_csv`]: 1D profiles here, 2D
+//! line cuts in [`crate::two_d::output`]); and the 1D figures.
 //!
-//! CSV columns: `x,rho,u,p,T,mom,e_total` (one row per cell centre; `T = p/rho`).
+//! Profile CSV columns: `x,rho,u,p,T,mom,e_total` (one row per cell centre; `T = p/rho`).
 
 use std::path::Path;
 
 use serde::Serialize;
 
 use crate::analysis::L1Errors;
-use crate::config::RunConfig;
 use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
 use crate::plot::{draw_png, Figure, Series, Style};
@@ -28,8 +28,22 @@ pub fn prepare_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Write a profile as CSV.
+/// Write a profile as CSV ([`CSV_HEADER`]).
 pub fn write_profile(path: &Path, gas: Gas, x: &[f64], cells: &[Primitive]) -> Result<()> {
+    let rows = x.iter().zip(cells).map(|(x, c)| {
+        let u = gas.conserved(c);
+        [*x, c.rho, c.u, c.p, c.temperature(), u.mom, u.e_total]
+    });
+    write_csv(path, &CSV_HEADER, rows)
+}
+
+/// Write a CSV file of `header` and `rows`, every value as `{:.15e}`: the
+/// 1D profiles and the 2D line cuts.
+pub fn write_csv<R: AsRef<[f64]>>(
+    path: &Path,
+    header: &[&str],
+    rows: impl Iterator<Item = R>,
+) -> Result<()> {
     let io = |e: csv::Error| {
         let source = match e.into_kind() {
             csv::ErrorKind::Io(e) => e,
@@ -38,11 +52,9 @@ pub fn write_profile(path: &Path, gas: Gas, x: &[f64], cells: &[Primitive]) -> R
         KfvsError::io("write", path, source)
     };
     let mut w = csv::Writer::from_path(path).map_err(io)?;
-    w.write_record(CSV_HEADER).map_err(io)?;
-    for (x, c) in x.iter().zip(cells) {
-        let u = gas.conserved(c);
-        let row = [*x, c.rho, c.u, c.p, c.temperature(), u.mom, u.e_total];
-        w.write_record(row.iter().map(|v| format!("{v:.15e}")))
+    w.write_record(header).map_err(io)?;
+    for row in rows {
+        w.write_record(row.as_ref().iter().map(|v| format!("{v:.15e}")))
             .map_err(io)?;
     }
     w.flush().map_err(|e| KfvsError::io("write", path, e))
@@ -161,16 +173,20 @@ impl RunSummary {
     }
 }
 
+/// `summary.json`: the version, the effective configuration (a 1D
+/// [`crate::config::RunConfig`] or a 2D [`crate::config::Scene2d`]) and one record per method.
 #[derive(Debug, Clone, Serialize)]
-pub struct Summary<'a> {
+pub struct Summary<'a, C> {
     pub kfvs_version: &'static str,
-    pub config: &'a RunConfig,
-    /// Whether the exact solution is a valid reference at `t_end`.
-    pub exact_is_reference: bool,
-    pub runs: Vec<RunSummary>,
+    pub config: &'a C,
+    /// 1D: whether the exact solution is a valid reference at `t_end`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_is_reference: Option<bool>,
+    pub runs: &'a [RunSummary],
 }
 
-pub fn write_summary(path: &Path, summary: &Summary<'_>) -> Result<()> {
+/// Write `summary` as pretty JSON with a final newline.
+pub fn write_summary<C: Serialize>(path: &Path, summary: &Summary<'_, C>) -> Result<()> {
     let text = serde_json::to_string_pretty(summary)
         .map_err(|e| KfvsError::io("write", path, e.into()))?;
     write_text(path, &(text + "\n"))
@@ -179,20 +195,14 @@ pub fn write_summary(path: &Path, summary: &Summary<'_>) -> Result<()> {
 /// A quantity of the figures: file stem, axis label, and how to get it.
 type Quantity = (&'static str, &'static str, fn(&Primitive) -> f64);
 
-/// One numerical profile for the figures.
-pub struct Profile<'a> {
-    pub label: &'a str,
-    pub cells: &'a [Primitive],
-}
-
-/// `density.png`, `velocity.png`, `temperature.png`: every profile (with
-/// markers on coarse grids) over the exact solution (a finely sampled line),
-/// as the seed's figures 3.1-3.3.
+/// `density.png`, `velocity.png`, `temperature.png`: every profile `(legend,
+/// cells)` (with markers on coarse grids) over the exact solution (a finely
+/// sampled line), as the seed's figures 3.1-3.3.
 pub fn write_figures(
     dir: &Path,
     title: &str,
     x: &[f64],
-    profiles: &[Profile<'_>],
+    profiles: &[(String, Vec<Primitive>)],
     exact_x: &[f64],
     exact: Option<&[Primitive]>,
     markers: bool,
@@ -208,7 +218,7 @@ pub fn write_figures(
             .unwrap_or_default();
         let ys: Vec<Vec<f64>> = profiles
             .iter()
-            .map(|p| p.cells.iter().map(get).collect())
+            .map(|(_, cells)| cells.iter().map(get).collect())
             .collect();
         let mut series = Vec::new();
         if exact.is_some() {
@@ -219,9 +229,9 @@ pub fn write_figures(
                 style: Style::Line,
             });
         }
-        for (p, y) in profiles.iter().zip(&ys) {
+        for ((label, _), y) in profiles.iter().zip(&ys) {
             series.push(Series {
-                label: p.label.to_string(),
+                label: label.clone(),
                 x,
                 y,
                 style: if markers {

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use kfvs::config::{self, Layer, Scene};
-use kfvs::scene2d;
+use kfvs::driver;
 
 fn scenes_2d() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("runs");
@@ -51,7 +51,7 @@ fn every_2d_scene_runs_stays_positive_and_writes_its_files() {
         else {
             panic!("{}: a 2D scene", scene.display());
         };
-        let report = scene2d::execute(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
+        let report = driver::execute(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
         assert!(
             report.failures().is_empty(),
             "{}: {:?}",

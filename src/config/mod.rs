@@ -27,6 +27,7 @@ use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::particles::{self, Mode, ParticleParams, Sampling, Shape};
 use crate::scheme::{LimiterName, Order};
+use crate::time_loop::RunParams;
 use crate::two_d::field::Field;
 use crate::two_d::regions::{Region, StateSpec};
 
@@ -290,6 +291,23 @@ impl Numerics {
             .iter()
             .filter_map(|&o| Order::from_number(o))
             .collect()
+    }
+
+    /// The time loop's parameters of one method (`flux` at `order`) of a
+    /// scene that ends at `t_end` with `boundaries`.
+    pub fn params<B>(
+        &self,
+        flux: FluxName,
+        order: Order,
+        t_end: f64,
+        boundaries: B,
+    ) -> RunParams<B> {
+        RunParams {
+            order,
+            limiter: self.limiter,
+            threads: self.threads,
+            ..RunParams::new(flux, self.cfl, t_end, boundaries)
+        }
     }
 }
 

@@ -16,7 +16,7 @@ use crate::particles::sampling::PointTables;
 use crate::particles::step::{self, Edge, Frame, Measured, Space, Target};
 use crate::particles::{CellKinds, ParticleParams, ParticleStats};
 use crate::simd::Variant;
-use crate::time_loop::{Mesh, NonPhysical, RunParams, RunResult};
+use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams, RunResult};
 
 /// A finished particle or hybrid run.
 #[derive(Debug, Clone)]
@@ -56,6 +56,19 @@ pub fn run_particles(
     particles: &ParticleParams,
     kinds: &CellKinds,
 ) -> Result<ParticleRun> {
+    run_particles_observed(gas, grid, initial, params, particles, kinds, None)
+}
+
+/// [`run_particles`] with progress handed to `observer` (a line has no snapshots).
+pub fn run_particles_observed(
+    gas: Gas,
+    grid: Grid,
+    initial: &[Primitive],
+    params: &RunParams<Boundaries>,
+    particles: &ParticleParams,
+    kinds: &CellKinds,
+    observer: Option<Observer<'_, State>>,
+) -> Result<ParticleRun> {
     if particles.ppc < 1 {
         return Err(KfvsError::invalid("ppc", particles.ppc, "at least 1"));
     }
@@ -67,15 +80,16 @@ pub fn run_particles(
             format!("one per cell of the grid's {}", grid.n),
         ));
     }
-    struct Particles<'a> {
+    struct Particles<'a, 'o> {
         gas: Gas,
         grid: Grid,
         initial: &'a [Primitive],
         params: &'a RunParams<Boundaries>,
         particles: &'a ParticleParams,
         kinds: &'a CellKinds,
+        observer: Option<Observer<'o, State>>,
     }
-    impl FluxVisitor for Particles<'_> {
+    impl FluxVisitor for Particles<'_, '_> {
         type Output = Result<ParticleRun>;
         fn splitting<S: Splitting>(self) -> Self::Output {
             let line = Line::new::<S>(
@@ -86,8 +100,9 @@ pub fn run_particles(
                 self.kinds,
             );
             let initial = State::from_primitive(self.gas, self.initial);
+            let (variant, observer) = (Variant::detect(), self.observer);
             let (result, stats) =
-                step::run::<S, _, _>(&line, initial, self.params, None, None, Variant::detect())?;
+                step::run::<S, _, _>(&line, initial, self.params, None, observer, variant)?;
             Ok(ParticleRun { result, stats })
         }
         fn interface<F: InterfaceFlux>(self) -> Self::Output {
@@ -102,6 +117,7 @@ pub fn run_particles(
             params,
             particles,
             kinds,
+            observer,
         })
     })
 }

@@ -66,7 +66,7 @@ pub mod study;
 #[cfg(test)]
 mod plane_tests;
 
-pub use line::{run_particles, ParticleRun};
+pub use line::{run_particles, run_particles_observed, ParticleRun};
 pub use plane::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
 pub use sampling::Sampling;
 

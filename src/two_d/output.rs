@@ -220,19 +220,10 @@ pub fn write_line_cut(
 ) -> Result<()> {
     check_shape(grid, state)?;
     let line = line_cut(grid, cut)?;
-    let io = |e: csv::Error| {
-        let source = match e.into_kind() {
-            csv::ErrorKind::Io(e) => e,
-            other => std::io::Error::other(format!("{other:?}")),
-        };
-        KfvsError::io("write", path, source)
-    };
-    let mut w = csv::Writer::from_path(path).map_err(io)?;
-    w.write_record(CUT_HEADER).map_err(io)?;
-    for (k, &(i, j)) in line.cells.iter().enumerate() {
+    let rows = line.cells.iter().enumerate().map(|(k, &(i, j))| {
         let c = state.get(i, j);
         let p = c.primitive(gas);
-        let row = [
+        [
             line.s[k],
             line.x[k],
             line.y[k],
@@ -242,11 +233,9 @@ pub fn write_line_cut(
             p.p,
             temperature(gas, &c),
             mach(gas, &c),
-        ];
-        w.write_record(row.iter().map(|v| format!("{v:.15e}")))
-            .map_err(io)?;
-    }
-    w.flush().map_err(|e| KfvsError::io("write", path, e))
+        ]
+    });
+    crate::output::write_csv(path, &CUT_HEADER, rows)
 }
 
 /// Names and components of the VTK cell arrays, in file order.
@@ -365,12 +354,13 @@ fn block(
 /// Write a ParaView collection (`.pvd`) listing the snapshots `(t, file)` of
 /// a series, `file` relative to the `.pvd`'s folder; ParaView then plays
 /// them as one time series.
-pub fn write_pvd(path: &Path, snapshots: &[(f64, &str)]) -> Result<()> {
+pub fn write_pvd<S: AsRef<str>>(path: &Path, snapshots: &[(f64, S)]) -> Result<()> {
     let mut text = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <Collection>\n",
     );
     for (t, file) in snapshots {
         let file = file
+            .as_ref()
             .replace('&', "&amp;")
             .replace('"', "&quot;")
             .replace('<', "&lt;");
@@ -380,7 +370,7 @@ pub fn write_pvd(path: &Path, snapshots: &[(f64, &str)]) -> Result<()> {
         ));
     }
     text.push_str("  </Collection>\n</VTKFile>\n");
-    std::fs::write(path, text).map_err(|e| KfvsError::io("write", path, e))
+    crate::output::write_text(path, &text)
 }
 
 #[cfg(test)]

@@ -1,0 +1,225 @@
+//! The 1D part of the driver ([`super::Driven`] for a [`RunConfig`]): the
+//! exact solution (the reference of the L1 errors when no wave reached a
+//! non-transmissive end by `t_end`), the CSV profiles `<method>.csv` and
+//! `exact.csv`, the particle or hybrid twin of each first-order kinetic
+//! method, the figures `density.png`, `velocity.png`, `temperature.png`, and
+//! the table of L1 errors.
+
+use std::path::Path;
+
+use super::{Driven, Progress};
+use crate::analysis::{l1_errors, L1Errors};
+use crate::boundary::Side;
+use crate::config::RunConfig;
+use crate::error::{KfvsError, Result};
+use crate::flux::FluxName;
+use crate::gas::{Gas, Primitive};
+use crate::grid::{Grid, State};
+use crate::output::{self, RunSummary, TotalsChange};
+use crate::particles::{self, CellKinds, Mode};
+use crate::riemann::ExactRiemann;
+use crate::scheme::Order;
+use crate::solver::run_observed;
+
+/// The name of a method in file names, tables and CSV: the flux at first
+/// order, `<flux>-o2` at second order.
+pub fn method_label(flux: FluxName, order: Order) -> String {
+    match order {
+        Order::First => flux.to_string(),
+        Order::Second => format!("{flux}-o2"),
+    }
+}
+
+/// What the methods of a 1D scene share.
+pub struct Line {
+    gas: Gas,
+    grid: Grid,
+    x: Vec<f64>,
+    initial: Vec<Primitive>,
+    exact: ExactRiemann,
+    exact_cells: Vec<Primitive>,
+    exact_is_reference: bool,
+    /// Every profile run so far, with its legend, for the figures.
+    drawn: Vec<(String, Vec<Primitive>)>,
+}
+
+impl Driven for RunConfig {
+    type Setup = Line;
+
+    fn out(&self) -> &Path {
+        &self.out
+    }
+
+    fn config_toml(&self) -> String {
+        self.to_toml()
+    }
+
+    fn setup(&self) -> Result<Line> {
+        let problem = self.problem();
+        let gas = Gas::new(problem.gamma);
+        let grid = Grid::new(self.n, problem.domain[0], problem.domain[1]);
+        let x = grid.centres();
+        let initial = problem.initial_cells(&grid);
+        let exact = ExactRiemann::new(gas, problem.left, problem.right).map_err(|e| {
+            KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string())
+        })?;
+        let exact_cells = exact.sample_at(&x, problem.x0, problem.t_end);
+        let boundaries = self.boundaries();
+        let (s_min, s_max) = exact.wave_speeds();
+        let inside = problem.x0 + s_min * problem.t_end >= grid.x_min
+            && problem.x0 + s_max * problem.t_end <= grid.x_max;
+        let transmissive =
+            boundaries.left == Side::Transmissive && boundaries.right == Side::Transmissive;
+        Ok(Line {
+            gas,
+            grid,
+            x,
+            initial,
+            exact,
+            exact_cells,
+            exact_is_reference: inside || transmissive,
+            drawn: Vec::new(),
+        })
+    }
+
+    fn methods(&self) -> Vec<(FluxName, Order)> {
+        let orders = self.numerics.orders();
+        orders
+            .into_iter()
+            .flat_map(|o| self.numerics.flux.iter().map(move |&f| (f, o)))
+            .collect()
+    }
+
+    fn run_method(&self, l: &mut Line, flux: FluxName, order: Order) -> Result<Vec<RunSummary>> {
+        let (gas, grid, initial) = (l.gas, l.grid, &l.initial);
+        let n = &self.numerics;
+        let params = n.params(flux, order, self.t_end, self.boundaries());
+        let start_totals = State::from_primitive(gas, initial).totals(grid.dx);
+        let method = method_label(flux, order);
+        let result = Progress::around(&method, self.t_end, grid.n, |o| {
+            run_observed(gas, grid, initial, &params, None, Some(o))
+        })?;
+        let cells = result.primitives();
+        output::write_profile(&self.out.join(format!("{method}.csv")), gas, &l.x, &cells)?;
+        let legend = match order {
+            Order::First => flux.to_string(),
+            Order::Second => format!("{flux} (2nd order, {})", n.limiter),
+        };
+        let mut variants = vec![(method, legend, result, cells, None)];
+        // The particle form is the first-order kinetic scheme's twin: particle
+        // cells only when the scene asks for them.
+        let twin = self.has_particles() && flux.is_kinetic() && order == Order::First;
+        let kinds = match n.mode {
+            Mode::Particles => CellKinds::all(grid.n, twin),
+            Mode::Fv => CellKinds::from_regions(&grid, &self.particle_regions),
+        };
+        if twin && kinds.count() > 0 {
+            let label = match n.mode {
+                Mode::Particles => "particles",
+                Mode::Fv => "hybrid",
+            };
+            let method = format!("{flux}-{label}");
+            let p = Progress::around(&method, self.t_end, grid.n, |o| {
+                let pp = &n.particles;
+                particles::run_particles_observed(gas, grid, initial, &params, pp, &kinds, Some(o))
+            })?;
+            let cells = p.primitives();
+            output::write_profile(&self.out.join(format!("{method}.csv")), gas, &l.x, &cells)?;
+            let legend = format!("{flux} ({label})");
+            variants.push((method, legend, p.result, cells, Some(p.stats)));
+        }
+        let mut runs = Vec::new();
+        for (method, label, result, cells, particle_stats) in variants {
+            let change = result.state.totals(grid.dx) - start_totals;
+            let change = TotalsChange {
+                mass: change.rho,
+                momentum: vec![change.mom],
+                energy: change.e_total,
+            };
+            let min = cells
+                .iter()
+                .fold([f64::INFINITY; 2], |m, w| [m[0].min(w.rho), m[1].min(w.p)]);
+            let mut summary = RunSummary::of(
+                method,
+                n.limiter,
+                &result,
+                grid.n,
+                result.wall_seconds,
+                min,
+                change,
+            );
+            summary.l1 = (l.exact_is_reference && result.failure.is_none())
+                .then(|| l1_errors(grid.dx, &cells, &l.exact_cells));
+            summary.particles = particle_stats;
+            runs.push(summary);
+            let label = match result.failure {
+                None => label,
+                Some(_) => format!("{label} (failed at t = {:.4})", result.t),
+            };
+            l.drawn.push((label, cells));
+        }
+        Ok(runs)
+    }
+
+    /// `exact.csv` and the three figures: every profile over the exact
+    /// solution (when it is the reference), drawn finely enough to show its
+    /// discontinuities sharply.
+    fn finish(&self, l: &Line) -> Result<()> {
+        output::write_profile(&self.out.join("exact.csv"), l.gas, &l.x, &l.exact_cells)?;
+        let fine = Grid::new(2000.max(2 * self.n).min(20_000), l.grid.x_min, l.grid.x_max);
+        let exact_x = fine.centres();
+        let exact_fine = l.exact.sample_at(&exact_x, self.x0, self.t_end);
+        let case = self.case.as_deref().unwrap_or("custom");
+        output::write_figures(
+            &self.out,
+            &format!("{case}, n = {}, t = {}", self.n, self.t_end),
+            &l.x,
+            &l.drawn,
+            &exact_x,
+            l.exact_is_reference.then_some(exact_fine.as_slice()),
+            self.n <= 200,
+        )
+    }
+
+    fn exact_is_reference(l: &Line) -> Option<bool> {
+        Some(l.exact_is_reference)
+    }
+
+    /// The table of L1 errors per method.
+    fn table(&self, l: &Line, runs: &[RunSummary]) -> String {
+        let mut s = format!(
+            "{} n = {} cfl = {} t_end = {} gamma = {}  (L1 = sum dx |q - q_exact|)\n",
+            self.case.as_deref().unwrap_or("custom problem"),
+            self.n,
+            self.numerics.cfl,
+            self.t_end,
+            self.gamma
+        );
+        s += &format!(
+            "{:<22} {:>7} {:>10} {:>12} {:>12} {:>12} {:>12}  status\n",
+            "method", "steps", "wall_ms", "L1_rho", "L1_u", "L1_p", "L1_T"
+        );
+        for r in runs {
+            let e = |f: fn(&L1Errors) -> f64| {
+                r.l1.as_ref()
+                    .map(|l| format!("{:>12.5e}", f(l)))
+                    .unwrap_or(format!("{:>12}", "-"))
+            };
+            s += &format!(
+                "{:<22} {:>7} {:>10.2} {} {} {} {}  {}\n",
+                r.method,
+                r.steps,
+                r.wall_seconds * 1e3,
+                e(|l| l.rho),
+                e(|l| l.u),
+                e(|l| l.p),
+                e(|l| l.t),
+                r.status
+            );
+        }
+        if !l.exact_is_reference {
+            s += "(no errors: a wave reached a non-transmissive boundary before t_end, so the exact solution of the Riemann problem is no reference)\n";
+        }
+        s
+    }
+}

@@ -1,0 +1,202 @@
+//! The 2D part of the driver ([`super::Driven`] for a [`Scene2d`]): per
+//! method, snapshots every `every` in time (VTK and cuts in `snapshots/`, with
+//! a ParaView series `snapshots/<method>.pvd` rewritten at each), and at the
+//! end the VTK file, the line cuts and the PNG images; the table of
+//! throughput, minima and mass change.
+
+use std::path::Path;
+use std::time::Instant;
+
+use super::{method_label, Driven, Progress};
+use crate::config::Scene2d;
+use crate::error::Result;
+use crate::flux::FluxName;
+use crate::gas::Gas;
+use crate::output::{prepare_dir, RunSummary, TotalsChange};
+use crate::particles::{CellKinds, Mode};
+use crate::scheme::Order;
+use crate::time_loop::Event;
+use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
+use crate::two_d::{image, run2d_observed, run_particles2d_observed};
+use crate::two_d::{Field, Grid2d, ParticleParams2d, State2d};
+
+impl Driven for Scene2d {
+    /// The gas and the grid.
+    type Setup = (Gas, Grid2d);
+
+    fn out(&self) -> &Path {
+        &self.out
+    }
+
+    fn config_toml(&self) -> String {
+        self.to_toml()
+    }
+
+    fn setup(&self) -> Result<(Gas, Grid2d)> {
+        let grid = Grid2d::new(self.nx, self.ny, self.x_range, self.y_range);
+        Ok((Gas::new(self.gamma), grid))
+    }
+
+    fn methods(&self) -> Vec<(FluxName, Order)> {
+        let orders = self.numerics.orders();
+        let flux = self.numerics.flux.iter();
+        flux.flat_map(|&f| orders.iter().map(move |&o| (f, o)))
+            .collect()
+    }
+
+    /// Run one method from the scene's initial state and write its files.
+    fn run_method(
+        &self,
+        &mut (gas, grid): &mut (Gas, Grid2d),
+        flux: FluxName,
+        order: Order,
+    ) -> Result<Vec<RunSummary>> {
+        let (initial, n) = (self.initial_state(gas, &grid)?, &self.numerics);
+        // Named as in 1D: a hybrid is particle regions in an fv scene.
+        let method = match n.mode {
+            Mode::Particles => format!("{flux}-particles"),
+            Mode::Fv if !self.particle_regions.is_empty() => format!("{flux}-hybrid"),
+            Mode::Fv => method_label(flux, order),
+        };
+        let totals0 = initial.totals(grid.dx, grid.dy);
+        let snapshot_dir = self.out.join("snapshots");
+        if self.every.is_some() {
+            prepare_dir(&snapshot_dir)?;
+        }
+        let mut snapshots = Vec::new();
+        let mut vti_files: Vec<(f64, String)> = Vec::new();
+        let mut progress = Progress::new(&method, self.t_end, grid.nx * grid.ny);
+        let params = n.params(flux, order, self.t_end, self.boundaries);
+        let mut on_event = |e: Event<'_, State2d>| -> Result<()> {
+            progress.observe(&e);
+            if let Event::Snapshot { index, t, state } = e {
+                let stem = format!("{method}-{index:04}");
+                write_state(self, &snapshot_dir, &stem, gas, &grid, state, t)?;
+                snapshots.push(t);
+                if self.vtk {
+                    // The series so far, so that ParaView can play a run that
+                    // was stopped.
+                    vti_files.push((t, format!("{stem}.vti")));
+                    write_pvd(&snapshot_dir.join(format!("{method}.pvd")), &vti_files)?;
+                }
+            }
+            Ok(())
+        };
+        let start = Instant::now();
+        let kinds = match n.mode {
+            Mode::Fv => CellKinds::from_rectangles(&grid, &self.particle_regions),
+            Mode::Particles => CellKinds::all(grid.nx * grid.ny, true),
+        };
+        // Without a particle cell the run is the finite-volume solver itself.
+        let (result, particle_stats) = if kinds.count() == 0 {
+            let r = run2d_observed(gas, grid, initial, &params, self.every, &mut on_event)?;
+            (r, None)
+        } else {
+            let p = run_particles2d_observed(
+                gas,
+                grid,
+                initial,
+                &ParticleParams2d::from_parts(&params, &n.particles),
+                &kinds,
+                self.every,
+                &mut on_event,
+            )?;
+            (p.result, Some(p.stats))
+        };
+        progress.finish();
+        let wall = start.elapsed().as_secs_f64();
+        let state = &result.state;
+        write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
+        for &field in &self.images {
+            let title = image::field_title(
+                &format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny),
+                field,
+                result.t,
+            );
+            image::draw_field_png(
+                &self.out.join(format!("{method}-{}.png", field.name())),
+                gas,
+                &grid,
+                state,
+                field,
+                &title,
+            )?;
+        }
+        let totals = state.totals(grid.dx, grid.dy);
+        let min = [Field::Rho, Field::P].map(|f| {
+            f.values(gas, state)
+                .into_iter()
+                .fold(f64::INFINITY, f64::min)
+        });
+        let change = TotalsChange {
+            mass: totals.rho - totals0.rho,
+            momentum: vec![totals.mom_x - totals0.mom_x, totals.mom_y - totals0.mom_y],
+            energy: totals.e_total - totals0.e_total,
+        };
+        let mut summary = RunSummary::of(
+            method,
+            n.limiter,
+            &result,
+            grid.nx * grid.ny,
+            wall,
+            min,
+            change,
+        );
+        summary.snapshots = snapshots;
+        summary.particles = particle_stats;
+        Ok(vec![summary])
+    }
+
+    /// The table of throughput, minima and mass change per method.
+    fn table(&self, _: &(Gas, Grid2d), runs: &[RunSummary]) -> String {
+        let mut t = format!(
+            "{} {} x {} cfl = {} t_end = {} gamma = {}\n",
+            self.case_name(),
+            self.nx,
+            self.ny,
+            self.numerics.cfl,
+            self.t_end,
+            self.gamma
+        );
+        t += &format!(
+            "{:<26} {:>7} {:>10} {:>12} {:>12} {:>12} {:>12}  status\n",
+            "method", "steps", "wall_ms", "cells_per_s", "min_rho", "min_p", "d_mass"
+        );
+        for r in runs {
+            t += &format!(
+                "{:<26} {:>7} {:>10.1} {:>12.4e} {:>12.5e} {:>12.5e} {:>12.3e}  {}\n",
+                r.method,
+                r.steps,
+                r.wall_seconds * 1e3,
+                r.cells_per_s,
+                r.min_rho,
+                r.min_p,
+                r.totals_change.mass,
+                r.failure.as_ref().map_or(&r.status, |f| &f.message)
+            );
+        }
+        t
+    }
+}
+
+/// Write the state files of one method at one time: VTK and the cuts into
+/// `dir`, named `<stem>.vti` and `<stem>-cut-<cut>.csv`.
+fn write_state(
+    scene: &Scene2d,
+    dir: &Path,
+    stem: &str,
+    gas: Gas,
+    grid: &Grid2d,
+    state: &State2d,
+    t: f64,
+) -> Result<()> {
+    if scene.vtk {
+        write_vti(&dir.join(format!("{stem}.vti")), gas, grid, state, t)?;
+    }
+    for spec in &scene.cuts {
+        let cut: Cut = spec.parse()?;
+        let path = dir.join(format!("{stem}-{}.csv", cut.file_stem()));
+        write_line_cut(&path, gas, grid, state, cut)?;
+    }
+    Ok(())
+}
