@@ -12,7 +12,8 @@
 //!   [`solver`] (the lane scheme as a stepper of the time loop);
 //! - [`cases`] (built-in problems), [`analysis`] (errors, orders);
 //! - [`config`] (layered TOML/CLI configuration), [`output`] and [`plot`]
-//!   (CSV, JSON, PNG), [`driver`] (a configured run end to end);
+//!   (CSV, JSON, PNG), [`driver`] (a configured scene of either dimension
+//!   end to end);
 //! - [`study`]: convergence orders, work-precision, stability maps;
 //! - [`two_d`]: 2D Cartesian grids (kinetic splittings and Godunov, first and
 //!   second order), the same face flux code normal to each family of faces;
