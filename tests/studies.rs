@@ -152,9 +152,10 @@ fn study_bad_input_exits_2() {
             "exact solution",
         ),
         (&["riemann", "--order", "3"], "valid orders are 1 and 2"),
+        // Typed by clap: the value and the valid ones are named.
         (
             &["riemann", "--order", "2", "--limiter", "smooth"],
-            "valid limiters",
+            "'smooth' for '--limiter <LIMITER>'\n  [possible values: minmod, van-leer",
         ),
     ];
     for (args, word) in cases {
