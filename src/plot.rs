@@ -616,13 +616,16 @@ pub(crate) fn draw_label(root: &Area, m: &Metrics, l: &Label, at: (i32, i32)) ->
 
 /// Draws a black title with its top at `margin`, centred on `mid_x` but
 /// kept inside the image if it can be; one too wide for the image is
-/// shrunk, down to half of `size`, and starts at the left margin if it is
-/// still too wide. An empty title draws nothing.
+/// shrunk, down to `smallest`, and starts at the left margin if it is
+/// still too wide (a 2D image passes 0: its title always fits, however
+/// small, so that the end time it states is never cut off). An empty title
+/// draws nothing.
 pub(crate) fn draw_title(
     root: &Area,
     m: &Metrics,
     title: &str,
     size: f64,
+    smallest: f64,
     mid_x: i32,
     margin: i32,
 ) -> DrawResult {
@@ -631,7 +634,7 @@ pub(crate) fn draw_title(
     }
     let w = root.dim_in_pixel().0 as i32;
     let room = f64::from(w - 2 * margin);
-    let fitted = fit_size(m, &[title], size, room).max(size / 2.0);
+    let fitted = fit_size(m, &[title], size, room).max(smallest);
     let half = (m.width(title, fitted) / 2.0).ceil() as i32;
     let x = mid_x.clamp(margin + half, (w - margin - half).max(margin + half));
     let l = Label::new(title, fitted, Align::Middle, Align::Start, false);
@@ -897,7 +900,15 @@ fn render(
     // Title and axis labels, centred on the plot.
     let mid_x = (frame_l + frame_r) / 2;
     let mid_y = (frame_t + frame_b) / 2;
-    draw_title(root, m, &fig.title, title_size, mid_x, margin)?;
+    draw_title(
+        root,
+        m,
+        &fig.title,
+        title_size,
+        title_size / 2.0,
+        mid_x,
+        margin,
+    )?;
     if !fig.x_label.is_empty() {
         let l = label(&fig.x_label, desc_size, Align::Middle, Align::End, false);
         draw_label(root, m, &l, (mid_x, h - margin))?;
@@ -1333,7 +1344,15 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
 
     // Title and note.
     let mid_x = (gx + xs[cols]) / 2;
-    draw_title(root, m, &hm.title, title_size, mid_x, margin)?;
+    draw_title(
+        root,
+        m,
+        &hm.title,
+        title_size,
+        title_size / 2.0,
+        mid_x,
+        margin,
+    )?;
     if let Some(note) = note {
         let size = fit_size(m, &[note], note_size, f64::from(w - 2 * margin));
         let l = label(

@@ -360,7 +360,7 @@ impl FieldImage<'_> {
         }
 
         // Title, centred on the plot where it fits.
-        draw_title(root, m, self.title, TITLE_SIZE, (x0 + x1) / 2, MARGIN)
+        draw_title(root, m, self.title, TITLE_SIZE, 0.0, (x0 + x1) / 2, MARGIN)
     }
 }
 
