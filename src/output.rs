@@ -18,13 +18,108 @@ use crate::time_loop::{Mesh, RunResult};
 
 pub const CSV_HEADER: [&str; 7] = ["x", "rho", "u", "p", "T", "mom", "e_total"];
 
-/// Create the output folder, or say why it cannot be.
+/// The record, in every output folder, of the files the run writes there:
+/// one path a line, relative to the folder, each added before its file is
+/// created, so that even a run that was killed has listed all it left.
+pub const MANIFEST: &str = ".kfvs-files";
+
+/// The prefix of the temporary name a file is written under until it is
+/// complete ([`atomically`]).
+pub const PARTIAL_PREFIX: &str = ".partial-";
+
+/// Create the output folder (or say why it cannot be), remove the files an
+/// earlier kfvs run wrote there (those its [`MANIFEST`] lists, and the
+/// temporary files of writes that were cut off), and start a new record.
+/// Other files in the folder are left alone.
 pub fn prepare_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| KfvsError::io("create output folder", dir, e))?;
     // Creating an existing folder succeeds even when it is read-only: probe.
     let probe = dir.join(".kfvs-write-test");
     std::fs::write(&probe, b"").map_err(|e| KfvsError::io("write into output folder", dir, e))?;
     let _ = std::fs::remove_file(&probe);
+    remove_earlier_run(dir);
+    let manifest = dir.join(MANIFEST);
+    std::fs::write(&manifest, b"").map_err(|e| KfvsError::io("write", manifest, e))
+}
+
+/// Remove what an earlier run listed in `dir`'s manifest (plain relative
+/// paths only: nothing outside `dir`), the partial files beside them, and
+/// the subfolders that are then empty.
+fn remove_earlier_run(dir: &Path) {
+    use std::path::Component;
+    let listed = std::fs::read_to_string(dir.join(MANIFEST)).unwrap_or_default();
+    let mut folders = vec![dir.to_path_buf()];
+    for line in listed.lines() {
+        let rel = Path::new(line);
+        if line.is_empty() || !rel.components().all(|c| matches!(c, Component::Normal(_))) {
+            continue;
+        }
+        let _ = std::fs::remove_file(dir.join(rel));
+        if let Some(parent) = rel.parent().filter(|p| !p.as_os_str().is_empty()) {
+            folders.push(dir.join(parent));
+        }
+    }
+    folders.sort();
+    folders.dedup();
+    for folder in &folders {
+        let partials = std::fs::read_dir(folder).into_iter().flatten().flatten();
+        for entry in partials {
+            if entry
+                .file_name()
+                .to_string_lossy()
+                .starts_with(PARTIAL_PREFIX)
+            {
+                let _ = std::fs::remove_file(entry.path());
+            }
+        }
+        if folder != dir {
+            let _ = std::fs::remove_dir(folder);
+        }
+    }
+}
+
+/// Write `path` through `write(temporary)`: the file is written under
+/// [`PARTIAL_PREFIX`]`name` in the same folder and renamed to its name only
+/// when complete, so a name on disk is never a cut-off file. It is recorded in
+/// the manifest of its folder or of the folder above (a run's `snapshots/`)
+/// before it is created. `io` turns a failed rename into the writer's error.
+pub fn atomically<T, E>(
+    path: &Path,
+    io: impl Fn(std::io::Error) -> E,
+    write: impl FnOnce(&Path) -> std::result::Result<T, E>,
+) -> std::result::Result<T, E> {
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let dir = path.parent().unwrap_or(Path::new(""));
+    record(dir, &name).map_err(&io)?;
+    let partial = dir.join(format!("{PARTIAL_PREFIX}{name}"));
+    match write(&partial) {
+        Ok(value) => {
+            std::fs::rename(&partial, path).map_err(&io)?;
+            Ok(value)
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&partial);
+            Err(e)
+        }
+    }
+}
+
+/// Add `name` to the manifest of `dir`, or as `sub/name` to the one of
+/// `dir`'s parent; nothing when neither folder has one (a file written
+/// outside a run folder).
+fn record(dir: &Path, name: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut places = vec![(dir.join(MANIFEST), name.to_string())];
+    if let (Some(parent), Some(sub)) = (dir.parent(), dir.file_name()) {
+        let sub = sub.to_string_lossy();
+        places.push((parent.join(MANIFEST), format!("{sub}/{name}")));
+    }
+    for (manifest, line) in places {
+        if manifest.is_file() {
+            let mut file = std::fs::OpenOptions::new().append(true).open(manifest)?;
+            return writeln!(file, "{line}");
+        }
+    }
     Ok(())
 }
 
@@ -51,17 +146,24 @@ pub fn write_csv<R: AsRef<[f64]>>(
         };
         KfvsError::io("write", path, source)
     };
-    let mut w = csv::Writer::from_path(path).map_err(io)?;
-    w.write_record(header).map_err(io)?;
-    for row in rows {
-        w.write_record(row.as_ref().iter().map(|v| format!("{v:.15e}")))
-            .map_err(io)?;
-    }
-    w.flush().map_err(|e| KfvsError::io("write", path, e))
+    let io_error = |e| KfvsError::io("write", path, e);
+    atomically(path, io_error, |partial| {
+        let mut w = csv::Writer::from_path(partial).map_err(io)?;
+        w.write_record(header).map_err(io)?;
+        for row in rows {
+            w.write_record(row.as_ref().iter().map(|v| format!("{v:.15e}")))
+                .map_err(io)?;
+        }
+        w.flush().map_err(io_error)
+    })
 }
 
+/// Write a text file ([`atomically`]).
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| KfvsError::io("write", path, e))
+    let io = |e| KfvsError::io("write", path, e);
+    atomically(path, io, |partial| {
+        std::fs::write(partial, text).map_err(io)
+    })
 }
 
 /// The record of one method's run in `summary.json`, the same in 1D and 2D.

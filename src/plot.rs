@@ -159,18 +159,16 @@ pub(crate) fn paint(
     draw: impl FnOnce(&Area, &Metrics, f64) -> DrawResult,
 ) -> Result<(), PlotError> {
     let metrics = font_for(path)?;
-    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
-    let scale = (f64::from(width) / 1000.0)
-        .min(f64::from(height) / 700.0)
-        .clamp(0.4, 4.0);
-    let result = draw(&root, metrics, scale).and_then(|()| root.present());
-    if let Err(e) = result {
-        // The backend saves what it has when dropped; leave no partial file.
-        drop(root);
-        let _ = std::fs::remove_file(path);
-        return Err(draw_error(path, e.to_string()));
-    }
-    Ok(())
+    let io = |e: std::io::Error| draw_error(path, e.to_string());
+    crate::output::atomically(path, io, |partial| {
+        let root = BitMapBackend::new(partial, (width, height)).into_drawing_area();
+        let scale = (f64::from(width) / 1000.0)
+            .min(f64::from(height) / 700.0)
+            .clamp(0.4, 4.0);
+        draw(&root, metrics, scale)
+            .and_then(|()| root.present())
+            .map_err(|e| draw_error(path, e.to_string()))
+    })
 }
 
 /// The embedded font's metrics, or the error of drawing `path` without it.

@@ -9,10 +9,10 @@ use std::time::Instant;
 
 use super::{method_label, Driven, Progress};
 use crate::config::Scene2d;
-use crate::error::Result;
+use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Gas;
-use crate::output::{prepare_dir, RunSummary, TotalsChange};
+use crate::output::{RunSummary, TotalsChange};
 use crate::particles::{CellKinds, Mode};
 use crate::scheme::Order;
 use crate::time_loop::Event;
@@ -61,7 +61,10 @@ impl Driven for Scene2d {
         let totals0 = initial.totals(grid.dx, grid.dy);
         let snapshot_dir = self.out.join("snapshots");
         if self.every.is_some() {
-            prepare_dir(&snapshot_dir)?;
+            // Inside the run's folder, whose manifest lists the snapshots
+            // (prepare_dir cleared the earlier run's at the start).
+            std::fs::create_dir_all(&snapshot_dir)
+                .map_err(|e| KfvsError::io("create output folder", &snapshot_dir, e))?;
         }
         let mut snapshots = Vec::new();
         let mut vti_files: Vec<(f64, String)> = Vec::new();

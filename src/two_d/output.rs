@@ -258,10 +258,12 @@ fn num(v: f64) -> String {
 pub fn write_vti(path: &Path, gas: Gas, grid: &Grid2d, state: &State2d, t: f64) -> Result<()> {
     check_shape(grid, state)?;
     let io = |e: std::io::Error| KfvsError::io("write", path, e);
-    let file = File::create(path).map_err(io)?;
-    let mut w = BufWriter::with_capacity(1 << 20, file);
-    write_vti_to(&mut w, gas, grid, state, t).map_err(io)?;
-    w.flush().map_err(io)
+    crate::output::atomically(path, io, |partial| {
+        let file = File::create(partial).map_err(io)?;
+        let mut w = BufWriter::with_capacity(1 << 20, file);
+        write_vti_to(&mut w, gas, grid, state, t).map_err(io)?;
+        w.flush().map_err(io)
+    })
 }
 
 fn write_vti_to(

@@ -1,0 +1,174 @@
+//! What a run leaves on disk: every file complete under its name (written
+//! under a temporary name and renamed), the files of an earlier run into the
+//! same folder removed (and only those), and nothing touched by a run that is
+//! refused.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use common::kfvs;
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = walk(dir)
+        .iter()
+        .map(|p| p.strip_prefix(dir).unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            out.extend(walk(&path));
+        } else {
+            out.push(path);
+        }
+    }
+    out
+}
+
+fn run_ok(args: &[&str]) {
+    let out = kfvs(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_rerun_removes_the_earlier_runs_files_and_only_those() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = out.to_str().unwrap();
+    run_ok(&[
+        "riemann",
+        "--flux",
+        "kaniel,maxwell",
+        "--n",
+        "40",
+        "--out",
+        o,
+    ]);
+    assert!(out.join("maxwell.csv").is_file());
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+
+    run_ok(&["riemann", "--flux", "kaniel", "--n", "40", "--out", o]);
+    let now = files(&out);
+    assert!(!now.contains(&"maxwell.csv".to_string()), "{now:?}");
+    assert!(now.contains(&"kaniel.csv".to_string()), "{now:?}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+
+    // 2D, with snapshots in a subfolder: a second run with other fluxes and
+    // no snapshots leaves no snapshot of the first.
+    let out2 = dir.path().join("plane");
+    let o2 = out2.to_str().unwrap();
+    let scene = "runs/explosion.toml";
+    let small = ["--nx", "16", "--ny", "16", "--order", "1", "--out", o2];
+    let first = [
+        &["run", scene, "--flux", "kaniel,maxwell", "--every", "0.1"][..],
+        &small,
+    ]
+    .concat();
+    run_ok(&first);
+    assert!(out2.join("snapshots/maxwell-0001.vti").is_file());
+    run_ok(&[&["run", scene, "--flux", "godunov"][..], &small].concat());
+    let now = files(&out2);
+    assert!(
+        now.iter()
+            .all(|f| !f.contains("kaniel") && !f.contains("maxwell")),
+        "{now:?}"
+    );
+    assert!(
+        !out2.join("snapshots").exists(),
+        "the emptied folder is removed"
+    );
+}
+
+#[test]
+fn a_refused_run_leaves_the_earlier_run_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().to_str().unwrap();
+    run_ok(&["riemann", "--flux", "kaniel", "--n", "40", "--out", o]);
+    let before: Vec<(String, Vec<u8>)> = files(dir.path())
+        .into_iter()
+        .map(|f| (f.clone(), std::fs::read(dir.path().join(&f)).unwrap()))
+        .collect();
+    let refused = kfvs(&["riemann", "--flux", "kaniel", "--n", "0", "--out", o]);
+    assert_eq!(refused.status.code(), Some(2));
+    let after: Vec<(String, Vec<u8>)> = files(dir.path())
+        .into_iter()
+        .map(|f| (f.clone(), std::fs::read(dir.path().join(&f)).unwrap()))
+        .collect();
+    assert_eq!(before, after);
+}
+
+/// Whether `path` is a whole file of its kind: VTK and ParaView files end
+/// with their closing tag, PNG with its IEND chunk, JSON parses, CSV rows
+/// have the header's width and the last ends with a newline.
+fn complete(path: &Path) -> bool {
+    let bytes = std::fs::read(path).unwrap();
+    let text = || String::from_utf8_lossy(&bytes).into_owned();
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("vti" | "pvd") => bytes.ends_with(b"</VTKFile>\n"),
+        Some("png") => bytes.len() > 12 && &bytes[bytes.len() - 8..bytes.len() - 4] == b"IEND",
+        Some("json") => serde_json::from_slice::<serde_json::Value>(&bytes).is_ok(),
+        Some("csv") => {
+            let t = text();
+            let mut lines = t.lines();
+            let width = lines.next().map_or(0, |h| h.split(',').count());
+            t.ends_with('\n') && width > 0 && lines.all(|l| l.split(',').count() == width)
+        }
+        _ => true,
+    }
+}
+
+/// A 2D run writing large snapshots often (most of its time is writing), killed
+/// (SIGKILL, no chance to clean up) at several moments: every file under its
+/// own name is complete. Before files were renamed into place, some of these
+/// kills left a cut-off `.vti`.
+#[test]
+fn a_killed_run_leaves_only_complete_files() {
+    let dir = tempfile::tempdir().unwrap();
+    for (k, delay_ms) in [150u64, 300, 450, 600, 750, 900].into_iter().enumerate() {
+        let out = dir.path().join(format!("kill-{k}"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_kfvs"))
+            .args([
+                "run",
+                "runs/explosion.toml",
+                "--flux",
+                "kaniel",
+                "--order",
+                "1",
+            ])
+            .args(["--nx", "300", "--ny", "300", "--every", "0.01", "--out"])
+            .arg(&out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        let _ = child.kill();
+        child.wait().unwrap();
+        for path in walk(&out) {
+            let name = path.file_name().unwrap().to_string_lossy();
+            if name.starts_with('.') {
+                continue; // the manifest, and a partial file of the write that was cut
+            }
+            assert!(
+                complete(&path),
+                "kill after {delay_ms} ms left {path:?} cut off"
+            );
+        }
+    }
+}
