@@ -203,6 +203,10 @@ pub struct RunSummary {
     /// Particle runs: particle cells, particles moved, empty (vacuum) cells.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub particles: Option<crate::particles::ParticleStats>,
+    /// The CFL number of this run, when it is not the scene's: the
+    /// finite-volume companions of a particle scene past the one-cell limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cfl: Option<f64>,
 }
 
 /// A [`crate::time_loop::NonPhysical`] stop as `summary.json` writes it: the message and its
@@ -264,6 +268,7 @@ impl RunSummary {
             t: result.t,
             wall_seconds,
             cells_per_s: (cells * result.steps) as f64 / result.wall_seconds.max(1e-12),
+            cfl: None,
             min_rho: min[0],
             min_p: min[1],
             l1: None,

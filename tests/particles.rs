@@ -446,6 +446,51 @@ fn particle_mode_writes_files_beside_the_finite_volume_ones() {
     );
 }
 
+/// Particles go past the one-cell limit (issue 10: this run exited 3 because
+/// its finite-volume companion blew up at CFL 3): the companion runs at CFL 1
+/// and says so; the particle run takes the scene's CFL and stays accurate.
+#[test]
+fn particle_runs_past_cfl_1_keep_their_companion_at_the_one_cell_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let args = "riemann --case seed --flux kaniel --n 200 --cfl 3 --mode particles --ppc 100 --sampling optimal --shape cell --out";
+    let args: Vec<&str> = args.split(' ').chain([out.to_str().unwrap()]).collect();
+    let o = kfvs(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains("finite-volume runs at cfl = 1"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (fv, particles) = (&summary["runs"][0], &summary["runs"][1]);
+    assert_eq!(
+        (&fv["method"], &fv["status"], &fv["cfl"]),
+        (&"kaniel".into(), &"ok".into(), &1.0.into())
+    );
+    assert_eq!(particles["method"], "kaniel-particles");
+    assert_eq!(particles["status"], "ok");
+    assert!(
+        particles.get("cfl").is_none(),
+        "the particles take the scene's cfl"
+    );
+    // 0.0105 when this test was written; the finite-volume run at CFL 0.8
+    // has 0.0134 on this grid. The bound leaves room for the noise of another
+    // sampling implementation, not for a run that lost the shock.
+    let l1 = particles["l1"]["rho"].as_f64().unwrap();
+    assert!(l1 < 0.013, "L1(rho) = {l1}");
+    // Three times fewer steps than the companion's.
+    let steps = |r: &serde_json::Value| r["steps"].as_u64().unwrap();
+    assert!(
+        steps(particles) * 5 < steps(fv) * 2,
+        "{} {}",
+        steps(particles),
+        steps(fv)
+    );
+}
+
 /// A state in which nothing moves (vacuum, or cold gas at rest: rate 0) ends
 /// a particle run cleanly, in both dimensions; a bad initial state is a
 /// failure at step 0 on a line and an error in a plane.

@@ -12,6 +12,7 @@ use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Primitive;
 use crate::particles::{self, Mode};
+use crate::scheme::FV_CFL_LIMIT;
 
 /// Largest number of cells a 1D run accepts: the state and its double buffer
 /// take 48 bytes a cell, so this is about 4.8 GB.
@@ -227,7 +228,12 @@ pub(super) fn resolve(
 /// Warnings about a valid but risky configuration, for the command line to print.
 pub fn warnings(cfg: &RunConfig) -> Vec<String> {
     let mut w = Vec::new();
-    if cfg.numerics.cfl > 1.0 {
+    if cfg.numerics.cfl > FV_CFL_LIMIT && cfg.numerics.mode == Mode::Particles {
+        w.push(format!(
+            "cfl = {} is above {FV_CFL_LIMIT}, the one-cell limit of the finite-volume scheme: the particle runs take it, their finite-volume companions run at cfl = {FV_CFL_LIMIT}",
+            cfg.numerics.cfl
+        ));
+    } else if cfg.numerics.cfl > FV_CFL_LIMIT {
         w.push(format!(
             "cfl = {} is above 1, the one-cell limit of every flux here (CFL is measured against |u| + xi_max sqrt(T), or |u| + c for {}): expect oscillations or blow-up",
             cfg.numerics.cfl,

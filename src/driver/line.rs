@@ -18,8 +18,9 @@ use crate::grid::{Grid, State};
 use crate::output::{self, RunSummary, TotalsChange};
 use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
-use crate::scheme::Order;
+use crate::scheme::{Order, FV_CFL_LIMIT};
 use crate::solver::run_observed;
+use crate::time_loop::RunParams;
 
 /// The name of a method in file names, tables and CSV: the flux at first
 /// order, `<flux>-o2` at second order.
@@ -93,7 +94,15 @@ impl Driven for RunConfig {
     fn run_method(&self, l: &mut Line, flux: FluxName, order: Order) -> Result<Vec<RunSummary>> {
         let (gas, grid, initial) = (l.gas, l.grid, &l.initial);
         let n = &self.numerics;
-        let params = n.params(flux, order, self.t_end, self.boundaries());
+        let particle_params = n.params(flux, order, self.t_end, self.boundaries());
+        // Particles may go past the one-cell limit; their finite-volume
+        // companion runs at that limit instead (and says so).
+        let companion_cfl =
+            (n.mode == Mode::Particles && n.cfl > FV_CFL_LIMIT).then_some(FV_CFL_LIMIT);
+        let params = RunParams {
+            cfl: companion_cfl.unwrap_or(n.cfl),
+            ..particle_params
+        };
         let start_totals = State::from_primitive(gas, initial).totals(grid.dx);
         let method = method_label(flux, order);
         let result = Progress::around(&method, self.t_end, grid.n, |o| {
@@ -105,7 +114,7 @@ impl Driven for RunConfig {
             Order::First => flux.to_string(),
             Order::Second => format!("{flux} (2nd order, {})", n.limiter),
         };
-        let mut variants = vec![(method, legend, result, cells, None)];
+        let mut variants = vec![(method, legend, result, cells, None, companion_cfl)];
         // The particle form is the first-order kinetic scheme's twin: particle
         // cells only when the scene asks for them.
         let twin = self.has_particles() && flux.is_kinetic() && order == Order::First;
@@ -121,15 +130,16 @@ impl Driven for RunConfig {
             let method = format!("{flux}-{label}");
             let p = Progress::around(&method, self.t_end, grid.n, |o| {
                 let pp = &n.particles;
-                particles::run_particles_observed(gas, grid, initial, &params, pp, &kinds, Some(o))
+                let params = &particle_params;
+                particles::run_particles_observed(gas, grid, initial, params, pp, &kinds, Some(o))
             })?;
             let cells = p.primitives();
             output::write_profile(&self.out.join(format!("{method}.csv")), gas, &l.x, &cells)?;
             let legend = format!("{flux} ({label})");
-            variants.push((method, legend, p.result, cells, Some(p.stats)));
+            variants.push((method, legend, p.result, cells, Some(p.stats), None));
         }
         let mut runs = Vec::new();
-        for (method, label, result, cells, particle_stats) in variants {
+        for (method, label, result, cells, particle_stats, cfl) in variants {
             let change = result.state.totals(grid.dx) - start_totals;
             let change = TotalsChange {
                 mass: change.rho,
@@ -151,6 +161,7 @@ impl Driven for RunConfig {
             summary.l1 = (l.exact_is_reference && result.failure.is_none())
                 .then(|| l1_errors(grid.dx, &cells, &l.exact_cells));
             summary.particles = particle_stats;
+            summary.cfl = cfl;
             runs.push(summary);
             let label = match result.failure {
                 None => label,
@@ -215,6 +226,12 @@ impl Driven for RunConfig {
                 e(|l| l.p),
                 e(|l| l.t),
                 r.status
+            );
+        }
+        if let Some(cfl) = runs.iter().find_map(|r| r.cfl) {
+            s += &format!(
+                "(finite-volume runs at cfl = {cfl}, their one-cell limit; the particle runs at cfl = {})\n",
+                self.numerics.cfl
             );
         }
         if !l.exact_is_reference {

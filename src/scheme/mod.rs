@@ -37,6 +37,12 @@ use crate::grid::{State, GHOSTS};
 use crate::simd::Variant;
 use limiter::{Limiter, LimiterVisitor};
 
+/// The CFL number at which no finite-volume method here moves information
+/// more than one cell a step (the CFL is measured against each flux's own
+/// largest signal speed, see the README): the most the finite-volume
+/// companion of a particle run takes.
+pub const FV_CFL_LIMIT: f64 = 1.0;
+
 /// A method: flux, order and limiter (the limiter matters at second order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Method {
