@@ -11,6 +11,7 @@ pub mod order;
 pub mod precision;
 pub mod quirk;
 pub mod report;
+pub mod robustness;
 pub mod scenario;
 pub mod stability;
 pub mod vortex2d;

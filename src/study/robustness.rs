@@ -1,0 +1,231 @@
+//! The robustness study: random Riemann problems of the kinds where schemes
+//! fail, every method on each, and what became of the runs.
+//!
+//! A problem of `count` is drawn from a seeded stream (the same `seed` gives
+//! the same problems on every machine): `gamma` uniform in [1.1, 3], each
+//! side's density and pressure log-uniform in [1e-3, 1e3], velocities by
+//! [`Category`], on [0, 1] with the diaphragm at 0.5, transmissive ends,
+//! `n` cells, periodic (so the seam at 0 = 1 is a second Riemann problem,
+//! the mirror of the first), at the method's default CFL, until `t_end = 0.3
+//! / s` where `s` bounds the physical signal speeds (`max(|u| + c)` of the two
+//! sides plus `(gamma + 1)/2` times the closing speed `max(0, u_L - u_R)`, an
+//! upper bound of the shock speeds of a collision).
+//!
+//! A run is `ok`, `stopped` (a non-physical state with finite values),
+//! `nan` (a non-finite one) or `conservation` (it ended but a total changed:
+//! a periodic run must keep `sum U dx` to round-off; tolerance `1e-10` of
+//! the total's scale `(|U_L| + |U_R|)/2`, far above the `~1e-14` of a sum of
+//! `n` cells over a hundred steps).
+
+use crate::boundary::{Boundaries, Side};
+use crate::flux::FluxName;
+use crate::gas::{Gas, Primitive};
+use crate::grid::{Grid, State};
+use crate::particles::sampling::cell_stream;
+use crate::scheme::{LimiterName, Order};
+use crate::solver;
+use crate::time_loop::RunParams;
+
+/// The kinds of random problems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Category {
+    /// Two rarefactions that open a vacuum: `u_R - u_L` from 1 to 1.5 times
+    /// the critical `2 (c_L + c_R) / (gamma - 1)`.
+    Vacuum,
+    /// Two rarefactions close to it: 0.8 to 1 times the critical speed.
+    NearVacuum,
+    /// Colliding gases, closing speed up to 5 times the larger sound speed,
+    /// with the density and pressure ratios of the draw (up to 10^6).
+    StrongShock,
+    /// Velocities uniform in [-5 c, 5 c] on each side (`c` its sound speed).
+    Generic,
+}
+
+impl Category {
+    pub const ALL: [Category; 4] = [
+        Category::Vacuum,
+        Category::NearVacuum,
+        Category::StrongShock,
+        Category::Generic,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::Vacuum => "vacuum",
+            Category::NearVacuum => "near-vacuum",
+            Category::StrongShock => "strong-shock",
+            Category::Generic => "generic",
+        }
+    }
+}
+
+/// One random problem.
+#[derive(Debug, Clone, Copy)]
+pub struct Problem {
+    pub category: Category,
+    pub gamma: f64,
+    pub left: Primitive,
+    pub right: Primitive,
+    pub t_end: f64,
+}
+
+/// The `index`-th problem of the stream `seed` (categories in turn).
+pub fn problem(seed: u64, index: usize) -> Problem {
+    let mut rng = cell_stream(seed, 0, index as i64);
+    let category = Category::ALL[index % Category::ALL.len()];
+    let gamma = 1.1 + 1.9 * rng.unit();
+    let log_uniform = |u: f64| 10f64.powf(-3.0 + 6.0 * u);
+    let (rho_l, p_l) = (log_uniform(rng.unit()), log_uniform(rng.unit()));
+    let (rho_r, p_r) = (log_uniform(rng.unit()), log_uniform(rng.unit()));
+    let (c_l, c_r) = ((gamma * p_l / rho_l).sqrt(), (gamma * p_r / rho_r).sqrt());
+    let critical = 2.0 * (c_l + c_r) / (gamma - 1.0);
+    let (u_l, u_r) = match category {
+        Category::Vacuum | Category::NearVacuum => {
+            let factor = match category {
+                Category::Vacuum => 1.0 + 0.5 * rng.unit(),
+                _ => 0.8 + 0.2 * rng.unit(),
+            };
+            let opening = factor * critical;
+            let centre = (rng.unit() - 0.5) * c_l.max(c_r);
+            (centre - 0.5 * opening, centre + 0.5 * opening)
+        }
+        Category::StrongShock => {
+            let closing = 5.0 * c_l.max(c_r) * rng.unit();
+            let centre = (rng.unit() - 0.5) * c_l.max(c_r);
+            (centre + 0.5 * closing, centre - 0.5 * closing)
+        }
+        Category::Generic => (
+            5.0 * c_l * (2.0 * rng.unit() - 1.0),
+            5.0 * c_r * (2.0 * rng.unit() - 1.0),
+        ),
+    };
+    let closing = (u_l - u_r).max(0.0);
+    let speed = (u_l.abs() + c_l).max(u_r.abs() + c_r) + 0.5 * (gamma + 1.0) * closing;
+    Problem {
+        category,
+        gamma,
+        left: Primitive::new(rho_l, u_l, p_l),
+        right: Primitive::new(rho_r, u_r, p_r),
+        t_end: 0.3 / speed,
+    }
+}
+
+/// What became of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Outcome {
+    Ok,
+    Stopped,
+    Nan,
+    Conservation,
+}
+
+impl Outcome {
+    pub const ALL: [Outcome; 4] = [
+        Outcome::Ok,
+        Outcome::Stopped,
+        Outcome::Nan,
+        Outcome::Conservation,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Ok => "ok",
+            Outcome::Stopped => "stopped",
+            Outcome::Nan => "nan",
+            Outcome::Conservation => "conservation",
+        }
+    }
+}
+
+/// Run `flux` at `order` on `problem` with `n` cells at CFL `cfl`.
+pub fn run_one(
+    problem: &Problem,
+    flux: FluxName,
+    order: Order,
+    limiter: LimiterName,
+    n: usize,
+    cfl: f64,
+) -> Outcome {
+    let gas = Gas::new(problem.gamma);
+    let grid = Grid::new(n, 0.0, 1.0);
+    let initial: Vec<Primitive> = (0..n)
+        .map(|i| match grid.x(i) < 0.5 {
+            true => problem.left,
+            false => problem.right,
+        })
+        .collect();
+    let boundaries = Boundaries::both(Side::Periodic);
+    let params = RunParams {
+        order,
+        limiter,
+        ..RunParams::new(flux, cfl, problem.t_end, boundaries)
+    };
+    let result = solver::run(gas, grid, &initial, &params);
+    if let Some(f) = &result.failure {
+        let finite =
+            f.rho.is_finite() && f.p.is_finite() && f.velocity.iter().all(|v| v.is_finite());
+        return if finite {
+            Outcome::Stopped
+        } else {
+            Outcome::Nan
+        };
+    }
+    let start = State::from_primitive(gas, &initial).totals(grid.dx);
+    let end = result.state.totals(grid.dx);
+    let (ul, ur) = (gas.conserved(&problem.left), gas.conserved(&problem.right));
+    let balance = [
+        (end.rho - start.rho, ul.rho + ur.rho),
+        (end.mom - start.mom, ul.mom.abs() + ur.mom.abs()),
+        (end.e_total - start.e_total, ul.e_total + ur.e_total),
+    ];
+    let conserved = balance
+        .iter()
+        .all(|&(change, scale)| change.abs() <= 1e-10 * 0.5 * scale);
+    match conserved {
+        true => Outcome::Ok,
+        false => Outcome::Conservation,
+    }
+}
+
+/// Counts of outcomes per method and category.
+#[derive(Debug, Clone, Default)]
+pub struct Tally {
+    /// `(method label, category, outcome) -> count`, sorted.
+    pub counts: std::collections::BTreeMap<(String, Category, Outcome), usize>,
+}
+
+impl Tally {
+    pub fn count(&self, method: &str, category: Category, outcome: Outcome) -> usize {
+        let key = (method.to_string(), category, outcome);
+        self.counts.get(&key).copied().unwrap_or(0)
+    }
+}
+
+/// Run every `(flux, order)` of `methods` on problems `0..count` of stream
+/// `seed`, `n` cells, CFL `cfl(order)`; `progress(done, total)` after each
+/// problem.
+pub fn tally(
+    methods: &[(FluxName, Order)],
+    limiter: LimiterName,
+    count: usize,
+    seed: u64,
+    n: usize,
+    cfl: impl Fn(Order) -> f64,
+    mut progress: impl FnMut(usize, usize),
+) -> Tally {
+    let mut tally = Tally::default();
+    for index in 0..count {
+        let p = problem(seed, index);
+        for &(flux, order) in methods {
+            let outcome = run_one(&p, flux, order, limiter, n, cfl(order));
+            let key = (
+                crate::driver::method_label(flux, order),
+                p.category,
+                outcome,
+            );
+            *tally.counts.entry(key).or_default() += 1;
+        }
+        progress(index + 1, count);
+    }
+    tally
+}
