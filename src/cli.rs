@@ -1,12 +1,18 @@
-//! Command-line interface (clap): `kfvs riemann`, `kfvs run`, `kfvs bench`.
-//! Flags have the names of the TOML keys (`--t-end` is `t_end`).
+//! Command-line interface (clap): `kfvs riemann`, `kfvs run`, `kfvs bench`,
+//! `kfvs study`.
+//!
+//! The flags of `riemann` and `run` are not written here: they are the
+//! configuration layer itself ([`Layer`], flattened), whose keys, help lines
+//! and value syntax are written once in [`crate::config`]; each flag is the
+//! key of the same name (`--t-end` is `t_end`) and overrides it. The studies
+//! share their method flags ([`StudyArgs`]).
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
 use crate::bench::{self, BenchParams};
-use crate::config::{self, FluxList, Layer, OrderList, Scene};
+use crate::config::{self, Layer, OrderList, Scene};
 use crate::driver;
 use crate::error::KfvsError;
 use crate::flux::FluxName;
@@ -29,13 +35,13 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Solve a shock-tube (Riemann) problem with each flux and compare with the exact solution.
-    Riemann(ProblemArgs),
+    Riemann(Layer),
     /// Run a scene file (runs/*.toml); flags override the file's values.
     Run {
         /// Scene file.
         scene: PathBuf,
         #[command(flatten)]
-        args: ProblemArgs,
+        args: Layer,
     },
     /// Time fixed steps of the seed case and print cells_per_s (cell updates per second).
     Bench(BenchArgs),
@@ -134,17 +140,15 @@ pub struct ParticleStudyArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Flags of `kfvs study quirk`.
+/// Flags of `kfvs study quirk`: the study flags, at first order unless told
+/// (`--out` listed last in the help).
 #[derive(Debug, Args)]
+#[command(mut_arg("order", |a| a.default_value("1")
+    .help("Orders: 1, 2 or 1,2 (second order: MUSCL + SSP-RK2 with --limiter)")))]
+#[command(mut_arg("out", |a| a.help("Output folder (default out/study-quirk)").display_order(100)))]
 pub struct QuirkArgs {
-    #[arg(long, default_value = "all", help = FluxName::help("Fluxes (comma list or all)"))]
-    pub flux: String,
-    /// Orders: 1, 2 or 1,2 (second order: MUSCL + SSP-RK2 with --limiter).
-    #[arg(long, default_value = "1")]
-    pub order: String,
-    /// Limiter at second order.
-    #[arg(long, default_value = "van-leer")]
-    pub limiter: LimiterName,
+    #[command(flatten)]
+    pub common: StudyArgs,
     /// Cells along the channel [0, 20].
     #[arg(long, default_value_t = 400)]
     pub nx: usize,
@@ -157,9 +161,6 @@ pub struct QuirkArgs {
     /// CFL number (default: the case's, 0.8).
     #[arg(long, allow_hyphen_values = true)]
     pub cfl: Option<f64>,
-    /// Output folder (default out/study-quirk).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
 }
 
 /// Flags of `kfvs study vortex`.
@@ -203,181 +204,30 @@ pub struct StudyArgs {
 }
 
 impl StudyArgs {
+    /// The flags, checked; the output folder defaults to `out/study-STUDY`.
     fn common(&self, study: &str) -> crate::error::Result<Common> {
-        study_common(&self.flux, &self.order, self.limiter, &self.out, study)
+        let flux = &self.flux;
+        let fluxes =
+            FluxName::parse_list(flux).map_err(|msg| KfvsError::invalid("--flux", flux, msg))?;
+        let orders = OrderList::Text(self.order.clone())
+            .parse()
+            .map_err(|msg| KfvsError::invalid("--order", &self.order, msg))?;
+        Ok(Common {
+            fluxes,
+            orders,
+            limiter: self.limiter,
+            out: self
+                .out
+                .clone()
+                .unwrap_or_else(|| command::default_out(study)),
+        })
     }
-}
-
-/// The flags every study takes, checked.
-fn study_common(
-    flux: &str,
-    order: &str,
-    limiter: LimiterName,
-    out: &Option<PathBuf>,
-    study: &str,
-) -> crate::error::Result<Common> {
-    let fluxes =
-        FluxName::parse_list(flux).map_err(|msg| KfvsError::invalid("--flux", flux, msg))?;
-    let orders = OrderList::Text(order.to_string())
-        .parse()
-        .map_err(|msg| KfvsError::invalid("--order", order, msg))?;
-    Ok(Common {
-        fluxes,
-        orders,
-        limiter,
-        out: out.clone().unwrap_or_else(|| command::default_out(study)),
-    })
 }
 
 fn parse_ladder(text: &str) -> std::result::Result<usize, String> {
     text.trim()
         .parse::<usize>()
         .map_err(|_| format!("{text:?} is not a number of cells"))
-}
-
-/// Flags shared by `riemann` and `run`; each overrides the key of the same name.
-#[derive(Debug, Args, Default)]
-pub struct ProblemArgs {
-    /// Built-in case: seed, sod, toro1 ... toro5, toro1-sonic, lax.
-    #[arg(long)]
-    pub case: Option<String>,
-    /// Left state, primitive RHO,U,P.
-    #[arg(long, value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = parse_triple)]
-    pub left: Option<[f64; 3]>,
-    /// Right state, primitive RHO,U,P.
-    #[arg(long, value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = parse_triple)]
-    pub right: Option<[f64; 3]>,
-    /// Ratio of specific heats (1 < gamma <= 3 for the kinetic splittings).
-    #[arg(long, allow_hyphen_values = true)]
-    pub gamma: Option<f64>,
-    /// Diaphragm position.
-    #[arg(long, allow_hyphen_values = true)]
-    pub x0: Option<f64>,
-    /// Domain A,B.
-    #[arg(long, value_name = "A,B", allow_hyphen_values = true, value_parser = parse_pair)]
-    pub domain: Option<[f64; 2]>,
-    /// End time.
-    #[arg(long, allow_hyphen_values = true)]
-    pub t_end: Option<f64>,
-    /// Number of cells.
-    #[arg(long)]
-    pub n: Option<usize>,
-    /// CFL number against each flux's own largest signal speed (see README).
-    #[arg(long, allow_hyphen_values = true)]
-    pub cfl: Option<f64>,
-    #[arg(long, value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes"))]
-    pub flux: Option<String>,
-    /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
-    #[arg(long, value_name = "1|2|1,2")]
-    pub order: Option<String>,
-    /// Slope limiter at second order.
-    #[arg(long)]
-    pub limiter: Option<LimiterName>,
-    /// Boundary: transmissive, reflective, periodic (every side), or LEFT,RIGHT in 1D.
-    #[arg(long)]
-    pub boundary: Option<String>,
-    /// Scheme preset file (schemes/*.toml).
-    #[arg(long)]
-    pub scheme: Option<PathBuf>,
-    /// Threads for the update (1: serial).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Output folder (default: out/CASE, git-ignored).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// fv (finite volume; with --particle-regions the hybrid) or particles (every cell).
-    #[arg(long)]
-    pub mode: Option<Mode>,
-    /// Particles per cell and step (particle cells).
-    #[arg(long)]
-    pub ppc: Option<usize>,
-    /// Particle sampling.
-    #[arg(long)]
-    pub sampling: Option<Sampling>,
-    /// Seed of the particle streams.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Moment matching of each cell's sample: true (default) or false.
-    #[arg(long, value_name = "true|false")]
-    pub conserve: Option<bool>,
-    /// Particle shape at deposit: point (default) or cell (spread over the cell width).
-    #[arg(long)]
-    pub shape: Option<Shape>,
-    /// 2D scenes: cells along x.
-    #[arg(long)]
-    pub nx: Option<usize>,
-    /// 2D scenes: cells along y.
-    #[arg(long)]
-    pub ny: Option<usize>,
-    /// 2D scenes: snapshot interval in time (VTK and line cuts at every multiple).
-    #[arg(long, allow_hyphen_values = true)]
-    pub every: Option<f64>,
-    /// 2D scenes: write VTK image data (.vti) of all fields: true (default) or false.
-    #[arg(long, value_name = "true|false")]
-    pub vtk: Option<bool>,
-    /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
-    /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D.
-    #[arg(long, value_name = "A,B[;A,B...]", allow_hyphen_values = true, value_parser = parse_regions)]
-    pub particle_regions: Option<Regions>,
-}
-
-/// A list of regions, `A,B;C,D` (each a comma list of numbers).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Regions(pub Vec<Vec<f64>>);
-
-fn parse_regions(text: &str) -> std::result::Result<Regions, String> {
-    text.split(';')
-        .filter(|t| !t.trim().is_empty())
-        .map(|r| {
-            r.split(',')
-                .map(|v| {
-                    v.trim()
-                        .parse::<f64>()
-                        .map_err(|_| format!("{:?} in {text:?} is not a number", v.trim()))
-                })
-                .collect()
-        })
-        .collect::<std::result::Result<Vec<_>, _>>()
-        .map(Regions)
-}
-
-impl ProblemArgs {
-    /// The command line as a configuration layer.
-    pub fn layer(&self) -> Layer {
-        Layer {
-            case: self.case.clone(),
-            scheme: self.scheme.clone(),
-            gamma: self.gamma,
-            left: self.left,
-            right: self.right,
-            x0: self.x0,
-            domain: self.domain,
-            t_end: self.t_end,
-            n: self.n,
-            cfl: self.cfl,
-            flux: self.flux.clone().map(FluxList::One),
-            order: self.order.clone().map(OrderList::Text),
-            limiter: self.limiter,
-            boundary: self
-                .boundary
-                .clone()
-                .map(crate::boundary::BoundarySpec::Name),
-            threads: self.threads,
-            out: self.out.clone(),
-            mode: self.mode,
-            ppc: self.ppc,
-            sampling: self.sampling,
-            seed: self.seed,
-            conserve: self.conserve,
-            shape: self.shape,
-            particle_regions: self.particle_regions.clone().map(|r| r.0),
-            nx: self.nx,
-            ny: self.ny,
-            every: self.every,
-            vtk: self.vtk,
-            ..Layer::default()
-        }
-    }
 }
 
 #[derive(Debug, Args)]
@@ -423,34 +273,8 @@ pub struct BenchArgs {
     pub shape: Shape,
 }
 
-fn parse_numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
-    let parts: Vec<&str> = text.split(',').collect();
-    if parts.len() != N {
-        return Err(format!(
-            "expected {what} ({N} comma-separated numbers), got {text:?}"
-        ));
-    }
-    let mut out = [0.0; N];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = p.trim().parse().map_err(|_| {
-            format!(
-                "{:?} in {text:?} is not a number (expected {what})",
-                p.trim()
-            )
-        })?;
-    }
-    Ok(out)
-}
-
-fn parse_triple(text: &str) -> std::result::Result<[f64; 3], String> {
-    parse_numbers(text, "RHO,U,P")
-}
-
-fn parse_pair(text: &str) -> std::result::Result<[f64; 2], String> {
-    parse_numbers(text, "A,B")
-}
-
 /// What a command printed, for main to show: normal output and warnings.
+#[derive(Default)]
 pub struct Outcome {
     pub stdout: String,
     pub warnings: Vec<String>,
@@ -458,92 +282,76 @@ pub struct Outcome {
 
 /// Run a parsed command. Errors carry their exit code ([`KfvsError::exit_code`]).
 pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
+    let printed = |text: crate::error::Result<String>| {
+        text.map(|stdout| Outcome {
+            stdout,
+            warnings: vec![],
+        })
+        .map_err(no_output)
+    };
     match cli.command {
-        Command::Riemann(args) => solve(config::read(None, args.layer(), None).map_err(no_output)?),
+        Command::Riemann(args) => solve(config::read(None, args, None).map_err(no_output)?),
         Command::Run { scene, args } => {
             let stem = scene
                 .file_stem()
                 .map(PathBuf::from)
                 .unwrap_or_else(|| "scene".into());
             let default_out = PathBuf::from("out").join(stem);
-            solve(config::read(Some(&scene), args.layer(), Some(&default_out)).map_err(no_output)?)
+            solve(config::read(Some(&scene), args, Some(&default_out)).map_err(no_output)?)
         }
-        Command::Study { study } => {
-            let progress = progress_reporter();
-            let text = run_study(study, &progress).map_err(no_output)?;
-            Ok(Outcome {
-                stdout: text,
-                warnings: vec![],
-            })
-        }
+        Command::Study { study } => printed(run_study(study, &progress_reporter())),
         Command::Bench(args) => {
-            let flux = FluxName::parse(&args.flux)
-                .ok_or_else(|| {
-                    KfvsError::invalid(
-                        "--flux",
-                        &args.flux,
-                        format!("one of {}", FluxName::valid()),
-                    )
-                })
-                .map_err(no_output)?;
-            let order = Order::from_number(args.order)
-                .ok_or_else(|| KfvsError::invalid("--order", args.order, "1 or 2"))
-                .map_err(no_output)?;
-            let limiter = args.limiter;
-            let particles = bench_particles(&args).map_err(no_output)?;
-            if particles.is_some() && order == Order::Second {
-                return Err(no_output(KfvsError::invalid(
+            printed(args.params().and_then(|p| bench::run(&p)).map(|l| l + "\n"))
+        }
+    }
+}
+
+impl BenchArgs {
+    /// The flags, checked: one flux, order 1 or 2, and with `--mode
+    /// particles` a valid ppc at first order.
+    fn params(&self) -> crate::error::Result<BenchParams> {
+        use crate::particles::{self, ParticleParams};
+        let flux = FluxName::parse(&self.flux).ok_or_else(|| {
+            let valid = format!("one of {}", FluxName::valid());
+            KfvsError::invalid("--flux", &self.flux, valid)
+        })?;
+        let order = Order::from_number(self.order)
+            .ok_or_else(|| KfvsError::invalid("--order", self.order, "1 or 2"))?;
+        let particles = if self.mode == Mode::Fv {
+            None
+        } else {
+            particles::check_ppc("--ppc", self.ppc, self.n, self.threads)?;
+            if order == Order::Second {
+                return Err(KfvsError::invalid(
                     "--order",
                     2,
                     "the particle mode is the first-order kinetic scheme's twin: use --order 1 with --mode particles",
-                )));
+                ));
             }
-            let params = BenchParams {
-                flux,
-                order,
-                limiter,
-                n: args.n,
-                steps: args.steps,
-                threads: args.threads,
-                repeats: args.repeats,
-                particles,
-                dim: args.dim,
-            };
-            let line = bench::run(&params).map_err(no_output)?;
-            Ok(Outcome {
-                stdout: line + "\n",
-                warnings: vec![],
+            Some(ParticleParams {
+                ppc: self.ppc,
+                sampling: self.sampling,
+                seed: particles::DEFAULT_SEED,
+                conserve: self.conserve,
+                shape: self.shape,
             })
-        }
+        };
+        Ok(BenchParams {
+            flux,
+            order,
+            limiter: self.limiter,
+            n: self.n,
+            steps: self.steps,
+            threads: self.threads,
+            repeats: self.repeats,
+            particles,
+            dim: self.dim,
+        })
     }
-}
-
-/// The particle parameters of `kfvs bench --mode particles`, checked.
-fn bench_particles(
-    args: &BenchArgs,
-) -> std::result::Result<Option<crate::particles::ParticleParams>, KfvsError> {
-    use crate::particles;
-    if args.mode == Mode::Fv {
-        return Ok(None);
-    }
-    particles::check_ppc("--ppc", args.ppc, args.n, args.threads)?;
-    Ok(Some(particles::ParticleParams {
-        ppc: args.ppc,
-        sampling: args.sampling,
-        seed: particles::DEFAULT_SEED,
-        conserve: args.conserve,
-        shape: args.shape,
-    }))
 }
 
 fn no_output(e: KfvsError) -> (KfvsError, Outcome) {
-    (
-        e,
-        Outcome {
-            stdout: String::new(),
-            warnings: vec![],
-        },
-    )
+    (e, Outcome::default())
 }
 
 /// Run a scene of either dimension: its table and `wrote <out>` on stdout; a
@@ -628,7 +436,7 @@ fn run_study(
         }
         StudyCommand::Particles(a) => particle_study(&a, progress),
         StudyCommand::Quirk(a) => command::quirk_study(
-            &study_common(&a.flux, &a.order, a.limiter, &a.out, "quirk")?,
+            &a.common.common("quirk")?,
             (a.nx, a.ny),
             a.samples,
             a.cfl,

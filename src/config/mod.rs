@@ -5,7 +5,10 @@
 //! Every layer is the same flat set of optional, typed keys ([`Layer`]: one
 //! list, written once, for the scene file, the command line and the
 //! `config.toml` a run writes); a scheme preset may only hold scheme keys
-//! ([`SchemeFile`]). Enums (flux, limiter, mode, sampling, shape, image
+//! ([`SchemeFile`]). The same list is the command line of `kfvs riemann` and
+//! `kfvs run`: `Layer` derives clap's `Args`, so a key that is a flag has its
+//! help line and value syntax beside its type (see `layer!`), and the command
+//! line is parsed straight into a layer. Enums (flux, limiter, mode, sampling, shape, image
 //! fields) are parsed by serde and clap from their own definitions, aliases
 //! included. Files are parsed with `deny_unknown_fields`, and errors name the
 //! file, the line and the key. Every value is checked in the layer that gives
@@ -20,6 +23,7 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::builder::{StringValueParser, TypedValueParser};
 use serde::{Deserialize, Serialize};
 
 use crate::boundary::BoundarySpec;
@@ -49,21 +53,23 @@ pub const DEFAULT_N: usize = 100;
 pub const DEFAULT_CFL: f64 = 0.8;
 pub const DEFAULT_CASE: &str = "seed";
 
-/// Keys that only a 1D scene has.
-/// (`particle_regions` is a key of both: intervals in 1D, rectangles in 2D.)
-pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain"];
-/// Keys that only a 2D scene has.
+/// Keys that only a 1D scene has, in the order a refusal looks for the one
+/// it names. (`particle_regions` is a key of both: intervals in 1D,
+/// rectangles in 2D.)
+pub const KEYS_1D: &[&str] = &["left", "right", "x0", "domain", "n"];
+/// Keys that only a 2D scene has, in the order a refusal looks for the one
+/// it names.
 pub const KEYS_2D: &[&str] = &[
-    "nx",
-    "ny",
-    "every",
-    "images",
-    "vtk",
-    "cuts",
     "x_range",
     "y_range",
     "background",
     "region",
+    "nx",
+    "ny",
+    "images",
+    "vtk",
+    "cuts",
+    "every",
 ];
 
 /// A list of fluxes in a file: `"kaniel"`, `"kaniel,maxwell"`, `"all"` or an array.
@@ -141,12 +147,28 @@ impl OrderList {
 }
 
 /// The keys of a layer, written once: the struct (every key optional), the
-/// list of keys it gives, and the overlay of one layer on another.
+/// list of keys it gives, the overlay of one layer on another, and the
+/// command-line flags of `kfvs riemann` and `kfvs run` (clap's `Args`).
+///
+/// `flags` are the keys that are also flags, in the order of `--help`: each
+/// is `--key` (`t_end` is `--t-end`), its doc comment is its help line (so
+/// it is written for the command line: `RHO,U,P` rather than `[rho, u, p]`)
+/// and an `#[arg(...)]` gives its value syntax where clap's default for the
+/// type is not it. `file_only` keys are read from files only.
 macro_rules! layer {
+    (
+        flags { $($(#[$flag_meta:meta])* $flag:ident: $flag_ty:ty,)* }
+        file_only { $($(#[$file_meta:meta])* $file:ident: $file_ty:ty,)* }
+    ) => {
+        layer! {
+            $($(#[$flag_meta])* #[arg(long)] $flag: $flag_ty,)*
+            $($(#[$file_meta])* #[arg(skip)] $file: $file_ty,)*
+        }
+    };
     ($($(#[$meta:meta])* $key:ident: $ty:ty,)*) => {
         /// One layer of configuration: every key optional. The keys of a
         /// scene file, of the command line and of a run's `config.toml`.
-        #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+        #[derive(Debug, Clone, Default, PartialEq, Deserialize, clap::Args)]
         #[serde(deny_unknown_fields)]
         pub struct Layer {
             $($(#[$meta])* pub $key: Option<$ty>,)*
@@ -173,66 +195,141 @@ macro_rules! layer {
 }
 
 layer! {
-    /// 1 (the default) or 2.
-    dim: i64,
-    /// Free text, ignored by the solver.
-    description: String,
-    /// Built-in case whose problem is the starting point (1D or 2D catalogue).
-    case: String,
-    /// Scheme preset file (relative to the scene file).
-    scheme: PathBuf,
-    gamma: f64,
-    t_end: f64,
-    /// A name (all sides), `LEFT,RIGHT` in 1D, or a table of sides, each a
-    /// name or `{ inflow = [...] }`.
-    boundary: BoundarySpec,
-    /// 1D: primitive `(rho, u, p)` left of the diaphragm.
-    left: [f64; 3],
-    right: [f64; 3],
-    x0: f64,
-    domain: [f64; 2],
-    /// 1D: cells.
-    n: usize,
-    /// 2D: domain `[x0, x1]` and `[y0, y1]`.
-    x_range: [f64; 2],
-    y_range: [f64; 2],
-    /// 2D: the state everywhere before the regions, `[rho, u, v, p]`.
-    background: StateSpec,
-    /// 2D: regions painted over the case's data (or the background), in order.
-    region: Vec<Region>,
-    nx: usize,
-    ny: usize,
-    cfl: f64,
-    flux: FluxList,
-    /// Spatial order(s): 1, 2 or both.
-    order: OrderList,
-    /// Slope limiter of second order.
-    limiter: LimiterName,
-    threads: usize,
-    /// `fv` or `particles` (the whole domain as particles).
-    mode: Mode,
-    /// Particles per cell and step.
-    ppc: usize,
-    sampling: Sampling,
-    /// Seed of the particle streams.
-    seed: u64,
-    /// Moment matching of each cell's sample (mass, momentum, energy exact).
-    conserve: bool,
-    /// `point` or `cell` (particles spread over their cell).
-    shape: Shape,
-    /// Regions that run as particles in an `fv` run (the hybrid): intervals
-    /// `[[a, b], ...]` in 1D, rectangles `[[x0, x1, y0, y1], ...]` in 2D.
-    particle_regions: Vec<Vec<f64>>,
-    /// Output folder (relative to the working directory).
-    out: PathBuf,
-    /// 2D: fields drawn as PNG at the end.
-    images: Vec<Field>,
-    /// 2D: write VTK image data (.vti) of all fields.
-    vtk: bool,
-    /// 2D: line cuts written as CSV: `x@Y` (along x at y = Y), `y@X`, `diagonal`.
-    cuts: Vec<String>,
-    /// 2D: snapshot interval in time (VTK and cuts at t = every, 2 every, ...).
-    every: f64,
+    flags {
+        /// Built-in case: seed, sod, toro1 ... toro5, toro1-sonic, lax.
+        // In a file also a 2D case (the 2D catalogue).
+        case: String,
+        /// Left state, primitive RHO,U,P.
+        // 1D: left of the diaphragm; in a file `[rho, u, p]`.
+        #[arg(value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = |t: &str| numbers::<3>(t, "RHO,U,P"))]
+        left: [f64; 3],
+        /// Right state, primitive RHO,U,P.
+        #[arg(value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = |t: &str| numbers::<3>(t, "RHO,U,P"))]
+        right: [f64; 3],
+        /// Ratio of specific heats (1 < gamma <= 3 for the kinetic splittings).
+        #[arg(allow_hyphen_values = true)]
+        gamma: f64,
+        /// Diaphragm position.
+        #[arg(allow_hyphen_values = true)]
+        x0: f64,
+        /// Domain A,B.
+        #[arg(value_name = "A,B", allow_hyphen_values = true, value_parser = |t: &str| numbers::<2>(t, "A,B"))]
+        domain: [f64; 2],
+        /// End time.
+        #[arg(allow_hyphen_values = true)]
+        t_end: f64,
+        /// Number of cells.
+        // 1D only; a 2D scene has nx and ny.
+        n: usize,
+        /// CFL number against each flux's own largest signal speed (see README).
+        #[arg(allow_hyphen_values = true)]
+        cfl: f64,
+        #[arg(value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes"))]
+        #[arg(value_parser = StringValueParser::new().map(FluxList::One))]
+        flux: FluxList,
+        /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
+        #[arg(value_name = "1|2|1,2", value_parser = StringValueParser::new().map(OrderList::Text))]
+        order: OrderList,
+        /// Slope limiter at second order.
+        limiter: LimiterName,
+        /// Boundary: transmissive, reflective, periodic (every side), or LEFT,RIGHT in 1D.
+        // In a file also a table of sides, each a name or `{ inflow = [...] }`.
+        #[arg(value_parser = StringValueParser::new().map(BoundarySpec::Name))]
+        boundary: BoundarySpec,
+        /// Scheme preset file (schemes/*.toml).
+        // In a file, relative to that file's folder.
+        scheme: PathBuf,
+        /// Threads for the update (1: serial).
+        threads: usize,
+        /// Output folder (default: out/CASE, git-ignored).
+        // Relative to the working directory.
+        out: PathBuf,
+        /// fv (finite volume; with --particle-regions the hybrid) or particles (every cell).
+        mode: Mode,
+        /// Particles per cell and step (particle cells).
+        ppc: usize,
+        /// Particle sampling.
+        sampling: Sampling,
+        /// Seed of the particle streams.
+        seed: u64,
+        /// Moment matching of each cell's sample: true (default) or false.
+        #[arg(value_name = "true|false")]
+        conserve: bool,
+        /// Particle shape at deposit: point (default) or cell (spread over the cell width).
+        shape: Shape,
+        /// 2D scenes: cells along x.
+        nx: usize,
+        /// 2D scenes: cells along y.
+        ny: usize,
+        /// 2D scenes: snapshot interval in time (VTK and line cuts at every multiple).
+        #[arg(allow_hyphen_values = true)]
+        every: f64,
+        /// 2D scenes: write VTK image data (.vti) of all fields: true (default) or false.
+        #[arg(value_name = "true|false")]
+        vtk: bool,
+        /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
+        /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D.
+        // In a file `[[a, b], ...]` or `[[x0, x1, y0, y1], ...]`. The full
+        // path `std::vec::Vec` makes clap read the whole list from one value
+        // (a bare `Vec` would be one value per occurrence of the flag).
+        #[arg(value_name = "A,B[;A,B...]", allow_hyphen_values = true, value_parser = regions)]
+        particle_regions: std::vec::Vec<Vec<f64>>,
+    }
+    file_only {
+        /// 1 (the default) or 2.
+        dim: i64,
+        /// Free text, ignored by the solver.
+        description: String,
+        /// 2D: domain `[x0, x1]` and `[y0, y1]`.
+        x_range: [f64; 2],
+        y_range: [f64; 2],
+        /// 2D: the state everywhere before the regions, `[rho, u, v, p]`.
+        background: StateSpec,
+        /// 2D: regions painted over the case's data (or the background), in order.
+        region: Vec<Region>,
+        /// 2D: fields drawn as PNG at the end.
+        images: Vec<Field>,
+        /// 2D: line cuts written as CSV: `x@Y` (along x at y = Y), `y@X`, `diagonal`.
+        cuts: Vec<String>,
+    }
+}
+
+/// `N` comma-separated numbers (`what` names them in the message): the
+/// command-line form of `left`, `right` and `domain`.
+fn numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != N {
+        return Err(format!(
+            "expected {what} ({N} comma-separated numbers), got {text:?}"
+        ));
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = p.trim().parse().map_err(|_| {
+            format!(
+                "{:?} in {text:?} is not a number (expected {what})",
+                p.trim()
+            )
+        })?;
+    }
+    Ok(out)
+}
+
+/// A list of regions, `A,B;C,D` (each a comma list of numbers): the
+/// command-line form of `particle_regions`.
+fn regions(text: &str) -> std::result::Result<Vec<Vec<f64>>, String> {
+    text.split(';')
+        .filter(|t| !t.trim().is_empty())
+        .map(|r| {
+            r.split(',')
+                .map(|v| {
+                    v.trim()
+                        .parse::<f64>()
+                        .map_err(|_| format!("{:?} in {text:?} is not a number", v.trim()))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// A scheme preset: only numerical-method keys.
@@ -528,7 +625,8 @@ fn finite_positive(what: String, v: f64, msg: &str) -> Result<()> {
 fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
     let name = |key: &str| origin.name(key);
     let other = if dim == 1 { KEYS_2D } else { KEYS_1D };
-    if let Some(key) = layer.keys().into_iter().find(|k| other.contains(k)) {
+    let keys = layer.keys();
+    if let Some(&key) = other.iter().find(|k| keys.contains(k)) {
         let msg = match (dim, origin) {
             (1, Origin::File { .. }) => format!(
                 "{key} is a 2D key and this scene is 1D: add dim = 2 (with a 2D case) or remove {key}"
