@@ -181,11 +181,7 @@ pub(super) fn resolve(
         },
         sources: layers.sources(format!("case {}", case.name)),
     };
-    let origin_of = |key: &str| {
-        layers
-            .origin_of(key)
-            .unwrap_or_else(|| format!("{key} (from case {})", case.name))
-    };
+    let origin_of = |key: &str| layers.name_of(key, case.name);
     let [a, b] = cfg.domain;
     if !(cfg.x0 > a && cfg.x0 < b) {
         return Err(KfvsError::invalid(
@@ -208,18 +204,11 @@ pub(super) fn resolve(
         cfg.gamma,
         cfg.has_particles(),
         false,
-        &|key| format!("{key} (from case {})", case.name),
+        case.name,
     )?;
     if !cfg.particle_regions.is_empty() {
-        let what = origin_of("particle_regions");
-        particles::check_regions(&what, &cfg.particle_regions, &[cfg.domain])?;
-        if cfg.numerics.mode == Mode::Particles {
-            return Err(KfvsError::invalid(
-                what,
-                format!("{:?}", cfg.particle_regions),
-                "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
-            ));
-        }
+        let (what, mode) = (origin_of("particle_regions"), cfg.numerics.mode);
+        super::check_hybrid(what, &cfg.particle_regions, &[cfg.domain], mode)?;
     }
     Ok(cfg)
 }

@@ -423,11 +423,7 @@ pub enum Scene {
 pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Result<Scene> {
     let mut layers = Vec::new();
     if let Some(path) = scene {
-        let (layer, text): (Layer, String) = read_toml(path)?;
-        let origin = Origin::File {
-            path: path.to_path_buf(),
-            text,
-        };
+        let (layer, origin) = read_toml(path)?;
         Sourced { layer, origin }.push_onto(&mut layers)?;
     }
     Sourced {
@@ -452,11 +448,7 @@ pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Res
 
 /// Dimension of a scene file: `dim = 2` makes it 2D; otherwise 1D.
 pub fn scene_dim(path: &Path) -> Result<u8> {
-    let (layer, text): (Layer, String) = read_toml(path)?;
-    let origin = Origin::File {
-        path: path.to_path_buf(),
-        text,
-    };
+    let (layer, origin) = read_toml(path)?;
     dim_of(&[Sourced { layer, origin }])
 }
 
@@ -481,15 +473,22 @@ fn dim_of(layers: &[Sourced]) -> Result<u8> {
     Ok(dim)
 }
 
-/// Read and parse a TOML file into `T`, with file and line in every error.
-pub(crate) fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, String)> {
+/// Read and parse a TOML file into `T`, with file and line in every error;
+/// the file is the origin of the keys it gives.
+fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, Origin)> {
     let text = std::fs::read_to_string(path).map_err(|e| KfvsError::Config {
         path: path.to_path_buf(),
         line: None,
         msg: format!("cannot read: {e}"),
     })?;
     match toml::from_str::<T>(&text) {
-        Ok(v) => Ok((v, text)),
+        Ok(v) => Ok((
+            v,
+            Origin::File {
+                path: path.to_path_buf(),
+                text,
+            },
+        )),
         Err(e) => Err(KfvsError::Config {
             path: path.to_path_buf(),
             line: e.span().map(|s| line_of(&text, s.start)),
@@ -575,7 +574,7 @@ impl Sourced {
                     .unwrap_or_else(|| scheme.clone()),
                 _ => scheme.clone(),
             };
-            let (preset, text): (SchemeFile, String) = read_toml(&path)?;
+            let (preset, origin): (SchemeFile, Origin) = read_toml(&path)?;
             let layer = Layer {
                 flux: preset.flux,
                 cfl: preset.cfl,
@@ -583,7 +582,6 @@ impl Sourced {
                 limiter: preset.limiter,
                 ..Layer::default()
             };
-            let origin = Origin::File { path, text };
             layers.push(Sourced { layer, origin });
         }
         layers.push(self);
@@ -602,6 +600,13 @@ impl Layers {
             .rev()
             .find(|l| l.layer.keys().contains(&key))
             .map(|l| l.origin.name(key))
+    }
+
+    /// The key as written in the last layer that gives it, else the key
+    /// `(from case CASE)`: the name of a merged value in a message.
+    pub(crate) fn name_of(&self, key: &str, case: &str) -> String {
+        self.origin_of(key)
+            .unwrap_or_else(|| format!("{key} (from case {case})"))
     }
 
     /// The layers' labels, lowest precedence first, after `first`.
@@ -711,18 +716,37 @@ pub(crate) fn boxes<const N: usize>(
         .collect()
 }
 
-/// Cross checks of both dimensions on merged values: particle runs need a
-/// kinetic flux (`all_kinetic`: every listed flux, else at least one), and the
-/// kinetic splittings need gamma <= 3.
+/// The hybrid's particle regions (`what` names them), checked against the
+/// domain `bounds` (one interval per axis) and the mode: they go with `fv`.
+fn check_hybrid<const N: usize>(
+    what: String,
+    regions: &[[f64; N]],
+    bounds: &[[f64; 2]],
+    mode: Mode,
+) -> Result<()> {
+    particles::check_regions(&what, regions, bounds)?;
+    if mode == Mode::Particles {
+        return Err(KfvsError::invalid(
+            what,
+            format!("{regions:?}"),
+            "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
+        ));
+    }
+    Ok(())
+}
+
+/// Cross checks of both dimensions on merged values of a scene from `case`:
+/// particle runs need a kinetic flux (`all_kinetic`: every listed flux, else
+/// at least one), and the kinetic splittings need gamma <= 3.
 pub(crate) fn check_numerics(
     layers: &Layers,
     numerics: &Numerics,
     gamma: f64,
     particles: bool,
     all_kinetic: bool,
-    default_of: &dyn Fn(&str) -> String,
+    case: &str,
 ) -> Result<()> {
-    let what = |key: &str| layers.origin_of(key).unwrap_or_else(|| default_of(key));
+    let what = |key: &str| layers.name_of(key, case);
     let flux = &numerics.flux;
     if particles {
         let refused: Vec<&str> = if all_kinetic {

@@ -214,11 +214,7 @@ pub(super) fn resolve(
         boundaries_from_case: merged.boundary.is_none() && case.is_some(),
     };
     s.boundary = s.boundaries.spec();
-    let what = |key: &str| {
-        layers
-            .origin_of(key)
-            .unwrap_or_else(|| format!("{key} (from case {case_name})"))
-    };
+    let what = |key: &str| layers.name_of(key, case_name);
     let grid = Grid2d::new(s.nx, s.ny, s.x_range, s.y_range);
     if s.case.is_none() {
         regions::check_coverage(&what("region"), &grid, s.background.as_ref(), &s.region)?;
@@ -238,14 +234,13 @@ pub(super) fn resolve(
     let hybrid = !s.particle_regions.is_empty();
     if hybrid {
         let regions = what("particle_regions");
-        crate::particles::check_regions(&regions, &s.particle_regions, &[s.x_range, s.y_range])?;
-        if s.numerics.mode == Mode::Particles {
-            return Err(KfvsError::invalid(
-                regions,
-                format!("{:?}", s.particle_regions),
-                "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
-            ));
-        }
+        let bounds = [s.x_range, s.y_range];
+        super::check_hybrid(
+            regions.clone(),
+            &s.particle_regions,
+            &bounds,
+            s.numerics.mode,
+        )?;
         let b = s.boundaries;
         if [b.left, b.right, b.bottom, b.top]
             .iter()
@@ -266,9 +261,7 @@ pub(super) fn resolve(
             "1 < gamma <= 2 with particles (mode = particles or particle_regions): a particle of a plane has two translational degrees of freedom, so its remaining internal energy T/(gamma-1) - T is negative for gamma > 2",
         ));
     }
-    check_numerics(layers, &s.numerics, s.gamma, particles, true, &|key| {
-        format!("{key} (from case {case_name})")
-    })?;
+    check_numerics(layers, &s.numerics, s.gamma, particles, true, case_name)?;
     if particles && s.numerics.order.iter().any(|&o| o != 1) {
         return Err(KfvsError::invalid(
             what("order"),
