@@ -55,39 +55,9 @@ pub enum Command {
 #[derive(Debug, Subcommand)]
 pub enum StudyCommand {
     /// Observed convergence orders on a smooth periodic case.
-    Order {
-        #[command(flatten)]
-        common: StudyArgs,
-        /// density-wave or acoustic-wave (or any case with an exact solution).
-        #[arg(long, default_value = "density-wave")]
-        case: String,
-        /// Grids, comma-separated.
-        #[arg(long, default_value = "50,100,200,400,800", value_delimiter = ',', value_parser = parse_ladder)]
-        ladder: Vec<usize>,
-        #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
-        cfl: f64,
-    },
+    Order(OrderArgs),
     /// Error against wall time for every method on a ladder of grids.
-    Precision {
-        #[command(flatten)]
-        common: StudyArgs,
-        #[arg(long, default_value = "seed")]
-        case: String,
-        #[arg(long, default_value = "25,50,100,200,400,800,1600,3200", value_delimiter = ',', value_parser = parse_ladder)]
-        ladder: Vec<usize>,
-        #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
-        cfl: f64,
-        /// Timed repeats per point (fewer for long runs); the median is used.
-        #[arg(long, default_value_t = 5)]
-        repeats: usize,
-        /// Particles per cell of the particle-mode lines (optimal sampling,
-        /// conserve); an empty list leaves them out.
-        #[arg(long, default_value = "100,1000", value_delimiter = ',')]
-        ppc: Vec<usize>,
-        /// Largest grid of the particle-mode lines.
-        #[arg(long, default_value_t = 400)]
-        particle_max_n: usize,
-    },
+    Precision(PrecisionArgs),
     /// Particle noise against the finite-volume result on the seed case, over ppc,
     /// sampling and --conserve, with fitted rates.
     Particles(ParticleStudyArgs),
@@ -98,21 +68,63 @@ pub enum StudyCommand {
     /// solution), with a fitted rate per method.
     Vortex(VortexArgs),
     /// Sweep the CFL number over hard cases and classify where each method fails.
-    Stability {
-        #[command(flatten)]
-        common: StudyArgs,
-        /// Cases, comma-separated (default: the twelve hard cases).
-        #[arg(long, value_delimiter = ',')]
-        cases: Option<Vec<String>>,
-        #[arg(long, default_value_t = 200)]
-        n: usize,
-        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
-        cfl_min: f64,
-        #[arg(long, default_value_t = 1.5, allow_hyphen_values = true)]
-        cfl_max: f64,
-        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
-        cfl_step: f64,
-    },
+    Stability(StabilityArgs),
+}
+
+/// Flags of `kfvs study order`.
+#[derive(Debug, Args)]
+pub struct OrderArgs {
+    #[command(flatten)]
+    pub common: StudyArgs,
+    /// density-wave or acoustic-wave (or any case with an exact solution).
+    #[arg(long, default_value = "density-wave")]
+    pub case: String,
+    /// Grids, comma-separated.
+    #[arg(long, default_value = "50,100,200,400,800", value_delimiter = ',', value_parser = parse_ladder)]
+    pub ladder: Vec<usize>,
+    #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
+    pub cfl: f64,
+}
+
+/// Flags of `kfvs study precision`.
+#[derive(Debug, Args)]
+pub struct PrecisionArgs {
+    #[command(flatten)]
+    pub common: StudyArgs,
+    #[arg(long, default_value = "seed")]
+    pub case: String,
+    #[arg(long, default_value = "25,50,100,200,400,800,1600,3200", value_delimiter = ',', value_parser = parse_ladder)]
+    pub ladder: Vec<usize>,
+    #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
+    pub cfl: f64,
+    /// Timed repeats per point (fewer for long runs); the median is used.
+    #[arg(long, default_value_t = 5)]
+    pub repeats: usize,
+    /// Particles per cell of the particle-mode lines (optimal sampling,
+    /// conserve); an empty list leaves them out.
+    #[arg(long, default_value = "100,1000", value_delimiter = ',')]
+    pub ppc: Vec<usize>,
+    /// Largest grid of the particle-mode lines.
+    #[arg(long, default_value_t = 400)]
+    pub particle_max_n: usize,
+}
+
+/// Flags of `kfvs study stability`.
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    #[command(flatten)]
+    pub common: StudyArgs,
+    /// Cases, comma-separated (default: the twelve hard cases).
+    #[arg(long, value_delimiter = ',')]
+    pub cases: Option<Vec<String>>,
+    #[arg(long, default_value_t = 200)]
+    pub n: usize,
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    pub cfl_min: f64,
+    #[arg(long, default_value_t = 1.5, allow_hyphen_values = true)]
+    pub cfl_max: f64,
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    pub cfl_step: f64,
 }
 
 /// Flags of `kfvs study particles`.
@@ -405,31 +417,21 @@ fn run_study(
     progress: crate::study::Progress<'_>,
 ) -> crate::error::Result<String> {
     match study {
-        StudyCommand::Order {
-            common,
-            case,
-            ladder,
-            cfl,
-        } => command::order_study(&common.common("order")?, &case, &ladder, cfl, progress),
-        StudyCommand::Precision {
-            common,
-            case,
-            ladder,
-            cfl,
-            repeats,
-            ppc,
-            particle_max_n,
-        } => {
+        StudyCommand::Order(a) => {
+            let common = a.common.common("order")?;
+            command::order_study(&common, &a.case, &a.ladder, a.cfl, progress)
+        }
+        StudyCommand::Precision(a) => {
             let particles = command::ParticleLadder {
-                ppcs: ppc,
-                max_n: particle_max_n,
+                ppcs: a.ppc,
+                max_n: a.particle_max_n,
             };
             command::precision_study(
-                &common.common("precision")?,
-                &case,
-                &ladder,
-                cfl,
-                repeats,
+                &a.common.common("precision")?,
+                &a.case,
+                &a.ladder,
+                a.cfl,
+                a.repeats,
                 &particles,
                 progress,
             )
@@ -452,21 +454,15 @@ fn run_study(
             },
             progress,
         ),
-        StudyCommand::Stability {
-            common,
-            cases,
-            n,
-            cfl_min,
-            cfl_max,
-            cfl_step,
-        } => {
-            let cases =
-                cases.unwrap_or_else(|| STABILITY_CASES.iter().map(|c| c.to_string()).collect());
+        StudyCommand::Stability(a) => {
+            let cases = a
+                .cases
+                .unwrap_or_else(|| STABILITY_CASES.iter().map(|c| c.to_string()).collect());
             command::stability_study(
-                &common.common("stability")?,
+                &a.common.common("stability")?,
                 &cases,
-                n,
-                (cfl_min, cfl_max, cfl_step),
+                a.n,
+                (a.cfl_min, a.cfl_max, a.cfl_step),
                 progress,
             )
         }
