@@ -294,25 +294,28 @@ layer! {
     }
 }
 
+/// The numbers of a comma list `part` of the flag value `text`; a message
+/// names the one that is not a number, then `expected`.
+fn comma_numbers(part: &str, text: &str, expected: &str) -> std::result::Result<Vec<f64>, String> {
+    part.split(',')
+        .map(|v| {
+            let v = v.trim();
+            v.parse::<f64>()
+                .map_err(|_| format!("{v:?} in {text:?} is not a number{expected}"))
+        })
+        .collect()
+}
+
 /// `N` comma-separated numbers (`what` names them in the message): the
 /// command-line form of `left`, `right` and `domain`.
 fn numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
-    let parts: Vec<&str> = text.split(',').collect();
-    if parts.len() != N {
+    if text.split(',').count() != N {
         return Err(format!(
             "expected {what} ({N} comma-separated numbers), got {text:?}"
         ));
     }
-    let mut out = [0.0; N];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = p.trim().parse().map_err(|_| {
-            format!(
-                "{:?} in {text:?} is not a number (expected {what})",
-                p.trim()
-            )
-        })?;
-    }
-    Ok(out)
+    let numbers = comma_numbers(text, text, &format!(" (expected {what})"))?;
+    Ok(numbers.try_into().expect("N numbers"))
 }
 
 /// A list of regions, `A,B;C,D` (each a comma list of numbers): the
@@ -320,15 +323,7 @@ fn numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; 
 fn regions(text: &str) -> std::result::Result<Vec<Vec<f64>>, String> {
     text.split(';')
         .filter(|t| !t.trim().is_empty())
-        .map(|r| {
-            r.split(',')
-                .map(|v| {
-                    v.trim()
-                        .parse::<f64>()
-                        .map_err(|_| format!("{:?} in {text:?} is not a number", v.trim()))
-                })
-                .collect()
-        })
+        .map(|r| comma_numbers(r, text, ""))
         .collect()
 }
 
