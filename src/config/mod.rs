@@ -5,7 +5,10 @@
 //! Every layer is the same flat set of optional, typed keys ([`Layer`]: one
 //! list, written once, for the scene file, the command line and the
 //! `config.toml` a run writes); a scheme preset may only hold scheme keys
-//! ([`SchemeFile`]). Enums (flux, limiter, mode, sampling, shape, image
+//! ([`SchemeFile`]). The same list is the command line of `kfvs riemann` and
+//! `kfvs run`: `Layer` derives clap's `Args`, so a key that is a flag has its
+//! help line and value syntax beside its type (see `layer!`), and the command
+//! line is parsed straight into a layer. Enums (flux, limiter, mode, sampling, shape, image
 //! fields) are parsed by serde and clap from their own definitions, aliases
 //! included. Files are parsed with `deny_unknown_fields`, and errors name the
 //! file, the line and the key. Every value is checked in the layer that gives
@@ -20,6 +23,7 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::builder::{StringValueParser, TypedValueParser};
 use serde::{Deserialize, Serialize};
 
 use crate::boundary::BoundarySpec;
@@ -49,21 +53,23 @@ pub const DEFAULT_N: usize = 100;
 pub const DEFAULT_CFL: f64 = 0.8;
 pub const DEFAULT_CASE: &str = "seed";
 
-/// Keys that only a 1D scene has.
-/// (`particle_regions` is a key of both: intervals in 1D, rectangles in 2D.)
-pub const KEYS_1D: &[&str] = &["n", "left", "right", "x0", "domain"];
-/// Keys that only a 2D scene has.
+/// Keys that only a 1D scene has, in the order a refusal looks for the one
+/// it names. (`particle_regions` is a key of both: intervals in 1D,
+/// rectangles in 2D.)
+pub const KEYS_1D: &[&str] = &["left", "right", "x0", "domain", "n"];
+/// Keys that only a 2D scene has, in the order a refusal looks for the one
+/// it names.
 pub const KEYS_2D: &[&str] = &[
-    "nx",
-    "ny",
-    "every",
-    "images",
-    "vtk",
-    "cuts",
     "x_range",
     "y_range",
     "background",
     "region",
+    "nx",
+    "ny",
+    "images",
+    "vtk",
+    "cuts",
+    "every",
 ];
 
 /// A list of fluxes in a file: `"kaniel"`, `"kaniel,maxwell"`, `"all"` or an array.
@@ -141,12 +147,28 @@ impl OrderList {
 }
 
 /// The keys of a layer, written once: the struct (every key optional), the
-/// list of keys it gives, and the overlay of one layer on another.
+/// list of keys it gives, the overlay of one layer on another, and the
+/// command-line flags of `kfvs riemann` and `kfvs run` (clap's `Args`).
+///
+/// `flags` are the keys that are also flags, in the order of `--help`: each
+/// is `--key` (`t_end` is `--t-end`), its doc comment is its help line (so
+/// it is written for the command line: `RHO,U,P` rather than `[rho, u, p]`)
+/// and an `#[arg(...)]` gives its value syntax where clap's default for the
+/// type is not it. `file_only` keys are read from files only.
 macro_rules! layer {
+    (
+        flags { $($(#[$flag_meta:meta])* $flag:ident: $flag_ty:ty,)* }
+        file_only { $($(#[$file_meta:meta])* $file:ident: $file_ty:ty,)* }
+    ) => {
+        layer! {
+            $($(#[$flag_meta])* #[arg(long)] $flag: $flag_ty,)*
+            $($(#[$file_meta])* #[arg(skip)] $file: $file_ty,)*
+        }
+    };
     ($($(#[$meta:meta])* $key:ident: $ty:ty,)*) => {
         /// One layer of configuration: every key optional. The keys of a
         /// scene file, of the command line and of a run's `config.toml`.
-        #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+        #[derive(Debug, Clone, Default, PartialEq, Deserialize, clap::Args)]
         #[serde(deny_unknown_fields)]
         pub struct Layer {
             $($(#[$meta])* pub $key: Option<$ty>,)*
@@ -173,66 +195,136 @@ macro_rules! layer {
 }
 
 layer! {
-    /// 1 (the default) or 2.
-    dim: i64,
-    /// Free text, ignored by the solver.
-    description: String,
-    /// Built-in case whose problem is the starting point (1D or 2D catalogue).
-    case: String,
-    /// Scheme preset file (relative to the scene file).
-    scheme: PathBuf,
-    gamma: f64,
-    t_end: f64,
-    /// A name (all sides), `LEFT,RIGHT` in 1D, or a table of sides, each a
-    /// name or `{ inflow = [...] }`.
-    boundary: BoundarySpec,
-    /// 1D: primitive `(rho, u, p)` left of the diaphragm.
-    left: [f64; 3],
-    right: [f64; 3],
-    x0: f64,
-    domain: [f64; 2],
-    /// 1D: cells.
-    n: usize,
-    /// 2D: domain `[x0, x1]` and `[y0, y1]`.
-    x_range: [f64; 2],
-    y_range: [f64; 2],
-    /// 2D: the state everywhere before the regions, `[rho, u, v, p]`.
-    background: StateSpec,
-    /// 2D: regions painted over the case's data (or the background), in order.
-    region: Vec<Region>,
-    nx: usize,
-    ny: usize,
-    cfl: f64,
-    flux: FluxList,
-    /// Spatial order(s): 1, 2 or both.
-    order: OrderList,
-    /// Slope limiter of second order.
-    limiter: LimiterName,
-    threads: usize,
-    /// `fv` or `particles` (the whole domain as particles).
-    mode: Mode,
-    /// Particles per cell and step.
-    ppc: usize,
-    sampling: Sampling,
-    /// Seed of the particle streams.
-    seed: u64,
-    /// Moment matching of each cell's sample (mass, momentum, energy exact).
-    conserve: bool,
-    /// `point` or `cell` (particles spread over their cell).
-    shape: Shape,
-    /// Regions that run as particles in an `fv` run (the hybrid): intervals
-    /// `[[a, b], ...]` in 1D, rectangles `[[x0, x1, y0, y1], ...]` in 2D.
-    particle_regions: Vec<Vec<f64>>,
-    /// Output folder (relative to the working directory).
-    out: PathBuf,
-    /// 2D: fields drawn as PNG at the end.
-    images: Vec<Field>,
-    /// 2D: write VTK image data (.vti) of all fields.
-    vtk: bool,
-    /// 2D: line cuts written as CSV: `x@Y` (along x at y = Y), `y@X`, `diagonal`.
-    cuts: Vec<String>,
-    /// 2D: snapshot interval in time (VTK and cuts at t = every, 2 every, ...).
-    every: f64,
+    flags {
+        /// Built-in case: seed, sod, toro1 ... toro5, toro1-sonic, lax.
+        // In a file also a 2D case (the 2D catalogue).
+        case: String,
+        /// Left state, primitive RHO,U,P.
+        // 1D: left of the diaphragm; in a file `[rho, u, p]`.
+        #[arg(value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = |t: &str| numbers::<3>(t, "RHO,U,P"))]
+        left: [f64; 3],
+        /// Right state, primitive RHO,U,P.
+        #[arg(value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = |t: &str| numbers::<3>(t, "RHO,U,P"))]
+        right: [f64; 3],
+        /// Ratio of specific heats (1 < gamma <= 3 for the kinetic splittings).
+        #[arg(allow_hyphen_values = true)]
+        gamma: f64,
+        /// Diaphragm position.
+        #[arg(allow_hyphen_values = true)]
+        x0: f64,
+        /// Domain A,B.
+        #[arg(value_name = "A,B", allow_hyphen_values = true, value_parser = |t: &str| numbers::<2>(t, "A,B"))]
+        domain: [f64; 2],
+        /// End time.
+        #[arg(allow_hyphen_values = true)]
+        t_end: f64,
+        /// Number of cells.
+        // 1D only; a 2D scene has nx and ny.
+        n: usize,
+        /// CFL number against each flux's own largest signal speed (see README).
+        #[arg(allow_hyphen_values = true)]
+        cfl: f64,
+        #[arg(value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes"))]
+        #[arg(value_parser = StringValueParser::new().map(FluxList::One))]
+        flux: FluxList,
+        /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
+        #[arg(value_name = "1|2|1,2", value_parser = StringValueParser::new().map(OrderList::Text))]
+        order: OrderList,
+        /// Slope limiter at second order.
+        limiter: LimiterName,
+        /// Boundary: transmissive, reflective, periodic (every side), or LEFT,RIGHT in 1D.
+        // In a file also a table of sides, each a name or `{ inflow = [...] }`.
+        #[arg(value_parser = StringValueParser::new().map(BoundarySpec::Name))]
+        boundary: BoundarySpec,
+        /// Scheme preset file (schemes/*.toml).
+        // In a file, relative to that file's folder.
+        scheme: PathBuf,
+        /// Threads for the update (1: serial).
+        threads: usize,
+        /// Output folder (default: out/CASE, git-ignored).
+        // Relative to the working directory.
+        out: PathBuf,
+        /// fv (finite volume; with --particle-regions the hybrid) or particles (every cell).
+        mode: Mode,
+        /// Particles per cell and step (particle cells).
+        ppc: usize,
+        /// Particle sampling.
+        sampling: Sampling,
+        /// Seed of the particle streams.
+        seed: u64,
+        /// Moment matching of each cell's sample: true (default) or false.
+        #[arg(value_name = "true|false")]
+        conserve: bool,
+        /// Particle shape at deposit: point (default) or cell (spread over the cell width).
+        shape: Shape,
+        /// 2D scenes: cells along x.
+        nx: usize,
+        /// 2D scenes: cells along y.
+        ny: usize,
+        /// 2D scenes: snapshot interval in time (VTK and line cuts at every multiple).
+        #[arg(allow_hyphen_values = true)]
+        every: f64,
+        /// 2D scenes: write VTK image data (.vti) of all fields: true (default) or false.
+        #[arg(value_name = "true|false")]
+        vtk: bool,
+        /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
+        /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D.
+        // In a file `[[a, b], ...]` or `[[x0, x1, y0, y1], ...]`. The full
+        // path `std::vec::Vec` makes clap read the whole list from one value
+        // (a bare `Vec` would be one value per occurrence of the flag).
+        #[arg(value_name = "A,B[;A,B...]", allow_hyphen_values = true, value_parser = regions)]
+        particle_regions: std::vec::Vec<Vec<f64>>,
+    }
+    file_only {
+        /// 1 (the default) or 2.
+        dim: i64,
+        /// Free text, ignored by the solver.
+        description: String,
+        /// 2D: domain `[x0, x1]` and `[y0, y1]`.
+        x_range: [f64; 2],
+        y_range: [f64; 2],
+        /// 2D: the state everywhere before the regions, `[rho, u, v, p]`.
+        background: StateSpec,
+        /// 2D: regions painted over the case's data (or the background), in order.
+        region: Vec<Region>,
+        /// 2D: fields drawn as PNG at the end.
+        images: Vec<Field>,
+        /// 2D: line cuts written as CSV: `x@Y` (along x at y = Y), `y@X`, `diagonal`.
+        cuts: Vec<String>,
+    }
+}
+
+/// The numbers of a comma list `part` of the flag value `text`; a message
+/// names the one that is not a number, then `expected`.
+fn comma_numbers(part: &str, text: &str, expected: &str) -> std::result::Result<Vec<f64>, String> {
+    part.split(',')
+        .map(|v| {
+            let v = v.trim();
+            v.parse::<f64>()
+                .map_err(|_| format!("{v:?} in {text:?} is not a number{expected}"))
+        })
+        .collect()
+}
+
+/// `N` comma-separated numbers (`what` names them in the message): the
+/// command-line form of `left`, `right` and `domain`.
+fn numbers<const N: usize>(text: &str, what: &str) -> std::result::Result<[f64; N], String> {
+    if text.split(',').count() != N {
+        return Err(format!(
+            "expected {what} ({N} comma-separated numbers), got {text:?}"
+        ));
+    }
+    let numbers = comma_numbers(text, text, &format!(" (expected {what})"))?;
+    Ok(numbers.try_into().expect("N numbers"))
+}
+
+/// A list of regions, `A,B;C,D` (each a comma list of numbers): the
+/// command-line form of `particle_regions`.
+fn regions(text: &str) -> std::result::Result<Vec<Vec<f64>>, String> {
+    text.split(';')
+        .filter(|t| !t.trim().is_empty())
+        .map(|r| comma_numbers(r, text, ""))
+        .collect()
 }
 
 /// A scheme preset: only numerical-method keys.
@@ -326,11 +418,7 @@ pub enum Scene {
 pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Result<Scene> {
     let mut layers = Vec::new();
     if let Some(path) = scene {
-        let (layer, text): (Layer, String) = read_toml(path)?;
-        let origin = Origin::File {
-            path: path.to_path_buf(),
-            text,
-        };
+        let (layer, origin) = read_toml(path)?;
         Sourced { layer, origin }.push_onto(&mut layers)?;
     }
     Sourced {
@@ -355,11 +443,7 @@ pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Res
 
 /// Dimension of a scene file: `dim = 2` makes it 2D; otherwise 1D.
 pub fn scene_dim(path: &Path) -> Result<u8> {
-    let (layer, text): (Layer, String) = read_toml(path)?;
-    let origin = Origin::File {
-        path: path.to_path_buf(),
-        text,
-    };
+    let (layer, origin) = read_toml(path)?;
     dim_of(&[Sourced { layer, origin }])
 }
 
@@ -384,15 +468,22 @@ fn dim_of(layers: &[Sourced]) -> Result<u8> {
     Ok(dim)
 }
 
-/// Read and parse a TOML file into `T`, with file and line in every error.
-pub(crate) fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, String)> {
+/// Read and parse a TOML file into `T`, with file and line in every error;
+/// the file is the origin of the keys it gives.
+fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, Origin)> {
     let text = std::fs::read_to_string(path).map_err(|e| KfvsError::Config {
         path: path.to_path_buf(),
         line: None,
         msg: format!("cannot read: {e}"),
     })?;
     match toml::from_str::<T>(&text) {
-        Ok(v) => Ok((v, text)),
+        Ok(v) => Ok((
+            v,
+            Origin::File {
+                path: path.to_path_buf(),
+                text,
+            },
+        )),
         Err(e) => Err(KfvsError::Config {
             path: path.to_path_buf(),
             line: e.span().map(|s| line_of(&text, s.start)),
@@ -478,7 +569,7 @@ impl Sourced {
                     .unwrap_or_else(|| scheme.clone()),
                 _ => scheme.clone(),
             };
-            let (preset, text): (SchemeFile, String) = read_toml(&path)?;
+            let (preset, origin): (SchemeFile, Origin) = read_toml(&path)?;
             let layer = Layer {
                 flux: preset.flux,
                 cfl: preset.cfl,
@@ -486,7 +577,6 @@ impl Sourced {
                 limiter: preset.limiter,
                 ..Layer::default()
             };
-            let origin = Origin::File { path, text };
             layers.push(Sourced { layer, origin });
         }
         layers.push(self);
@@ -505,6 +595,13 @@ impl Layers {
             .rev()
             .find(|l| l.layer.keys().contains(&key))
             .map(|l| l.origin.name(key))
+    }
+
+    /// The key as written in the last layer that gives it, else the key
+    /// `(from case CASE)`: the name of a merged value in a message.
+    pub(crate) fn name_of(&self, key: &str, case: &str) -> String {
+        self.origin_of(key)
+            .unwrap_or_else(|| format!("{key} (from case {case})"))
     }
 
     /// The layers' labels, lowest precedence first, after `first`.
@@ -528,7 +625,8 @@ fn finite_positive(what: String, v: f64, msg: &str) -> Result<()> {
 fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
     let name = |key: &str| origin.name(key);
     let other = if dim == 1 { KEYS_2D } else { KEYS_1D };
-    if let Some(key) = layer.keys().into_iter().find(|k| other.contains(k)) {
+    let keys = layer.keys();
+    if let Some(&key) = other.iter().find(|k| keys.contains(k)) {
         let msg = match (dim, origin) {
             (1, Origin::File { .. }) => format!(
                 "{key} is a 2D key and this scene is 1D: add dim = 2 (with a 2D case) or remove {key}"
@@ -613,18 +711,37 @@ pub(crate) fn boxes<const N: usize>(
         .collect()
 }
 
-/// Cross checks of both dimensions on merged values: particle runs need a
-/// kinetic flux (`all_kinetic`: every listed flux, else at least one), and the
-/// kinetic splittings need gamma <= 3.
+/// The hybrid's particle regions (`what` names them), checked against the
+/// domain `bounds` (one interval per axis) and the mode: they go with `fv`.
+fn check_hybrid<const N: usize>(
+    what: String,
+    regions: &[[f64; N]],
+    bounds: &[[f64; 2]],
+    mode: Mode,
+) -> Result<()> {
+    particles::check_regions(&what, regions, bounds)?;
+    if mode == Mode::Particles {
+        return Err(KfvsError::invalid(
+            what,
+            format!("{regions:?}"),
+            "particle_regions go with mode = fv (the rest of the domain runs finite-volume); mode = particles already runs every cell as particles",
+        ));
+    }
+    Ok(())
+}
+
+/// Cross checks of both dimensions on merged values of a scene from `case`:
+/// particle runs need a kinetic flux (`all_kinetic`: every listed flux, else
+/// at least one), and the kinetic splittings need gamma <= 3.
 pub(crate) fn check_numerics(
     layers: &Layers,
     numerics: &Numerics,
     gamma: f64,
     particles: bool,
     all_kinetic: bool,
-    default_of: &dyn Fn(&str) -> String,
+    case: &str,
 ) -> Result<()> {
-    let what = |key: &str| layers.origin_of(key).unwrap_or_else(|| default_of(key));
+    let what = |key: &str| layers.name_of(key, case);
     let flux = &numerics.flux;
     if particles {
         let refused: Vec<&str> = if all_kinetic {
