@@ -10,17 +10,13 @@
 //! `cargo test --release -- --ignored particle_noise_table --nocapture`.
 
 use crate::analysis::l1_errors;
-use crate::boundary::{Boundaries, Side};
-use crate::cases;
 use crate::error::Result;
 use crate::flux::FluxName;
-use crate::gas::Gas;
+use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
-use crate::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
-use crate::riemann::ExactRiemann;
-use crate::solver::run;
-use crate::study::fitted_rate;
-use crate::time_loop::RunParams;
+use crate::particles::{ParticleParams, Sampling, Shape};
+use crate::scheme::{LimiterName, Order};
+use crate::study::{fitted_rate, run_once, run_particles_once, scenario, Method, Scenario};
 
 /// One point of the study.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -41,50 +37,39 @@ pub struct SeedReference {
     pub gas: Gas,
     pub fv_rho: Vec<f64>,
     pub fv_to_exact: f64,
-    exact: Vec<crate::gas::Primitive>,
-    initial: Vec<crate::gas::Primitive>,
-    params: RunParams<Boundaries>,
+    exact: Vec<Primitive>,
+    seed: Scenario,
+    method: Method,
+    cfl: f64,
 }
 
 impl SeedReference {
     pub fn new(flux: FluxName, n: usize, cfl: f64) -> Self {
-        let problem = cases::find("seed").expect("built-in").problem;
-        let gas = Gas::new(problem.gamma);
-        let grid = Grid::new(n, problem.domain[0], problem.domain[1]);
-        let initial = problem.initial_cells(&grid);
-        let params = RunParams::new(
+        let seed = scenario::find("seed").expect("built-in");
+        let method = Method {
             flux,
-            cfl,
-            problem.t_end,
-            Boundaries::both(Side::Transmissive),
-        );
-        let fv = run(gas, grid, &initial, &params).primitives();
-        let exact = ExactRiemann::new(gas, problem.left, problem.right)
-            .expect("seed case is solvable")
-            .sample_at(&grid.centres(), problem.x0, problem.t_end);
+            order: Order::First,
+            limiter: LimiterName::VanLeer,
+        };
+        let grid = seed.grid(n);
+        let exact = seed.exact(&grid).expect("seed case is solvable");
+        let fv = run_once(&seed, &method, n, cfl).0.primitives();
         Self {
             grid,
-            gas,
+            gas: seed.gas(),
             fv_rho: fv.iter().map(|w| w.rho).collect(),
             fv_to_exact: l1_errors(grid.dx, &fv, &exact).rho,
             exact,
-            initial,
-            params,
+            seed,
+            method,
+            cfl,
         }
     }
 
     /// `(L1(rho) to finite volume, L1(rho) to exact)` of one particle run.
     pub fn particle_distance(&self, particles: &ParticleParams) -> Result<(f64, f64)> {
-        let kinds = CellKinds::all(self.grid.n, true);
-        let r = run_particles(
-            self.gas,
-            self.grid,
-            &self.initial,
-            &self.params,
-            particles,
-            &kinds,
-        )?;
-        let cells = r.primitives();
+        let (seed, n) = (&self.seed, self.grid.n);
+        let cells = run_particles_once(seed, &self.method, n, self.cfl, particles)?.primitives();
         let to_fv = cells
             .iter()
             .zip(&self.fv_rho)
@@ -169,7 +154,7 @@ pub fn markdown(reference: &SeedReference, points: &[NoisePoint]) -> String {
     }
     s += &format!(
         "\n(finite-volume {} L1(rho) against the exact solution: {:.4e})\n",
-        reference.params.flux, reference.fv_to_exact
+        reference.method.flux, reference.fv_to_exact
     );
     s
 }

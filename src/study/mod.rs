@@ -17,11 +17,14 @@ pub mod vortex2d;
 
 pub use scenario::Scenario;
 
-use crate::analysis::{l1_errors, L1Errors};
+use crate::analysis::{l1_errors, observed_order, L1Errors};
 use crate::boundary::Boundaries;
 use crate::driver::method_label;
+use crate::error::Result;
 use crate::flux::FluxName;
+use crate::gas::Primitive;
 use crate::grid::Grid;
+use crate::particles::{run_particles, CellKinds, ParticleParams, ParticleRun};
 use crate::scheme::{LimiterName, Order};
 use crate::solver;
 use crate::time_loop::{RunParams, RunResult};
@@ -41,10 +44,15 @@ impl Method {
     }
 
     pub fn params(&self, s: &Scenario, cfl: f64) -> RunParams<Boundaries> {
+        self.apply(RunParams::new(self.flux, cfl, s.t_end, s.boundaries))
+    }
+
+    /// `p` (in 1D or 2D) with the order and limiter of this method.
+    pub fn apply<B>(&self, p: RunParams<B>) -> RunParams<B> {
         RunParams {
             order: self.order,
             limiter: self.limiter,
-            ..RunParams::new(self.flux, cfl, s.t_end, s.boundaries)
+            ..p
         }
     }
 
@@ -77,8 +85,37 @@ pub fn methods(fluxes: &[FluxName], orders: &[Order], limiter: LimiterName) -> V
         .collect()
 }
 
+/// Every `(method, n)` of a ladder, method by method.
+pub fn pairs<'a>(methods: &'a [Method], ladder: &[usize]) -> Vec<(&'a Method, usize)> {
+    methods
+        .iter()
+        .flat_map(|m| ladder.iter().map(move |&n| (m, n)))
+        .collect()
+}
+
 /// A progress callback: `(done, total, what is running)`.
 pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
+
+/// `run` on every item in turn, reporting `what(item)` before each and
+/// `done` at the end: the one loop of the studies.
+pub fn each<T: Copy, R>(
+    items: &[T],
+    progress: Progress<'_>,
+    what: impl Fn(T) -> String,
+    mut run: impl FnMut(T) -> R,
+) -> Vec<R> {
+    let total = items.len();
+    let out = items
+        .iter()
+        .enumerate()
+        .map(|(k, &item)| {
+            progress(k, total, &what(item));
+            run(item)
+        })
+        .collect();
+    progress(total, total, "done");
+    out
+}
 
 /// One run of a method on a scenario, with its errors against the exact
 /// solution when it is known and the run succeeded.
@@ -90,15 +127,70 @@ pub fn run_once(
 ) -> (RunResult<Grid>, Option<L1Errors>) {
     let grid = s.grid(n);
     let r = solver::run(s.gas(), grid, &s.initial_cells(&grid), &m.params(s, cfl));
-    let errors = match (&r.failure, s.exact(&grid)) {
-        (None, Some(exact)) => Some(l1_errors(grid.dx, &r.primitives(), &exact)),
-        _ => None,
-    };
+    let errors = errors_if_ok(s, &grid, r.failure.is_none(), || r.primitives());
     (r, errors)
 }
 
-/// Median of a non-empty list.
+/// One particle run of `m` (at first order: its kinetic splitting) on `s`,
+/// every cell a particle cell.
+pub fn run_particles_once(
+    s: &Scenario,
+    m: &Method,
+    n: usize,
+    cfl: f64,
+    particles: &ParticleParams,
+) -> Result<ParticleRun> {
+    let grid = s.grid(n);
+    let kinds = CellKinds::all(n, true);
+    let params = m.params(s, cfl);
+    run_particles(
+        s.gas(),
+        grid,
+        &s.initial_cells(&grid),
+        &params,
+        particles,
+        &kinds,
+    )
+}
+
+/// The L1 errors of `cells` against the exact solution of `s`, when it is
+/// known and the run did not fail.
+pub fn errors_if_ok(
+    s: &Scenario,
+    grid: &Grid,
+    ok: bool,
+    cells: impl FnOnce() -> Vec<Primitive>,
+) -> Option<L1Errors> {
+    let exact = s.exact(grid)?;
+    ok.then(|| l1_errors(grid.dx, &cells(), &exact))
+}
+
+/// `ok`, or `failed: ` and why.
+pub fn status(failure: Option<impl std::fmt::Display>) -> String {
+    failure.map_or_else(|| "ok".into(), |f| format!("failed: {f}"))
+}
+
+/// Run `once`, then again up to `repeats(first)` runs in all: the first
+/// result and the median wall seconds of the runs that give them (NaN if
+/// none does).
+pub fn timed<R>(
+    mut once: impl FnMut() -> R,
+    seconds: impl Fn(&R) -> Option<f64>,
+    repeats: impl FnOnce(&R) -> usize,
+) -> (R, f64) {
+    let first = once();
+    let mut times: Vec<f64> = seconds(&first).into_iter().collect();
+    for _ in 1..repeats(&first) {
+        times.extend(seconds(&once()));
+    }
+    (first, median(times))
+}
+
+/// Median of a list (NaN if empty).
 pub fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
     v.sort_by(f64::total_cmp);
     let k = v.len() / 2;
     if v.len() % 2 == 1 {
@@ -126,6 +218,38 @@ pub fn fitted_rate(x: &[f64], y: &[f64]) -> f64 {
         (num + (a - mx) * (b - my), den + (a - mx) * (a - mx))
     });
     num / den
+}
+
+/// One point of a convergence ladder: method, cells `n`, and `L1(rho)` if
+/// the run succeeded.
+pub type LadderPoint<'a> = (&'a str, usize, Option<f64>);
+
+/// The fitted rate of each method over the ladder (None if a run failed).
+pub type Rates = Vec<(String, Option<f64>)>;
+
+/// Per point, the observed order against the point before it when that is
+/// the same method's coarser grid ([`observed_order`]).
+pub fn observed_orders(points: &[LadderPoint<'_>]) -> Vec<Option<f64>> {
+    let order = |k: usize| {
+        let (m0, n0, e0) = *points.get(k.checked_sub(1)?)?;
+        let (m, n, e) = points[k];
+        (m0 == m).then_some(())?;
+        Some(observed_order(e0?, e?, n0, n))
+    };
+    (0..points.len()).map(order).collect()
+}
+
+/// Per method, in first-seen order: the least-squares rate of `L1(rho)`
+/// against `1/n` over its points ([`fitted_rate`]), None if one failed.
+pub fn ladder_rates(points: &[LadderPoint<'_>]) -> Rates {
+    report::by_key(points, |p| p.0)
+        .into_iter()
+        .map(|(m, mine)| {
+            let n: Vec<f64> = mine.iter().map(|p| p.1 as f64).collect();
+            let e: Option<Vec<f64>> = mine.iter().map(|p| p.2).collect();
+            (m.to_string(), e.map(|e| -fitted_rate(&n, &e)))
+        })
+        .collect()
 }
 
 #[cfg(test)]

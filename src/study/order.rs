@@ -5,8 +5,12 @@
 //! `log(e_coarse/e_fine) / log(n_fine/n_coarse)`, and the least-squares rate
 //! over the whole ladder.
 
-use super::{fitted_rate, run_once, Method, Progress, Scenario};
-use crate::analysis::observed_order;
+use super::command::{exact_case, Common};
+use super::report::{aligned, rates_text, write_csv};
+use super::{each, ladder_rates, observed_orders, pairs, run_once, status};
+use super::{LadderPoint, Method, Progress, Rates, Scenario};
+use crate::error::Result;
+use crate::output::prepare_dir;
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct OrderRow {
@@ -28,45 +32,59 @@ pub fn run(
     ladder: &[usize],
     cfl: f64,
     progress: Progress<'_>,
-) -> (Vec<OrderRow>, Vec<(String, Option<f64>)>) {
-    let total = methods.len() * ladder.len();
-    let mut rows = Vec::new();
-    let mut rates = Vec::new();
-    let mut done = 0;
-    for m in methods {
-        let mut errors: Vec<Option<f64>> = Vec::new();
-        for (k, &n) in ladder.iter().enumerate() {
-            progress(done, total, &format!("{} n={n}", m.label()));
-            let (r, e) = run_once(s, m, n, cfl);
-            done += 1;
-            let l1 = e.map(|e| e.rho);
-            let order_rho = match (k.checked_sub(1).and_then(|j| errors[j]), l1) {
-                (Some(prev), Some(cur)) => Some(observed_order(prev, cur, ladder[k - 1], n)),
-                _ => None,
-            };
-            errors.push(l1);
-            rows.push(OrderRow {
-                method: m.label(),
-                n,
-                l1_rho: l1,
-                l1_u: e.map(|e| e.u),
-                l1_p: e.map(|e| e.p),
-                order_rho,
-                status: match r.failure {
-                    None => "ok".into(),
-                    Some(f) => format!("failed: {f}"),
-                },
-            });
+) -> (Vec<OrderRow>, Rates) {
+    let what = |(m, n): (&Method, usize)| format!("{} n={n}", m.label());
+    let mut rows = each(&pairs(methods, ladder), progress, what, |(m, n)| {
+        let (r, e) = run_once(s, m, n, cfl);
+        OrderRow {
+            method: m.label(),
+            n,
+            l1_rho: e.map(|e| e.rho),
+            l1_u: e.map(|e| e.u),
+            l1_p: e.map(|e| e.p),
+            order_rho: None,
+            status: status(r.failure),
         }
-        let rate = if errors.iter().all(Option::is_some) {
-            let x: Vec<f64> = ladder.iter().map(|&n| n as f64).collect();
-            let y: Vec<f64> = errors.iter().map(|e| e.unwrap_or(f64::NAN)).collect();
-            Some(-fitted_rate(&x, &y))
-        } else {
-            None
-        };
-        rates.push((m.label(), rate));
+    });
+    let points: Vec<LadderPoint> = rows
+        .iter()
+        .map(|r| (r.method.as_str(), r.n, r.l1_rho))
+        .collect();
+    let (orders, rates) = (observed_orders(&points), ladder_rates(&points));
+    for (row, order) in rows.iter_mut().zip(orders) {
+        row.order_rho = order;
     }
-    progress(total, total, "done");
     (rows, rates)
+}
+
+/// The printed table: every row, then the fitted rate per method.
+pub fn table(rows: &[OrderRow], rates: &Rates) -> String {
+    let widths = [-24, 6, 12, 8];
+    let mut s = aligned(&widths, ["method", "n", "L1_rho", "order"]);
+    for r in rows {
+        let l1 = r.l1_rho.map_or(r.status.clone(), |e| format!("{e:.4e}"));
+        let order = r.order_rho.map(|o| format!("{o:.3}")).unwrap_or_default();
+        s += &aligned(&widths, [r.method.clone(), r.n.to_string(), l1, order]);
+    }
+    s + "\nfitted order of L1(rho) over the ladder:\n" + &rates_text(rates)
+}
+
+/// `kfvs study order`: validate, run, write `order.csv`, return the table.
+pub fn order_study(
+    common: &Common,
+    case: &str,
+    ladder: &[usize],
+    cfl: f64,
+    progress: Progress<'_>,
+) -> Result<String> {
+    let s = exact_case(case, ladder, cfl, "order", || Ok(()))?;
+    prepare_dir(&common.out)?;
+    let (rows, rates) = run(&s, &common.methods(), ladder, cfl, progress);
+    let path = common.out.join("order.csv");
+    write_csv(&path, &rows)?;
+    Ok(format!(
+        "order study, {case}, cfl {cfl}\n{}wrote {}\n",
+        table(&rows, &rates),
+        path.display()
+    ))
 }

@@ -2,7 +2,16 @@
 //! grids; each point is the median wall time of the time loop over repeats
 //! (setup and output excluded) and the L1 errors against the exact solution.
 
-use super::{median, run_once, Method, Progress, Scenario};
+use std::path::Path;
+
+use super::command::{check_repeats, exact_case, Common};
+use super::report::{aligned, by_key, draw_lines, write_csv};
+use super::{each, errors_if_ok, pairs, run_once, run_particles_once, status, timed};
+use super::{Method, Progress, Scenario};
+use crate::error::Result;
+use crate::output::prepare_dir;
+use crate::particles::{self, ParticleParams, Sampling, Shape};
+use crate::scheme::Order;
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct PrecisionRow {
@@ -36,61 +45,6 @@ pub fn repeats_for(cell_steps: f64, max_repeats: usize) -> usize {
     }
 }
 
-pub fn run(
-    s: &Scenario,
-    methods: &[Method],
-    ladder: &[usize],
-    cfl: f64,
-    max_repeats: usize,
-    progress: Progress<'_>,
-) -> Vec<PrecisionRow> {
-    let total = methods.len() * ladder.len();
-    let mut rows = Vec::new();
-    let mut done = 0;
-    for m in methods {
-        for &n in ladder {
-            progress(done, total, &format!("{} n={n}", m.label()));
-            let (first, errors) = run_once(s, m, n, cfl);
-            let mut times = vec![first.wall_seconds];
-            let repeats = repeats_for((n * first.steps) as f64, max_repeats);
-            if first.failure.is_none() {
-                for _ in 1..repeats {
-                    times.push(run_once(s, m, n, cfl).0.wall_seconds);
-                }
-            }
-            done += 1;
-            rows.push(PrecisionRow {
-                method: m.label(),
-                flux: m.flux.to_string(),
-                order: m.order.number(),
-                limiter: if m.order == crate::scheme::Order::Second {
-                    m.limiter.to_string()
-                } else {
-                    String::new()
-                },
-                n,
-                ppc: None,
-                steps: first.steps,
-                seconds: median(times),
-                l1_rho: errors.map(|e| e.rho),
-                l1_u: errors.map(|e| e.u),
-                l1_p: errors.map(|e| e.p),
-                l1_t: errors.map(|e| e.t),
-                status: match first.failure {
-                    None => "ok".into(),
-                    Some(f) => format!("failed: {f}"),
-                },
-            });
-        }
-    }
-    progress(total, total, "done");
-    rows
-}
-
-/// The particle mode of each first-order kinetic method, `optimal` sampling
-/// with `--conserve` and point particles (the defaults but for the sampling),
-/// at each `ppc`, on the grids of `ladder` up to `max_n` (particle runs cost
-/// `ppc` times more per cell).
 /// Particle runs of the precision study: `ppc` values and the largest grid.
 #[derive(Debug, Clone)]
 pub struct ParticleLadder {
@@ -98,7 +52,80 @@ pub struct ParticleLadder {
     pub max_n: usize,
 }
 
-pub fn run_particles(
+/// One point: `m` on `n` cells, with finite volumes, or in particle mode
+/// with `ppc` particles per cell (`optimal` sampling with `--conserve` and
+/// point particles: the defaults but for the sampling).
+fn point(
+    s: &Scenario,
+    (m, n, ppc): (&Method, usize, Option<usize>),
+    cfl: f64,
+    max_repeats: usize,
+) -> PrecisionRow {
+    let (steps, seconds, errors, status) = match ppc {
+        None => {
+            let ((r, errors), seconds) = timed(
+                || run_once(s, m, n, cfl),
+                |(r, _)| Some(r.wall_seconds),
+                |(r, _)| match r.failure {
+                    None => repeats_for((n * r.steps) as f64, max_repeats),
+                    Some(_) => 1,
+                },
+            );
+            (r.steps, seconds, errors, status(r.failure))
+        }
+        Some(ppc) => {
+            let pp = ParticleParams {
+                ppc,
+                sampling: Sampling::Optimal,
+                seed: particles::DEFAULT_SEED,
+                conserve: true,
+                shape: Shape::Point,
+            };
+            let (first, seconds) = timed(
+                || run_particles_once(s, m, n, cfl, &pp),
+                |r| Some(r.as_ref().ok()?.result.wall_seconds),
+                |r| match r {
+                    Ok(r) => repeats_for((n * ppc * r.result.steps) as f64, max_repeats),
+                    Err(_) => 1,
+                },
+            );
+            match first {
+                Ok(r) => {
+                    let ok = r.result.failure.is_none();
+                    let errors = errors_if_ok(s, &s.grid(n), ok, || r.primitives());
+                    (r.result.steps, seconds, errors, status(r.result.failure))
+                }
+                Err(e) => (0, seconds, None, status(Some(e))),
+            }
+        }
+    };
+    PrecisionRow {
+        method: match ppc {
+            Some(_) => format!("{}-particles", m.flux),
+            None => m.label(),
+        },
+        flux: m.flux.to_string(),
+        order: m.order.number(),
+        limiter: match m.order {
+            Order::First => String::new(),
+            Order::Second => m.limiter.to_string(),
+        },
+        n,
+        ppc,
+        steps,
+        seconds,
+        l1_rho: errors.map(|e| e.rho),
+        l1_u: errors.map(|e| e.u),
+        l1_p: errors.map(|e| e.p),
+        l1_t: errors.map(|e| e.t),
+        status,
+    }
+}
+
+/// Every method on every grid of `ladder`, then the particle mode of each
+/// first-order kinetic method at each `ppc` on the grids up to `max_n`
+/// (particle runs cost `ppc` times more per cell).
+pub fn run(
     s: &Scenario,
     methods: &[Method],
     ladder: &[usize],
@@ -107,86 +134,31 @@ pub fn run_particles(
     max_repeats: usize,
     progress: Progress<'_>,
 ) -> Vec<PrecisionRow> {
-    let (ppcs, max_n) = (&particles.ppcs, particles.max_n);
-    use crate::particles::{self, CellKinds, ParticleParams, Sampling, Shape};
-    let kinetic: Vec<&Method> = methods
-        .iter()
-        .filter(|m| m.flux.is_kinetic() && m.order == crate::scheme::Order::First)
+    let what = |(m, n, ppc): (&Method, usize, Option<usize>)| match ppc {
+        None => format!("{} n={n}", m.label()),
+        Some(ppc) => format!("{}-particles ppc={ppc} n={n}", m.flux),
+    };
+    let run = |p| point(s, p, cfl, max_repeats);
+    let fv: Vec<_> = pairs(methods, ladder)
+        .into_iter()
+        .map(|(m, n)| (m, n, None))
         .collect();
-    let grids: Vec<usize> = ladder.iter().copied().filter(|&n| n <= max_n).collect();
-    let total = kinetic.len() * ppcs.len() * grids.len();
-    let mut rows = Vec::new();
-    let mut done = 0;
+    let mut rows = each(&fv, progress, what, run);
+    let kinetic = methods
+        .iter()
+        .filter(|m| m.flux.is_kinetic() && m.order == Order::First);
+    let grids: Vec<usize> = ladder
+        .iter()
+        .copied()
+        .filter(|&n| n <= particles.max_n)
+        .collect();
+    let mut with_particles = Vec::new();
     for m in kinetic {
-        for &ppc in ppcs.iter() {
-            let pp = ParticleParams {
-                ppc,
-                sampling: Sampling::Optimal,
-                seed: particles::DEFAULT_SEED,
-                conserve: true,
-                shape: Shape::Point,
-            };
-            for &n in &grids {
-                progress(
-                    done,
-                    total,
-                    &format!("{}-particles ppc={ppc} n={n}", m.flux),
-                );
-                let grid = s.grid(n);
-                let initial = s.initial_cells(&grid);
-                let kinds = CellKinds::all(n, true);
-                let params = m.params(s, cfl);
-                let once =
-                    || particles::run_particles(s.gas(), grid, &initial, &params, &pp, &kinds);
-                let mut row = PrecisionRow {
-                    method: format!("{}-particles", m.flux),
-                    flux: m.flux.to_string(),
-                    order: 1,
-                    limiter: String::new(),
-                    n,
-                    ppc: Some(ppc),
-                    steps: 0,
-                    seconds: f64::NAN,
-                    l1_rho: None,
-                    l1_u: None,
-                    l1_p: None,
-                    l1_t: None,
-                    status: "ok".into(),
-                };
-                match once() {
-                    Ok(first) => {
-                        row.steps = first.result.steps;
-                        let mut times = vec![first.result.wall_seconds];
-                        let repeats =
-                            repeats_for((n * ppc * first.result.steps) as f64, max_repeats);
-                        for _ in 1..repeats {
-                            if let Ok(r) = once() {
-                                times.push(r.result.wall_seconds);
-                            }
-                        }
-                        row.seconds = median(times);
-                        match (&first.result.failure, s.exact(&grid)) {
-                            (None, Some(exact)) => {
-                                let e = crate::analysis::l1_errors(
-                                    grid.dx,
-                                    &first.primitives(),
-                                    &exact,
-                                );
-                                (row.l1_rho, row.l1_u, row.l1_p, row.l1_t) =
-                                    (Some(e.rho), Some(e.u), Some(e.p), Some(e.t));
-                            }
-                            (Some(f), _) => row.status = format!("failed: {f}"),
-                            _ => {}
-                        }
-                    }
-                    Err(e) => row.status = format!("failed: {e}"),
-                }
-                done += 1;
-                rows.push(row);
-            }
+        for &ppc in &particles.ppcs {
+            with_particles.extend(grids.iter().map(|&n| (m, n, Some(ppc))));
         }
     }
-    progress(total, total, "done");
+    rows.extend(each(&with_particles, progress, what, run));
     rows
 }
 
@@ -197,4 +169,79 @@ pub fn cheapest_at(rows: &[PrecisionRow], target: f64) -> Option<&PrecisionRow> 
     rows.iter()
         .filter(|r| r.l1_rho.is_some_and(|e| e <= target))
         .min_by(|a, b| a.seconds.total_cmp(&b.seconds))
+}
+
+/// `precision.png` (L1(rho) against seconds) and `precision-n.png` (against n),
+/// one line per method and particle count, log-log; failed points are left out.
+pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
+    let lines = by_key(rows, |r| match r.ppc {
+        Some(p) => format!("{} ppc={p}", r.method),
+        None => r.method.clone(),
+    });
+    for (file, x_label, against) in [
+        (
+            "precision.png",
+            "wall seconds of the time loop (median)",
+            "time",
+        ),
+        ("precision-n.png", "cells n", "n"),
+    ] {
+        draw_lines(
+            &dir.join(file),
+            format!("work-precision, {case}: L1(rho) against {against}"),
+            (x_label, "L1 error of density"),
+            (true, true),
+            &lines,
+            |r| {
+                if against == "n" {
+                    r.n as f64
+                } else {
+                    r.seconds
+                }
+            },
+            |r| r.l1_rho,
+        )?;
+    }
+    Ok(())
+}
+
+/// `kfvs study precision`: validate, run, write `precision.csv` and the
+/// figures, return the table and the cheapest method to three errors.
+pub fn precision_study(
+    common: &Common,
+    case: &str,
+    ladder: &[usize],
+    cfl: f64,
+    repeats: usize,
+    particles: &ParticleLadder,
+    progress: Progress<'_>,
+) -> Result<String> {
+    let s = exact_case(case, ladder, cfl, "precision", || check_repeats(repeats))?;
+    for &ppc in &particles.ppcs {
+        particles::check_ppc("--ppc", ppc, particles.max_n, 1)?;
+    }
+    prepare_dir(&common.out)?;
+    let methods = common.methods();
+    let rows = run(&s, &methods, ladder, particles, cfl, repeats, progress);
+    write_csv(&common.out.join("precision.csv"), &rows)?;
+    figures(&common.out, case, &rows)?;
+    let widths = [-30, 6, 6, 12, 12, 0];
+    let header = ["method", "n", "ppc", "seconds", "L1_rho", "status"];
+    let mut text = format!("work-precision, {case}, cfl {cfl}\n") + &aligned(&widths, header);
+    for r in &rows {
+        let ppc = r.ppc.map(|p| p.to_string()).unwrap_or_default();
+        let l1 = r.l1_rho.map_or("-".into(), |e| format!("{e:.4e}"));
+        let (n, seconds) = (r.n.to_string(), format!("{:.4e}", r.seconds));
+        text += &aligned(&widths, [&r.method, &n, &ppc, &seconds, &l1, &r.status]);
+    }
+    for target in [1e-2, 3e-3, 1e-3] {
+        text += &match cheapest_at(&rows, target) {
+            Some(r) => format!(
+                "cheapest to L1(rho) <= {target:e}: {} at n = {} ({:.3e} s)\n",
+                r.method, r.n, r.seconds
+            ),
+            None => format!("cheapest to L1(rho) <= {target:e}: none on this ladder\n"),
+        };
+    }
+    Ok(text + &format!("wrote {}\n", common.out.display()))
 }

@@ -17,15 +17,13 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::command::{check_cfl, Common};
-use super::report::write_csv;
-use super::{Method, Progress};
+use super::command::{case2d, check_cfl, require, Common};
+use super::report::{aligned, by_key, draw_lines, write_csv};
+use super::{each, Method, Progress};
 use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
-use crate::output::prepare_dir;
-use crate::plot::{draw_png, Figure, Series, Style};
-use crate::scheme::Order;
+use crate::output::{prepare_dir, write_text};
 use crate::time_loop::RunParams;
 use crate::two_d::{run2d, Boundaries2d, Case2d, State2d};
 
@@ -58,18 +56,6 @@ impl QuirkRun {
     }
 }
 
-/// The run parameters of `method` on `case` at `cfl`.
-pub fn params(case: &Case2d, method: &Method, cfl: f64) -> RunParams<Boundaries2d> {
-    let p = RunParams {
-        cfl,
-        ..case.params(method.flux)
-    };
-    match method.order {
-        Order::First => p,
-        Order::Second => p.second_order(method.limiter),
-    }
-}
-
 /// Every method on `nx x ny` cells, `samples` samples each. A method whose
 /// run fails is recorded with its error and the study goes on.
 pub fn run(
@@ -80,24 +66,20 @@ pub fn run(
     cfl: f64,
     progress: Progress<'_>,
 ) -> Vec<QuirkRun> {
-    let total = methods.len();
-    let runs = methods
-        .iter()
-        .enumerate()
-        .map(|(k, m)| {
-            progress(k, total, &format!("{} {nx}x{ny}", m.label()));
-            let start = Instant::now();
-            let history = odd_even_history(case, params(case, m, cfl), nx, ny, samples)
-                .map_err(|e| e.to_string());
-            QuirkRun {
-                method: *m,
-                history,
-                wall_seconds: start.elapsed().as_secs_f64(),
-            }
-        })
-        .collect();
-    progress(total, total, "done");
-    runs
+    let what = |m: &Method| format!("{} {nx}x{ny}", m.label());
+    each(&methods.iter().collect::<Vec<_>>(), progress, what, |m| {
+        let start = Instant::now();
+        let params = m.apply(RunParams {
+            cfl,
+            ..case.params(m.flux)
+        });
+        let history = odd_even_history(case, params, nx, ny, samples).map_err(|e| e.to_string());
+        QuirkRun {
+            method: *m,
+            history,
+            wall_seconds: start.elapsed().as_secs_f64(),
+        }
+    })
 }
 
 /// The CSV rows of every successful history, in method order.
@@ -182,100 +164,67 @@ pub fn conclusion(runs: &[QuirkRun]) -> String {
 /// The table of `quirk.txt`: seed, final value, growth factor, final `max |v|`
 /// and wall time per method, then the conclusion.
 pub fn table(runs: &[QuirkRun], (nx, ny): (usize, usize), samples: usize, t_end: f64) -> String {
+    let widths = [-24, 11, 11, 10, 12, 9, 0];
+    let header = [
+        "method",
+        "seed",
+        "final",
+        "growth",
+        "final max|v|",
+        "seconds",
+    ];
     let mut s = format!(
         "Quirk's odd-even test: Mach 6 shock down a channel, {nx} x {ny} cells, t = 0 ... {t_end} in {samples} samples\n\
          max_rel_rho = max |rho - column mean| / column mean; growth = final / seed\n"
-    );
-    s += &format!(
-        "{:<24} {:>11} {:>11} {:>10} {:>12} {:>9}  status\n",
-        "method", "seed", "final", "growth", "final max|v|", "seconds"
-    );
+    ) + &aligned(&widths, header.iter().chain(&["status"]));
     for r in runs {
-        match (&r.history, r.growth()) {
+        let (numbers, status) = match (&r.history, r.growth()) {
             (Ok(h), Some((seed, last, g))) => {
                 let v = h.last().map_or(f64::NAN, |x| x.1.max_abs_v);
-                s += &format!(
-                    "{:<24} {:>11.3e} {:>11.3e} {:>10.2e} {:>12.3e} {:>9.2}  ok\n",
-                    r.method.label(),
-                    seed,
-                    last,
-                    g,
-                    v,
-                    r.wall_seconds
-                );
+                let e3 = |x: f64| format!("{x:.3e}");
+                ([e3(seed), e3(last), format!("{g:.2e}"), e3(v)], "ok".into())
             }
-            (Err(e), _) => {
-                s += &format!(
-                    "{:<24} {:>11} {:>11} {:>10} {:>12} {:>9.2}  failed: {e}\n",
-                    r.method.label(),
-                    "-",
-                    "-",
-                    "-",
-                    "-",
-                    r.wall_seconds
-                )
-            }
-            (Ok(_), None) => {}
-        }
+            (Err(e), _) => (["-"; 4].map(String::from), format!("failed: {e}")),
+            (Ok(_), None) => continue,
+        };
+        let seconds = format!("{:.2}", r.wall_seconds);
+        s += &aligned(
+            &widths,
+            std::iter::once(r.method.label())
+                .chain(numbers)
+                .chain([seconds, status]),
+        );
     }
-    s += &format!("conclusion: {}\n", conclusion(runs));
-    s
+    s + &format!("conclusion: {}\n", conclusion(runs))
 }
 
 /// `quirk.png` (`max_rel_rho` against t) and `quirk-v.png` (`max |v|`), one
 /// line per method, log y (zeros, such as `max |v|` at `t = 0`, are left out).
-pub fn figures(dir: &Path, runs: &[QuirkRun], (nx, ny): (usize, usize)) -> Result<()> {
-    type Line = (String, Vec<f64>, Vec<f64>, Vec<f64>);
-    let lines: Vec<Line> = runs
-        .iter()
-        .filter_map(|r| {
-            let h = r.history.as_ref().ok()?;
-            Some((
-                r.method.label(),
-                h.iter().map(|x| x.0).collect(),
-                h.iter().map(|x| x.1.max_rel_rho).collect(),
-                h.iter().map(|x| x.1.max_abs_v).collect(),
-            ))
-        })
-        .collect();
+pub fn figures(dir: &Path, rows: &[QuirkRow], (nx, ny): (usize, usize)) -> Result<()> {
+    let lines = by_key(rows, |r| r.method.clone());
     if lines.is_empty() {
         return Err(KfvsError::RunFailed(
             "every method of the Quirk study failed: nothing to draw".into(),
         ));
     }
-    for (file, y_label, velocity) in [
+    for (file, y_label, what, velocity) in [
         (
             "quirk.png",
             "max |rho - column mean| / column mean (log scale)",
+            "odd-even density departure",
             false,
         ),
-        ("quirk-v.png", "max |v| (log scale)", true),
+        ("quirk-v.png", "max |v| (log scale)", "max |v|", true),
     ] {
-        let series = lines
-            .iter()
-            .map(|(m, t, rho, v)| Series {
-                label: m.clone(),
-                x: t,
-                y: if velocity { v } else { rho },
-                style: Style::LineMarkers,
-            })
-            .collect();
-        let fig = Figure {
-            title: format!(
-                "Quirk's odd-even test, {nx} x {ny}: {} against t",
-                if velocity {
-                    "max |v|"
-                } else {
-                    "odd-even density departure"
-                }
-            ),
-            x_label: "t".into(),
-            y_label: y_label.into(),
-            series,
-            log_x: false,
-            log_y: true,
-        };
-        draw_png(&fig, &dir.join(file), 1000, 700)?;
+        draw_lines(
+            &dir.join(file),
+            format!("Quirk's odd-even test, {nx} x {ny}: {what} against t"),
+            ("t", y_label),
+            (false, true),
+            &lines,
+            |r| r.t,
+            |r| Some(if velocity { r.max_abs_v } else { r.max_rel_rho }),
+        )?;
     }
     Ok(())
 }
@@ -293,58 +242,25 @@ pub fn quirk_study(
     cfl: Option<f64>,
     progress: Progress<'_>,
 ) -> Result<String> {
-    let case = crate::two_d::case2d("quirk").ok_or_else(|| {
-        KfvsError::invalid(
-            "case",
-            "quirk",
-            "a built-in 2D case (missing from the catalogue)",
-        )
-    })?;
-    if nx < 2 {
-        return Err(KfvsError::invalid(
-            "--nx",
-            nx,
-            "at least 2 cells along the channel",
-        ));
-    }
-    if ny < 2 {
-        return Err(KfvsError::invalid(
-            "--ny",
-            ny,
-            "at least 2 cells across (the seed is in row ny / 2)",
-        ));
-    }
+    let case = case2d("quirk")?;
+    require(nx >= 2, "--nx", nx, "at least 2 cells along the channel")?;
+    let across = "at least 2 cells across (the seed is in row ny / 2)";
+    require(ny >= 2, "--ny", ny, across)?;
     crate::config::check_memory("--nx/--ny", nx, ny)?;
-    if !(1..=MAX_SAMPLES).contains(&samples) {
-        return Err(KfvsError::invalid(
-            "--samples",
-            samples,
-            format!("1 ... {MAX_SAMPLES} samples of the history"),
-        ));
-    }
+    let valid = format!("1 ... {MAX_SAMPLES} samples of the history");
+    let ok = (1..=MAX_SAMPLES).contains(&samples);
+    require(ok, "--samples", samples, valid)?;
     let cfl = cfl.unwrap_or(case.cfl());
     check_cfl(cfl)?;
-    prepare_dir(&common.out)?;
+    let dir = &common.out;
+    prepare_dir(dir)?;
     let runs = run(&case, &common.methods(), (nx, ny), samples, cfl, progress);
-    let mut text = write(&common.out, &runs, (nx, ny), samples, case.t_end)?;
-    text += &format!("wrote {}\n", common.out.display());
-    Ok(text)
-}
-
-/// Write `quirk.csv`, the figures and `quirk.txt`; return the table.
-pub fn write(
-    dir: &Path,
-    runs: &[QuirkRun],
-    grid: (usize, usize),
-    samples: usize,
-    t_end: f64,
-) -> Result<String> {
-    write_csv(&dir.join("quirk.csv"), &rows(runs))?;
-    figures(dir, runs, grid)?;
-    let text = table(runs, grid, samples, t_end);
-    let path = dir.join("quirk.txt");
-    std::fs::write(&path, &text).map_err(|e| KfvsError::io("write", path, e))?;
-    Ok(text)
+    let rows = rows(&runs);
+    write_csv(&dir.join("quirk.csv"), &rows)?;
+    figures(dir, &rows, (nx, ny))?;
+    let text = table(&runs, (nx, ny), samples, case.t_end);
+    write_text(&dir.join("quirk.txt"), &text)?;
+    Ok(text + &format!("wrote {}\n", dir.display()))
 }
 
 /// How far a channel flow has left y-independence.
@@ -426,7 +342,7 @@ pub fn odd_even_history(
 mod tests {
     use super::*;
     use crate::flux::FluxName;
-    use crate::scheme::LimiterName;
+    use crate::scheme::{LimiterName, Order};
 
     fn fake(flux: FluxName, seed: f64, last: f64) -> QuirkRun {
         let m = |r| OddEven {

@@ -1,12 +1,11 @@
-//! Files of the studies: CSV tables and figures (no printing).
+//! The one way every study writes its results (no printing): rows as CSV,
+//! aligned text tables, and line charts of rows grouped by method.
 
 use std::path::Path;
 
-use super::order::OrderRow;
-use super::precision::PrecisionRow;
-use super::stability::{largest_ok, StabilityRow};
+use super::Rates;
 use crate::error::{KfvsError, Result};
-use crate::plot::{draw_heatmap_png, draw_png, Figure, Heatmap, Series, Style};
+use crate::plot::{draw_png, Figure, Series, Style};
 
 /// Write rows as CSV with a header (serde field names).
 pub fn write_csv<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<()> {
@@ -18,157 +17,86 @@ pub fn write_csv<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<()> {
     w.flush().map_err(|e| KfvsError::io("write", path, e))
 }
 
-/// The methods of a set of rows, in first-seen order.
-fn method_names<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    for n in names {
-        if !out.iter().any(|o| o == n) {
-            out.push(n.to_string());
+/// `items` grouped by `key`, the groups in first-seen order.
+pub fn by_key<T, K: PartialEq>(
+    items: impl IntoIterator<Item = T>,
+    key: impl Fn(&T) -> K,
+) -> Vec<(K, Vec<T>)> {
+    let mut groups: Vec<(K, Vec<T>)> = Vec::new();
+    for item in items {
+        let k = key(&item);
+        match groups.iter_mut().find(|(g, _)| *g == k) {
+            Some((_, mine)) => mine.push(item),
+            None => groups.push((k, vec![item])),
         }
     }
-    out
+    groups
 }
 
-/// `precision.png` (L1(rho) against seconds) and `precision-n.png` (against n),
-/// one line per method, log-log; failed points are left out.
-pub fn precision_figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
-    // A line per method and particle count.
-    let key = |r: &PrecisionRow| match r.ppc {
-        Some(p) => format!("{} ppc={p}", r.method),
-        None => r.method.clone(),
-    };
-    let keys: Vec<String> = rows.iter().map(key).collect();
-    let methods = method_names(keys.iter().map(String::as_str));
-    // Per method: its name, seconds, n and L1(rho) of the successful points.
-    type Line = (String, Vec<f64>, Vec<f64>, Vec<f64>);
-    let data: Vec<Line> = methods
-        .iter()
-        .map(|m| {
-            let mine: Vec<&PrecisionRow> = rows
-                .iter()
-                .filter(|r| &key(r) == m && r.l1_rho.is_some())
-                .collect();
-            (
-                m.clone(),
-                mine.iter().map(|r| r.seconds).collect(),
-                mine.iter().map(|r| r.n as f64).collect(),
-                mine.iter().map(|r| r.l1_rho.unwrap_or(f64::NAN)).collect(),
-            )
-        })
-        .collect();
-    for (file, x_label, use_time) in [
-        (
-            "precision.png",
-            "wall seconds of the time loop (median)",
-            true,
-        ),
-        ("precision-n.png", "cells n", false),
-    ] {
-        let series = data
-            .iter()
-            .map(|(m, t, n, e)| Series {
-                label: m.clone(),
-                x: if use_time { t } else { n },
-                y: e,
-                style: Style::LineMarkers,
-            })
-            .collect();
-        let fig = Figure {
-            title: format!(
-                "work-precision, {case}: L1(rho) against {}",
-                if use_time { "time" } else { "n" }
-            ),
-            x_label: x_label.into(),
-            y_label: "L1 error of density".into(),
-            series,
-            log_x: true,
-            log_y: true,
+/// One line of an aligned text table: the cells padded to `widths` as
+/// printf pads them (right-aligned; left-aligned for a negative width), one
+/// space apart; a width 0 marks a last free-text column, two spaces apart.
+pub fn aligned<S: AsRef<str>>(widths: &[isize], cells: impl IntoIterator<Item = S>) -> String {
+    let mut s = String::new();
+    for (k, (&width, cell)) in widths.iter().zip(cells).enumerate() {
+        let (cell, pad) = (cell.as_ref(), width.unsigned_abs());
+        s += match (k, width) {
+            (0, _) => "",
+            (_, 0) => "  ",
+            _ => " ",
         };
-        draw_png(&fig, &dir.join(file), 1000, 700)?;
+        s += &if width < 0 {
+            format!("{cell:<pad$}")
+        } else {
+            format!("{cell:>pad$}")
+        };
     }
-    Ok(())
+    s + "\n"
 }
 
-pub type StabilityGrid = (Vec<String>, Vec<String>, Vec<Vec<Option<f64>>>);
-
-/// Methods, cases and the largest stable CFL of each (method, case).
-pub fn stability_grid(rows: &[StabilityRow]) -> StabilityGrid {
-    let methods = method_names(rows.iter().map(|r| r.method.as_str()));
-    let cases = method_names(rows.iter().map(|r| r.case.as_str()));
-    let grid = methods
+/// The fitted rate of each method, a line each (`failed` for none).
+pub fn rates_text(rates: &Rates) -> String {
+    let rate = |r: &Option<f64>| r.map_or_else(|| "failed".into(), |r| format!("{r:.3}"));
+    rates
         .iter()
-        .map(|m| cases.iter().map(|c| largest_ok(rows, m, c)).collect())
-        .collect();
-    (methods, cases, grid)
+        .map(|(m, r)| format!("{m:<24} {}\n", rate(r)))
+        .collect()
 }
 
-/// `order.csv` is written by [`write_csv`]; this is the printed table.
-pub fn order_table(rows: &[OrderRow], rates: &[(String, Option<f64>)]) -> String {
-    let mut s = format!(
-        "{:<24} {:>6} {:>12} {:>8}\n",
-        "method", "n", "L1_rho", "order"
-    );
-    for r in rows {
-        s += &format!(
-            "{:<24} {:>6} {:>12} {:>8}\n",
-            r.method,
-            r.n,
-            r.l1_rho
-                .map(|e| format!("{e:.4e}"))
-                .unwrap_or_else(|| r.status.clone()),
-            r.order_rho.map(|o| format!("{o:.3}")).unwrap_or_default()
-        );
-    }
-    s += "\nfitted order of L1(rho) over the ladder:\n";
-    for (m, rate) in rates {
-        s += &format!(
-            "{:<24} {}\n",
-            m,
-            rate.map(|r| format!("{r:.3}"))
-                .unwrap_or_else(|| "failed".into())
-        );
-    }
-    s
-}
-
-/// `stability.png`: the method x case grid coloured by the largest CFL up
-/// to which every run of the sweep is `ok`.
-pub fn stability_figure(
+/// A 1000 x 700 line chart with markers, one line per
+/// group of rows (its key the legend), through the points `(x(r), y(r))` of
+/// the rows whose `y` is known.
+pub fn draw_lines<R>(
     path: &Path,
-    n: usize,
-    (min, max, step): (f64, f64, f64),
-    methods: &[String],
-    cases: &[String],
-    grid: &[Vec<Option<f64>>],
+    title: String,
+    (x_label, y_label): (&str, &str),
+    (log_x, log_y): (bool, bool),
+    groups: &[(String, Vec<&R>)],
+    x: impl Fn(&R) -> f64,
+    y: impl Fn(&R) -> Option<f64>,
 ) -> Result<()> {
-    let cell_text = grid
+    let points: Vec<(Vec<f64>, Vec<f64>)> = groups
         .iter()
-        .map(|row| {
-            row.iter()
-                .map(|v| match v {
-                    Some(c) => format!("{c:.1}"),
-                    None => format!("<{min}"),
-                })
-                .collect()
+        .map(|(_, rows)| rows.iter().filter_map(|r| Some((x(r), y(r)?))).unzip())
+        .collect();
+    let series = groups
+        .iter()
+        .zip(&points)
+        .map(|((label, _), (x, y))| Series {
+            label: label.clone(),
+            x,
+            y,
+            style: Style::LineMarkers,
         })
         .collect();
-    // A case where even the smallest CFL fails is drawn at the bottom of the scale.
-    let values = grid
-        .iter()
-        .map(|row| row.iter().map(|v| Some(v.unwrap_or(0.0))).collect())
-        .collect();
-    let h = Heatmap {
-        title: format!("stability map: largest CFL that stays ok (n = {n})"),
-        row_labels: methods.to_vec(),
-        column_labels: cases.to_vec(),
-        values,
-        cell_text,
-        value_range: (0.0, max),
-        colour_label: "largest CFL with every run up to it ok".into(),
-        note: Some(format!(
-            "CFL swept {min} ... {max} in steps of {step}, measured against each flux's largest signal speed; not ok = new extrema beyond 5% of the exact range, negative rho or p, or non-finite"
-        )),
+    let fig = Figure {
+        title,
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        series,
+        log_x,
+        log_y,
     };
-    draw_heatmap_png(&h, path, 1400, 800)?;
+    draw_png(&fig, path, 1000, 700)?;
     Ok(())
 }

@@ -124,17 +124,8 @@ fn wave(name: &str, w: Wave) -> Scenario {
     }
 }
 
-/// Names of every scenario.
-pub const NAMES: [&str; 16] = [
-    "seed",
-    "sod",
-    "toro1",
-    "toro1-sonic",
-    "toro2",
-    "toro3",
-    "toro4",
-    "toro5",
-    "lax",
+/// The scenarios beyond the shock tubes of [`cases::CASES`].
+const MORE: [&str; 7] = [
     "leblanc",
     "vacuum",
     "blast-waves",
@@ -143,6 +134,11 @@ pub const NAMES: [&str; 16] = [
     "density-wave",
     "acoustic-wave",
 ];
+
+/// Names of every scenario: the shock tubes of [`cases::CASES`], then the others.
+pub fn all_names() -> impl Iterator<Item = &'static str> {
+    cases::CASES.iter().map(|c| c.name).chain(MORE)
+}
 
 /// The hard cases of the stability map.
 pub const STABILITY_CASES: [&str; 12] = [
@@ -165,13 +161,16 @@ pub fn find(name: &str) -> Option<Scenario> {
         return Some(riemann(c.name, c.problem));
     }
     let gamma = 1.4;
-    let rp = |left: Primitive, right: Primitive, x0, domain, t_end, gamma| RiemannProblem {
-        gamma,
-        left,
-        right,
-        x0,
-        domain,
-        t_end,
+    let tube = |left: Primitive, right: Primitive, x0, domain, t_end, gamma| {
+        let p = RiemannProblem {
+            gamma,
+            left,
+            right,
+            x0,
+            domain,
+            t_end,
+        };
+        riemann(name, p)
     };
     let s = match name {
         "density-wave" => wave(name, Wave::Density),
@@ -180,30 +179,26 @@ pub fn find(name: &str) -> Option<Scenario> {
             let g = 5.0 / 3.0;
             let left = Primitive::new(1.0, 0.0, (g - 1.0) * 1e-1);
             let right = Primitive::new(1e-3, 0.0, (g - 1.0) * 1e-3 * 1e-7);
-            riemann(name, rp(left, right, 3.0, [0.0, 9.0], 6.0, g))
+            tube(left, right, 3.0, [0.0, 9.0], 6.0, g)
         }
-        "vacuum" => riemann(
-            name,
-            rp(
+        "vacuum" => {
+            let (left, right) = (
                 Primitive::new(1.0, -4.0, 0.4),
                 Primitive::new(1.0, 4.0, 0.4),
-                0.5,
-                [0.0, 1.0],
-                0.1,
-                gamma,
-            ),
-        ),
+            );
+            tube(left, right, 0.5, [0.0, 1.0], 0.1, gamma)
+        }
         "mach10" => {
             let ahead = Primitive::new(1.0, 0.0, 1.0);
             let (behind, _) = shock_behind(gamma, ahead, 10.0);
-            riemann(name, rp(behind, ahead, 0.2, [0.0, 1.0], 0.05, gamma))
+            tube(behind, ahead, 0.2, [0.0, 1.0], 0.05, gamma)
         }
         "slow-shock" => {
             // Pre-shock gas flows in from the right so that the shock moves at 0.1.
             let c = gamma.sqrt();
             let ahead = Primitive::new(1.0, 0.1 - 3.0 * c, 1.0);
             let (behind, _) = shock_behind(gamma, ahead, 3.0);
-            riemann(name, rp(behind, ahead, 0.2, [0.0, 1.0], 4.0, gamma))
+            tube(behind, ahead, 0.2, [0.0, 1.0], 4.0, gamma)
         }
         "blast-waves" => Scenario {
             name: name.to_string(),
@@ -227,7 +222,7 @@ pub fn find(name: &str) -> Option<Scenario> {
 }
 
 pub fn names() -> String {
-    NAMES.join(", ")
+    all_names().collect::<Vec<_>>().join(", ")
 }
 
 /// Three-point Gauss–Legendre average of `f` over cell `i` (exact for
@@ -364,7 +359,7 @@ mod tests {
 
     #[test]
     fn every_scenario_builds_and_waves_are_periodic() {
-        for name in NAMES {
+        for name in all_names() {
             let s = find(name).unwrap_or_else(|| panic!("{name}"));
             let grid = s.grid(64);
             let cells = s.initial_cells(&grid);

@@ -10,7 +10,14 @@
 //!   `q = rho, p`. This counts new extrema, not smearing;
 //! - `ok`.
 
+use std::path::Path;
+
+use super::command::{require, scenario, Common};
+use super::report::{aligned, by_key, write_csv};
 use super::{run_once, Method, Progress, Scenario};
+use crate::error::Result;
+use crate::output::prepare_dir;
+use crate::plot::{draw_heatmap_png, Heatmap};
 
 /// Overshoot beyond the true range, as a fraction of the range, that makes a
 /// run `oscillatory`.
@@ -145,14 +152,140 @@ pub fn largest_ok(rows: &[StabilityRow], method: &str, case: &str) -> Option<f64
         .filter(|r| r.method == method && r.case == case)
         .collect();
     mine.sort_by(|a, b| a.cfl.total_cmp(&b.cfl));
-    let mut best = None;
-    for r in mine {
-        if r.status != Status::Ok {
-            break;
-        }
-        best = Some(r.cfl);
+    let ok = mine.iter().take_while(|r| r.status == Status::Ok);
+    ok.last().map(|r| r.cfl)
+}
+
+/// Methods, cases and the largest stable CFL of each (method, case).
+pub type StabilityMap = (Vec<String>, Vec<String>, Vec<Vec<Option<f64>>>);
+
+/// The [`StabilityMap`] of a sweep.
+pub fn grid(rows: &[StabilityRow]) -> StabilityMap {
+    let names = |name: fn(&StabilityRow) -> String| -> Vec<String> {
+        by_key(rows.iter().map(name), String::clone)
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect()
+    };
+    let (methods, cases) = (names(|r| r.method.clone()), names(|r| r.case.clone()));
+    let grid = methods
+        .iter()
+        .map(|m| cases.iter().map(|c| largest_ok(rows, m, c)).collect())
+        .collect();
+    (methods, cases, grid)
+}
+
+/// `stability.png`: the method x case grid coloured by the largest CFL up
+/// to which every run of the sweep is `ok`.
+pub fn figure(
+    path: &Path,
+    n: usize,
+    (min, max, step): (f64, f64, f64),
+    (methods, cases, grid): &StabilityMap,
+) -> Result<()> {
+    let cell_text = grid
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|v| v.map_or(format!("<{min}"), |c| format!("{c:.1}")))
+                .collect()
+        })
+        .collect();
+    // A case where even the smallest CFL fails is drawn at the bottom of the scale.
+    let values = grid
+        .iter()
+        .map(|row| row.iter().map(|v| Some(v.unwrap_or(0.0))).collect())
+        .collect();
+    let h = Heatmap {
+        title: format!("stability map: largest CFL that stays ok (n = {n})"),
+        row_labels: methods.to_vec(),
+        column_labels: cases.to_vec(),
+        values,
+        cell_text,
+        value_range: (0.0, max),
+        colour_label: "largest CFL with every run up to it ok".into(),
+        note: Some(format!(
+            "CFL swept {min} ... {max} in steps of {step}, measured against each flux's largest signal speed; not ok = new extrema beyond 5% of the exact range, negative rho or p, or non-finite"
+        )),
+    };
+    draw_heatmap_png(&h, path, 1400, 800)?;
+    Ok(())
+}
+
+/// `kfvs study stability`: validate, run the sweep, write `stability.csv`
+/// and the map, return the table of the largest stable CFL numbers.
+pub fn stability_study(
+    common: &Common,
+    cases: &[String],
+    n: usize,
+    cfl_range: (f64, f64, f64),
+    progress: Progress<'_>,
+) -> Result<String> {
+    let (min, max, step) = cfl_range;
+    let ok = min.is_finite() && max.is_finite() && min > 0.0 && min < max;
+    let range = format!("{min}/{max}");
+    require(
+        ok,
+        "--cfl-min/--cfl-max",
+        range,
+        "need 0 < cfl-min < cfl-max",
+    )?;
+    let ok = step.is_finite() && step > 0.0 && step <= max - min;
+    require(
+        ok,
+        "--cfl-step",
+        step,
+        format!("need 0 < step <= {}", max - min),
+    )?;
+    require((2..=100_000).contains(&n), "--n", n, "2 ... 100000 cells")?;
+    let scenarios: Vec<Scenario> = cases.iter().map(|c| scenario(c)).collect::<Result<_>>()?;
+    let valid = format!("valid cases are {}", super::scenario::names());
+    require(!scenarios.is_empty(), "--cases", "(empty)", valid)?;
+    prepare_dir(&common.out)?;
+    let methods = common.methods();
+    let rows = run(&scenarios, &methods, &sweep(min, max, step), n, progress);
+    write_csv(&common.out.join("stability.csv"), &rows)?;
+    let map = grid(&rows);
+    figure(&common.out.join("stability.png"), n, cfl_range, &map)?;
+    let (_, case_names, grid) = map;
+    let widths = [vec![-24], vec![12; case_names.len()], vec![9, 7]].concat();
+    let header = ["method"]
+        .into_iter()
+        .chain(case_names.iter().map(String::as_str));
+    let mut text = format!("stability map: n = {n}, CFL {min} ... {max} step {step}; entries: largest CFL with every run up to it ok\n")
+        + &aligned(&widths, header.chain(["min", "theory"]));
+    for (method, row) in methods.iter().zip(&grid) {
+        let worst = row
+            .iter()
+            .map(|v| v.unwrap_or(0.0))
+            .fold(f64::MAX, f64::min);
+        let cells = row
+            .iter()
+            .map(|v| v.map_or(format!("<{min}"), |c| format!("{c:.2}")));
+        let tail = [
+            format!("{worst:.2}"),
+            format!("{:.2}", method.theoretical_cfl()),
+        ];
+        text += &aligned(
+            &widths,
+            std::iter::once(method.label()).chain(cells).chain(tail),
+        );
     }
-    best
+    let count = |s: Status| {
+        format!(
+            "{}: {}",
+            s.as_str(),
+            rows.iter().filter(|r| r.status == s).count()
+        )
+    };
+    let counts = [
+        Status::Ok,
+        Status::Oscillatory,
+        Status::Negative,
+        Status::NonFinite,
+    ]
+    .map(count);
+    Ok(text + &counts.join(", ") + &format!("\nwrote {}\n", common.out.display()))
 }
 
 #[cfg(test)]
