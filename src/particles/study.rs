@@ -35,7 +35,8 @@ pub struct NoisePoint {
 pub struct SeedReference {
     pub grid: Grid,
     pub gas: Gas,
-    pub fv_rho: Vec<f64>,
+    /// The finite-volume result.
+    pub fv: Vec<Primitive>,
     pub fv_to_exact: f64,
     exact: Vec<Primitive>,
     seed: Scenario,
@@ -57,8 +58,8 @@ impl SeedReference {
         Self {
             grid,
             gas: seed.gas(),
-            fv_rho: fv.iter().map(|w| w.rho).collect(),
             fv_to_exact: l1_errors(grid.dx, &fv, &exact).rho,
+            fv,
             exact,
             seed,
             method,
@@ -70,13 +71,8 @@ impl SeedReference {
     pub fn particle_distance(&self, particles: &ParticleParams) -> Result<(f64, f64)> {
         let (seed, n) = (&self.seed, self.grid.n);
         let cells = run_particles_once(seed, &self.method, n, self.cfl, particles)?.primitives();
-        let to_fv = cells
-            .iter()
-            .zip(&self.fv_rho)
-            .map(|(w, f)| (w.rho - f).abs())
-            .sum::<f64>()
-            * self.grid.dx;
-        Ok((to_fv, l1_errors(self.grid.dx, &cells, &self.exact).rho))
+        let l1 = |reference: &[Primitive]| l1_errors(self.grid.dx, &cells, reference).rho;
+        Ok((l1(&self.fv), l1(&self.exact)))
     }
 }
 
@@ -128,15 +124,9 @@ pub fn markdown(reference: &SeedReference, points: &[NoisePoint]) -> String {
     let mut ppcs: Vec<usize> = points.iter().map(|p| p.ppc).collect();
     ppcs.sort();
     ppcs.dedup();
-    let mut s = String::from("| sampling | conserve |");
-    for p in &ppcs {
-        s += &format!(" ppc = {p} |");
-    }
-    s += " rate |\n|---|---|";
-    for _ in &ppcs {
-        s += "---|";
-    }
-    s += "---|\n";
+    let columns: String = ppcs.iter().map(|p| format!(" ppc = {p} |")).collect();
+    let rule = "---|".repeat(ppcs.len());
+    let mut s = format!("| sampling | conserve |{columns} rate |\n|---|---|{rule}---|\n");
     let mut rows: Vec<(Sampling, bool)> = points.iter().map(|p| (p.sampling, p.conserve)).collect();
     rows.dedup();
     for (sampling, conserve) in rows {

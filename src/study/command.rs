@@ -33,13 +33,8 @@ impl Common {
 }
 
 pub(super) fn scenario(name: &str) -> Result<Scenario> {
-    scenario::find(name).ok_or_else(|| {
-        KfvsError::invalid(
-            "--case",
-            name,
-            format!("valid cases are {}", scenario::names()),
-        )
-    })
+    let valid = || format!("valid cases are {}", scenario::names());
+    scenario::find(name).ok_or_else(|| KfvsError::invalid("--case", name, valid()))
 }
 
 /// Nothing if `ok`, else the refusal of `value` for `what`, saying what is valid.
@@ -67,11 +62,8 @@ pub(super) fn exact_case(
     require(!ladder.is_empty(), "--ladder", "(empty)", example)?;
     let max = crate::config::MAX_CELLS;
     if let Some(n) = ladder.iter().find(|&&n| !(2..=max).contains(&n)) {
-        return Err(KfvsError::invalid(
-            "--ladder",
-            n,
-            format!("every n must be 2 ... {max}"),
-        ));
+        let why = format!("every n must be 2 ... {max}");
+        return Err(KfvsError::invalid("--ladder", n, why));
     }
     check_cfl(cfl)?;
     more()?;
@@ -95,13 +87,8 @@ pub(super) fn check_repeats(repeats: usize) -> Result<()> {
 
 /// The built-in 2D case `name` of a 2D study.
 pub(super) fn case2d(name: &str) -> Result<Case2d> {
-    crate::two_d::case2d(name).ok_or_else(|| {
-        KfvsError::invalid(
-            "case",
-            name,
-            "a built-in 2D case (missing from the catalogue)",
-        )
-    })
+    let missing = "a built-in 2D case (missing from the catalogue)";
+    crate::two_d::case2d(name).ok_or_else(|| KfvsError::invalid("case", name, missing))
 }
 
 /// Default output folder of a study.

@@ -104,16 +104,12 @@ pub fn each<T: Copy, R>(
     what: impl Fn(T) -> String,
     mut run: impl FnMut(T) -> R,
 ) -> Vec<R> {
-    let total = items.len();
-    let out = items
-        .iter()
-        .enumerate()
-        .map(|(k, &item)| {
-            progress(k, total, &what(item));
-            run(item)
-        })
-        .collect();
-    progress(total, total, "done");
+    let mut out = Vec::with_capacity(items.len());
+    for &item in items {
+        progress(out.len(), items.len(), &what(item));
+        out.push(run(item));
+    }
+    progress(items.len(), items.len(), "done");
     out
 }
 
@@ -140,17 +136,9 @@ pub fn run_particles_once(
     cfl: f64,
     particles: &ParticleParams,
 ) -> Result<ParticleRun> {
-    let grid = s.grid(n);
-    let kinds = CellKinds::all(n, true);
-    let params = m.params(s, cfl);
-    run_particles(
-        s.gas(),
-        grid,
-        &s.initial_cells(&grid),
-        &params,
-        particles,
-        &kinds,
-    )
+    let (grid, params) = (s.grid(n), m.params(s, cfl));
+    let (initial, kinds) = (s.initial_cells(&grid), CellKinds::all(n, true));
+    run_particles(s.gas(), grid, &initial, &params, particles, &kinds)
 }
 
 /// The L1 errors of `cells` against the exact solution of `s`, when it is

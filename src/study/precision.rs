@@ -9,9 +9,11 @@ use super::report::{aligned, by_key, draw_lines, write_csv};
 use super::{each, errors_if_ok, pairs, run_once, run_particles_once, status, timed};
 use super::{Method, Progress, Scenario};
 use crate::error::Result;
+use crate::grid::Grid;
 use crate::output::prepare_dir;
 use crate::particles::{self, ParticleParams, Sampling, Shape};
 use crate::scheme::Order;
+use crate::time_loop::RunResult;
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct PrecisionRow {
@@ -61,18 +63,8 @@ fn point(
     cfl: f64,
     max_repeats: usize,
 ) -> PrecisionRow {
-    let (steps, seconds, errors, status) = match ppc {
-        None => {
-            let ((r, errors), seconds) = timed(
-                || run_once(s, m, n, cfl),
-                |(r, _)| Some(r.wall_seconds),
-                |(r, _)| match r.failure {
-                    None => repeats_for((n * r.steps) as f64, max_repeats),
-                    Some(_) => 1,
-                },
-            );
-            (r.steps, seconds, errors, status(r.failure))
-        }
+    let once = || match ppc {
+        None => Ok(run_once(s, m, n, cfl)),
         Some(ppc) => {
             let pp = ParticleParams {
                 ppc,
@@ -81,23 +73,26 @@ fn point(
                 conserve: true,
                 shape: Shape::Point,
             };
-            let (first, seconds) = timed(
-                || run_particles_once(s, m, n, cfl, &pp),
-                |r| Some(r.as_ref().ok()?.result.wall_seconds),
-                |r| match r {
-                    Ok(r) => repeats_for((n * ppc * r.result.steps) as f64, max_repeats),
-                    Err(_) => 1,
-                },
-            );
-            match first {
-                Ok(r) => {
-                    let ok = r.result.failure.is_none();
-                    let errors = errors_if_ok(s, &s.grid(n), ok, || r.primitives());
-                    (r.result.steps, seconds, errors, status(r.result.failure))
-                }
-                Err(e) => (0, seconds, None, status(Some(e))),
-            }
+            run_particles_once(s, m, n, cfl, &pp).map(|r| {
+                let ok = r.result.failure.is_none();
+                let errors = errors_if_ok(s, &s.grid(n), ok, || r.primitives());
+                (r.result, errors)
+            })
         }
+    };
+    // Particle runs cost `ppc` times more per cell and step.
+    let cell_steps = |r: &RunResult<Grid>| (n * ppc.unwrap_or(1) * r.steps) as f64;
+    let (first, seconds) = timed(
+        once,
+        |r| Some(r.as_ref().ok()?.0.wall_seconds),
+        |r| match r {
+            Ok((r, _)) if r.failure.is_none() => repeats_for(cell_steps(r), max_repeats),
+            _ => 1,
+        },
+    );
+    let (steps, errors, status) = match first {
+        Ok((r, errors)) => (r.steps, errors, status(r.failure)),
+        Err(e) => (0, None, status(Some(e))),
     };
     PrecisionRow {
         method: match ppc {
@@ -144,18 +139,12 @@ pub fn run(
         .map(|(m, n)| (m, n, None))
         .collect();
     let mut rows = each(&fv, progress, what, run);
-    let kinetic = methods
-        .iter()
-        .filter(|m| m.flux.is_kinetic() && m.order == Order::First);
-    let grids: Vec<usize> = ladder
-        .iter()
-        .copied()
-        .filter(|&n| n <= particles.max_n)
-        .collect();
     let mut with_particles = Vec::new();
-    for m in kinetic {
+    let kinetic = |m: &&Method| m.flux.is_kinetic() && m.order == Order::First;
+    for m in methods.iter().filter(kinetic) {
         for &ppc in &particles.ppcs {
-            with_particles.extend(grids.iter().map(|&n| (m, n, Some(ppc))));
+            let grids = ladder.iter().filter(|&&n| n <= particles.max_n);
+            with_particles.extend(grids.map(|&n| (m, n, Some(ppc))));
         }
     }
     rows.extend(each(&with_particles, progress, what, run));
@@ -178,27 +167,19 @@ pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
         Some(p) => format!("{} ppc={p}", r.method),
         None => r.method.clone(),
     });
-    for (file, x_label, against) in [
-        (
-            "precision.png",
-            "wall seconds of the time loop (median)",
-            "time",
-        ),
-        ("precision-n.png", "cells n", "n"),
+    let seconds = "wall seconds of the time loop (median)";
+    for (file, x_label, time) in [
+        ("precision.png", seconds, true),
+        ("precision-n.png", "cells n", false),
     ] {
+        let against = if time { "time" } else { "n" };
         draw_lines(
             &dir.join(file),
             format!("work-precision, {case}: L1(rho) against {against}"),
             (x_label, "L1 error of density"),
             (true, true),
             &lines,
-            |r| {
-                if against == "n" {
-                    r.n as f64
-                } else {
-                    r.seconds
-                }
-            },
+            |r| if time { r.seconds } else { r.n as f64 },
             |r| r.l1_rho,
         )?;
     }

@@ -66,8 +66,8 @@ pub fn run(
     cfl: f64,
     progress: Progress<'_>,
 ) -> Vec<QuirkRun> {
-    let what = |m: &Method| format!("{} {nx}x{ny}", m.label());
-    each(&methods.iter().collect::<Vec<_>>(), progress, what, |m| {
+    let what = |m: Method| format!("{} {nx}x{ny}", m.label());
+    each(methods, progress, what, |m| {
         let start = Instant::now();
         let params = m.apply(RunParams {
             cfl,
@@ -75,7 +75,7 @@ pub fn run(
         });
         let history = odd_even_history(case, params, nx, ny, samples).map_err(|e| e.to_string());
         QuirkRun {
-            method: *m,
+            method: m,
             history,
             wall_seconds: start.elapsed().as_secs_f64(),
         }
@@ -299,21 +299,12 @@ pub fn odd_even_history(
     ny: usize,
     samples: usize,
 ) -> Result<Vec<(f64, OddEven)>> {
-    let moving = [
-        case.boundaries.left,
-        case.boundaries.right,
-        case.boundaries.bottom,
-        case.boundaries.top,
-    ]
-    .iter()
-    .any(|side| matches!(side, Side::Split(split) if split.speed != 0.0));
-    if moving {
-        return Err(KfvsError::invalid(
-            "case for a history in pieces",
-            case.name,
-            "boundaries that do not move (each piece restarts at t = 0)",
-        ));
-    }
+    let b = case.boundaries;
+    let moving = [b.left, b.right, b.bottom, b.top]
+        .iter()
+        .any(|side| matches!(side, Side::Split(split) if split.speed != 0.0));
+    let still = "boundaries that do not move (each piece restarts at t = 0)";
+    require(!moving, "case for a history in pieces", case.name, still)?;
     let (gas, grid, mut state, _) = case.build(nx, ny)?;
     let samples = samples.max(1);
     let mut history = vec![(0.0, odd_even(gas, &state))];

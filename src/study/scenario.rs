@@ -26,13 +26,14 @@
 //!   slowly moving shock of Jin & Liu, J. Comput. Phys. 126, 1996), x0 = 0.2,
 //!   t = 4.
 
+use super::{run_once, Method};
 use crate::boundary::{Boundaries, Side};
 use crate::cases::{self, RiemannProblem};
+use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
 use crate::riemann::ExactRiemann;
-use crate::solver;
-use crate::time_loop::RunParams;
+use crate::scheme::{LimiterName, Order};
 
 /// How the initial data are given.
 #[derive(Debug, Clone, Copy)]
@@ -248,17 +249,10 @@ impl Scenario {
     pub fn initial_cells(&self, grid: &Grid) -> Vec<Primitive> {
         match self.initial {
             Initial::Riemann(p) => p.initial_cells(grid),
+            // The state after as many jumps as lie left of the centre (x1 < x2).
             Initial::ThreeStates { states, x1, x2 } => (0..grid.n)
-                .map(|i| {
-                    let x = grid.x(i);
-                    states[if x < x1 {
-                        0
-                    } else if x < x2 {
-                        1
-                    } else {
-                        2
-                    }]
-                })
+                .map(|i| (grid.x(i) >= x1) as usize + (grid.x(i) >= x2) as usize)
+                .map(|k| states[k])
                 .collect(),
             Initial::Wave(w) => {
                 let gas = self.gas();
@@ -296,19 +290,13 @@ impl Scenario {
     /// without one, from a fine second-order Godunov run (minmod, CFL 0.4, 4000 cells).
     pub fn reference_range(&self) -> (f64, f64, f64, f64) {
         let fine = self.grid(4000);
-        let cells = match self.exact(&fine) {
-            Some(c) => c,
-            None => {
-                let params = RunParams::new(
-                    crate::flux::FluxName::Godunov,
-                    0.4,
-                    self.t_end,
-                    self.boundaries,
-                )
-                .second_order(crate::scheme::LimiterName::Minmod);
-                solver::run(self.gas(), fine, &self.initial_cells(&fine), &params).primitives()
-            }
+        let godunov = Method {
+            flux: FluxName::Godunov,
+            order: Order::Second,
+            limiter: LimiterName::Minmod,
         };
+        let fine_run = || run_once(self, &godunov, fine.n, 0.4).0.primitives();
+        let cells = self.exact(&fine).unwrap_or_else(fine_run);
         let fold = |f: fn(&Primitive) -> f64| {
             cells
                 .iter()

@@ -16,8 +16,10 @@ use super::command::{require, scenario, Common};
 use super::report::{aligned, by_key, write_csv};
 use super::{run_once, Method, Progress, Scenario};
 use crate::error::Result;
+use crate::grid::Grid;
 use crate::output::prepare_dir;
 use crate::plot::{draw_heatmap_png, Heatmap};
+use crate::time_loop::RunResult;
 
 /// Overshoot beyond the true range, as a fraction of the range, that makes a
 /// run `oscillatory`.
@@ -33,6 +35,13 @@ pub enum Status {
 }
 
 impl Status {
+    pub const ALL: [Status; 4] = [
+        Status::Ok,
+        Status::Oscillatory,
+        Status::Negative,
+        Status::NonFinite,
+    ];
+
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Ok => "ok",
@@ -81,6 +90,47 @@ fn overshoot(values: impl Iterator<Item = f64>, lo: f64, hi: f64) -> (f64, usize
         .fold((f64::MIN, 0), |a, b| if b.0 > a.0 { b } else { a })
 }
 
+/// The row of one run of `m` on `s` at `cfl`, classified against the true
+/// range `(rho_lo, rho_hi, p_lo, p_hi)` (module doc).
+fn classify(
+    s: &Scenario,
+    m: &Method,
+    cfl: f64,
+    r: RunResult<Grid>,
+    (rho_lo, rho_hi, p_lo, p_hi): (f64, f64, f64, f64),
+) -> StabilityRow {
+    let (status, worst) = match r.failure {
+        Some(f) if f.rho.is_finite() && f.velocity[0].is_finite() && f.p.is_finite() => {
+            (Status::Negative, None)
+        }
+        Some(_) => (Status::NonFinite, None),
+        None => {
+            let cells = r.primitives();
+            let rho = overshoot(cells.iter().map(|w| w.rho), rho_lo, rho_hi);
+            let p = overshoot(cells.iter().map(|w| w.p), p_lo, p_hi);
+            let (o, c) = if rho.0 >= p.0 { rho } else { p };
+            let status = if o > OSCILLATION_TOLERANCE {
+                Status::Oscillatory
+            } else {
+                Status::Ok
+            };
+            (status, Some((o, c)))
+        }
+    };
+    StabilityRow {
+        method: m.label(),
+        case: s.name.clone(),
+        cfl,
+        status,
+        steps: r.steps,
+        fail_step: r.failure.map(|f| f.step),
+        fail_t: r.failure.map(|f| f.t),
+        fail_cell: r.failure.map(|f| f.cell[0]),
+        overshoot: worst.map(|(o, _)| o.max(0.0)),
+        overshoot_cell: worst.and_then(|(o, c)| (o > 0.0).then_some(c)),
+    }
+}
+
 pub fn run(
     cases: &[Scenario],
     methods: &[Method],
@@ -93,50 +143,12 @@ pub fn run(
     let mut done = 0;
     for s in cases {
         progress(done, total, &format!("{}: reference range", s.name));
-        let (rho_lo, rho_hi, p_lo, p_hi) = s.reference_range();
+        let range = s.reference_range();
         for m in methods {
             progress(done, total, &format!("{} {}", s.name, m.label()));
             for &cfl in cfls {
-                let (r, _) = run_once(s, m, n, cfl);
+                rows.push(classify(s, m, cfl, run_once(s, m, n, cfl).0, range));
                 done += 1;
-                let mut row = StabilityRow {
-                    method: m.label(),
-                    case: s.name.clone(),
-                    cfl,
-                    status: Status::Ok,
-                    steps: r.steps,
-                    fail_step: None,
-                    fail_t: None,
-                    fail_cell: None,
-                    overshoot: None,
-                    overshoot_cell: None,
-                };
-                if let Some(f) = r.failure {
-                    let finite = f.rho.is_finite() && f.velocity[0].is_finite() && f.p.is_finite();
-                    row.status = if finite {
-                        Status::Negative
-                    } else {
-                        Status::NonFinite
-                    };
-                    row.fail_step = Some(f.step);
-                    row.fail_t = Some(f.t);
-                    row.fail_cell = Some(f.cell[0]);
-                } else {
-                    let cells = r.primitives();
-                    let (o_rho, c_rho) = overshoot(cells.iter().map(|w| w.rho), rho_lo, rho_hi);
-                    let (o_p, c_p) = overshoot(cells.iter().map(|w| w.p), p_lo, p_hi);
-                    let (o, c) = if o_rho >= o_p {
-                        (o_rho, c_rho)
-                    } else {
-                        (o_p, c_p)
-                    };
-                    row.overshoot = Some(o.max(0.0));
-                    row.overshoot_cell = (o > 0.0).then_some(c);
-                    if o > OSCILLATION_TOLERANCE {
-                        row.status = Status::Oscillatory;
-                    }
-                }
-                rows.push(row);
             }
         }
     }
@@ -223,20 +235,11 @@ pub fn stability_study(
 ) -> Result<String> {
     let (min, max, step) = cfl_range;
     let ok = min.is_finite() && max.is_finite() && min > 0.0 && min < max;
-    let range = format!("{min}/{max}");
-    require(
-        ok,
-        "--cfl-min/--cfl-max",
-        range,
-        "need 0 < cfl-min < cfl-max",
-    )?;
+    let why = "need 0 < cfl-min < cfl-max";
+    require(ok, "--cfl-min/--cfl-max", format!("{min}/{max}"), why)?;
     let ok = step.is_finite() && step > 0.0 && step <= max - min;
-    require(
-        ok,
-        "--cfl-step",
-        step,
-        format!("need 0 < step <= {}", max - min),
-    )?;
+    let why = format!("need 0 < step <= {}", max - min);
+    require(ok, "--cfl-step", step, why)?;
     require((2..=100_000).contains(&n), "--n", n, "2 ... 100000 cells")?;
     let scenarios: Vec<Scenario> = cases.iter().map(|c| scenario(c)).collect::<Result<_>>()?;
     let valid = format!("valid cases are {}", super::scenario::names());
@@ -271,20 +274,11 @@ pub fn stability_study(
             std::iter::once(method.label()).chain(cells).chain(tail),
         );
     }
-    let count = |s: Status| {
-        format!(
-            "{}: {}",
-            s.as_str(),
-            rows.iter().filter(|r| r.status == s).count()
-        )
-    };
-    let counts = [
-        Status::Ok,
-        Status::Oscillatory,
-        Status::Negative,
-        Status::NonFinite,
-    ]
-    .map(count);
+    let count = |s: &Status| rows.iter().filter(|r| r.status == *s).count();
+    let counts: Vec<String> = Status::ALL
+        .iter()
+        .map(|s| format!("{}: {}", s.as_str(), count(s)))
+        .collect();
     Ok(text + &counts.join(", ") + &format!("\nwrote {}\n", common.out.display()))
 }
 

@@ -161,27 +161,19 @@ pub fn figures(dir: &Path, rows: &[VortexRow]) -> Result<()> {
         ));
     }
     let lines = by_key(rows, |r| r.method.clone());
-    for (file, x_label, against) in [
-        ("vortex.png", "cells per side n", "n"),
-        (
-            "vortex-time.png",
-            "wall seconds of the time loop (median)",
-            "wall time",
-        ),
+    let seconds = "wall seconds of the time loop (median)";
+    for (file, x_label, time) in [
+        ("vortex.png", "cells per side n", false),
+        ("vortex-time.png", seconds, true),
     ] {
+        let against = if time { "wall time" } else { "n" };
         draw_lines(
             &dir.join(file),
             format!("isentropic vortex: L1(rho) against {against}"),
             (x_label, "mean absolute density error"),
             (true, true),
             &lines,
-            |r| {
-                if against == "n" {
-                    r.n as f64
-                } else {
-                    r.wall_seconds
-                }
-            },
+            |r| if time { r.wall_seconds } else { r.n as f64 },
             |r| r.l1_rho,
         )?;
     }
@@ -208,11 +200,8 @@ pub fn vortex_study(common: &Common, args: &VortexArgs, progress: Progress<'_>) 
     let why = "at least two grid sizes for a rate, e.g. 32,64,128";
     require(ladder.len() >= 2, "--ladder", &listed, why)?;
     if let Some(n) = ladder.iter().find(|&&n| n < 4) {
-        return Err(KfvsError::invalid(
-            "--ladder",
-            n,
-            "every n must be at least 4",
-        ));
+        let why = "every n must be at least 4";
+        return Err(KfvsError::invalid("--ladder", n, why));
     }
     let mut sorted = ladder.clone();
     sorted.sort_unstable();
