@@ -1,10 +1,18 @@
 //! Studies: convergence orders, work-precision, stability maps (1D), and in
 //! 2D Quirk's odd-even test and the isentropic vortex's convergence.
 //!
-//! Each study runs a set of [`Method`]s (flux x order) on [`Scenario`]s and
-//! returns rows that the command line writes as CSV and figures. A method that
-//! fails is recorded in its row and the study goes on. Progress is reported
-//! through a callback (the library prints nothing).
+//! Each study runs a set of [`Method`]s (flux x order) on [`Scenario`]s (or
+//! 2D cases) and writes its rows as CSV, text tables and charts through
+//! [`report`]; the command of each study is in its own file, the checks they
+//! share in [`command`]. A method that fails is recorded in its row and the
+//! study goes on. Progress is reported through a callback (the library prints
+//! nothing).
+//!
+//! One way for every study: [`each`] runs the points in turn and reports
+//! progress, [`run_once`] / [`run_particles_once`] run a method on a case,
+//! [`timed`] takes the median wall time of repeats, [`fitted_rate`] (via
+//! [`ladder_rates`]) fits a rate, and [`observed_orders`] gives the orders
+//! between neighbouring grids.
 
 pub mod command;
 pub mod order;

@@ -63,9 +63,9 @@ pub fn rates_text(rates: &Rates) -> String {
         .collect()
 }
 
-/// A 1000 x 700 line chart with markers, one line per
-/// group of rows (its key the legend), through the points `(x(r), y(r))` of
-/// the rows whose `y` is known.
+/// Draw a 1000 x 700 line chart with markers: one line per group of rows
+/// (its key in the legend) through the points `(x(r), y(r))` of the rows
+/// whose `y` is known.
 pub fn draw_lines<R>(
     path: &Path,
     title: String,
