@@ -10,17 +10,13 @@
 //! `cargo test --release -- --ignored particle_noise_table --nocapture`.
 
 use crate::analysis::l1_errors;
-use crate::boundary::{Boundaries, Side};
-use crate::cases;
 use crate::error::Result;
 use crate::flux::FluxName;
-use crate::gas::Gas;
+use crate::gas::{Gas, Primitive};
 use crate::grid::Grid;
-use crate::particles::{run_particles, CellKinds, ParticleParams, Sampling, Shape};
-use crate::riemann::ExactRiemann;
-use crate::solver::run;
-use crate::study::fitted_rate;
-use crate::time_loop::RunParams;
+use crate::particles::{ParticleParams, Sampling, Shape};
+use crate::scheme::{LimiterName, Order};
+use crate::study::{fitted_rate, run_once, run_particles_once, scenario, Method, Scenario};
 
 /// One point of the study.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -39,59 +35,44 @@ pub struct NoisePoint {
 pub struct SeedReference {
     pub grid: Grid,
     pub gas: Gas,
-    pub fv_rho: Vec<f64>,
+    /// The finite-volume result.
+    pub fv: Vec<Primitive>,
     pub fv_to_exact: f64,
-    exact: Vec<crate::gas::Primitive>,
-    initial: Vec<crate::gas::Primitive>,
-    params: RunParams<Boundaries>,
+    exact: Vec<Primitive>,
+    seed: Scenario,
+    method: Method,
+    cfl: f64,
 }
 
 impl SeedReference {
     pub fn new(flux: FluxName, n: usize, cfl: f64) -> Self {
-        let problem = cases::find("seed").expect("built-in").problem;
-        let gas = Gas::new(problem.gamma);
-        let grid = Grid::new(n, problem.domain[0], problem.domain[1]);
-        let initial = problem.initial_cells(&grid);
-        let params = RunParams::new(
+        let seed = scenario::find("seed").expect("built-in");
+        let method = Method {
             flux,
-            cfl,
-            problem.t_end,
-            Boundaries::both(Side::Transmissive),
-        );
-        let fv = run(gas, grid, &initial, &params).primitives();
-        let exact = ExactRiemann::new(gas, problem.left, problem.right)
-            .expect("seed case is solvable")
-            .sample_at(&grid.centres(), problem.x0, problem.t_end);
+            order: Order::First,
+            limiter: LimiterName::VanLeer,
+        };
+        let grid = seed.grid(n);
+        let exact = seed.exact(&grid).expect("seed case is solvable");
+        let fv = run_once(&seed, &method, n, cfl).0.primitives();
         Self {
             grid,
-            gas,
-            fv_rho: fv.iter().map(|w| w.rho).collect(),
+            gas: seed.gas(),
             fv_to_exact: l1_errors(grid.dx, &fv, &exact).rho,
+            fv,
             exact,
-            initial,
-            params,
+            seed,
+            method,
+            cfl,
         }
     }
 
     /// `(L1(rho) to finite volume, L1(rho) to exact)` of one particle run.
     pub fn particle_distance(&self, particles: &ParticleParams) -> Result<(f64, f64)> {
-        let kinds = CellKinds::all(self.grid.n, true);
-        let r = run_particles(
-            self.gas,
-            self.grid,
-            &self.initial,
-            &self.params,
-            particles,
-            &kinds,
-        )?;
-        let cells = r.primitives();
-        let to_fv = cells
-            .iter()
-            .zip(&self.fv_rho)
-            .map(|(w, f)| (w.rho - f).abs())
-            .sum::<f64>()
-            * self.grid.dx;
-        Ok((to_fv, l1_errors(self.grid.dx, &cells, &self.exact).rho))
+        let (seed, n) = (&self.seed, self.grid.n);
+        let cells = run_particles_once(seed, &self.method, n, self.cfl, particles)?.primitives();
+        let l1 = |reference: &[Primitive]| l1_errors(self.grid.dx, &cells, reference).rho;
+        Ok((l1(&self.fv), l1(&self.exact)))
     }
 }
 
@@ -143,15 +124,9 @@ pub fn markdown(reference: &SeedReference, points: &[NoisePoint]) -> String {
     let mut ppcs: Vec<usize> = points.iter().map(|p| p.ppc).collect();
     ppcs.sort();
     ppcs.dedup();
-    let mut s = String::from("| sampling | conserve |");
-    for p in &ppcs {
-        s += &format!(" ppc = {p} |");
-    }
-    s += " rate |\n|---|---|";
-    for _ in &ppcs {
-        s += "---|";
-    }
-    s += "---|\n";
+    let columns: String = ppcs.iter().map(|p| format!(" ppc = {p} |")).collect();
+    let rule = "---|".repeat(ppcs.len());
+    let mut s = format!("| sampling | conserve |{columns} rate |\n|---|---|{rule}---|\n");
     let mut rows: Vec<(Sampling, bool)> = points.iter().map(|p| (p.sampling, p.conserve)).collect();
     rows.dedup();
     for (sampling, conserve) in rows {
@@ -169,7 +144,7 @@ pub fn markdown(reference: &SeedReference, points: &[NoisePoint]) -> String {
     }
     s += &format!(
         "\n(finite-volume {} L1(rho) against the exact solution: {:.4e})\n",
-        reference.params.flux, reference.fv_to_exact
+        reference.method.flux, reference.fv_to_exact
     );
     s
 }
