@@ -83,9 +83,10 @@ impl Report {
 /// others still run. Returns an error only for what stops all output.
 pub fn execute<S: Driven>(scene: &S) -> Result<Report> {
     let out = scene.out();
+    // Set up first: a problem the exact solver refuses leaves `out` untouched.
+    let mut setup = scene.setup()?;
     prepare_dir(out)?;
     write_text(&out.join("config.toml"), &scene.config_toml())?;
-    let mut setup = scene.setup()?;
     let mut runs = Vec::new();
     for (flux, order) in scene.methods() {
         runs.extend(scene.run_method(&mut setup, flux, order)?);
