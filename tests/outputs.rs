@@ -172,3 +172,59 @@ fn a_killed_run_leaves_only_complete_files() {
         }
     }
 }
+
+/// Runs that would never end are refused before anything is written, with
+/// the number of steps they would need: a tiny CFL, a huge end time (1D and
+/// 2D), and a run above a lowered `max_steps`; `max_steps = 0` is no limit
+/// but a bad value.
+#[test]
+fn runs_that_would_not_end_are_refused_with_their_step_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never");
+    let o = out.to_str().unwrap();
+    let cases: [&[&str]; 5] = [
+        &["riemann", "--cfl", "1e-300", "--out", o],
+        &["riemann", "--t-end", "1e300", "--out", o],
+        &["riemann", "--n", "100", "--max-steps", "10", "--out", o],
+        &[
+            "run",
+            "runs/explosion.toml",
+            "--nx",
+            "16",
+            "--ny",
+            "16",
+            "--t-end",
+            "1e9",
+            "--out",
+            o,
+        ],
+        &["riemann", "--max-steps", "0", "--out", o],
+    ];
+    for args in cases {
+        let r = kfvs(args);
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("max_steps"), "{args:?}: {stderr}");
+        assert!(!out.exists(), "{args:?} wrote {out:?}");
+    }
+    let r = kfvs(&["riemann", "--cfl", "1e-300", "--out", o]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        stderr.contains("would take about")
+            && stderr.contains("e301 steps")
+            && stderr.contains("0.15 / 1e-300"),
+        "{stderr}"
+    );
+    // The seed case at n = 100 takes 51 steps with kaniel (estimate 46).
+    run_ok(&[
+        "riemann",
+        "--n",
+        "100",
+        "--max-steps",
+        "100",
+        "--flux",
+        "kaniel",
+        "--out",
+        o,
+    ]);
+}

@@ -46,6 +46,11 @@ pub use plane::{available_bytes, check_memory, Scene2d, BYTES_PER_CELL_RUN};
 /// threads for the update (the results are the same bits for any count,
 /// tested; two is the cores of the design machine);
 pub const DEFAULT_THREADS: usize = 2;
+
+/// The most steps a run may be estimated to take ([`Numerics::check_steps`]):
+/// ten million, hours of a fine 1D grid; a run beyond it is almost always a
+/// mistyped `t_end` or `cfl`.
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
 /// cells of a 1D run;
 pub const DEFAULT_N: usize = 100;
 /// the CFL number (against each flux's own largest speed; in 2D against the
@@ -241,6 +246,9 @@ layer! {
         scheme: PathBuf,
         /// Threads for the update (1: serial).
         threads: usize,
+        /// Refuse a run whose step count, estimated from the initial data's
+        /// fastest signal, is above this (default 10000000).
+        max_steps: usize,
         /// Output folder (default: out/CASE, git-ignored).
         // Relative to the working directory.
         out: PathBuf,
@@ -347,6 +355,7 @@ pub struct Numerics {
     pub order: Vec<u8>,
     pub limiter: LimiterName,
     pub threads: usize,
+    pub max_steps: usize,
     pub mode: Mode,
     #[serde(flatten)]
     pub particles: ParticleParams,
@@ -367,6 +376,7 @@ impl Numerics {
             }),
             limiter: merged.limiter.unwrap_or(LimiterName::VanLeer),
             threads: merged.threads.unwrap_or(DEFAULT_THREADS),
+            max_steps: merged.max_steps.unwrap_or(DEFAULT_MAX_STEPS),
             mode: merged.mode.unwrap_or(Mode::Fv),
             particles: ParticleParams {
                 ppc: merged.ppc.unwrap_or(particles::DEFAULT_PPC),
@@ -376,6 +386,35 @@ impl Numerics {
                 shape: merged.shape.unwrap_or(Shape::Point),
             },
         }
+    }
+
+    /// Refuse a run that would take more than `max_steps` steps: `t_end`
+    /// times `rate`, the initial data's largest signal speed per unit length
+    /// (1D `max (|u| + k sqrt(T)) / dx`, 2D the sum over directions) for the
+    /// fastest of the scene's fluxes, over `cfl`. An estimate: the speeds of a
+    /// run can grow, and a particle run's time step is noisier.
+    pub fn check_steps(&self, t_end: f64, rate: f64) -> Result<()> {
+        let steps = t_end * rate / self.cfl;
+        if steps > self.max_steps as f64 || !steps.is_finite() {
+            return Err(KfvsError::invalid(
+                "t_end / cfl",
+                format!("{t_end:?} / {:?}", self.cfl),
+                format!(
+                    "the run would take about {steps:.3e} steps (from the initial data's fastest signal), above max_steps = {}: lower t_end, raise cfl or raise max_steps",
+                    self.max_steps
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The largest speed coefficient of the scene's fluxes (the fastest
+    /// signal a step must resolve, see [`FluxName::speed_coefficient`]).
+    pub fn speed_coefficient(&self, gas: crate::gas::Gas) -> f64 {
+        self.flux
+            .iter()
+            .map(|f| f.speed_coefficient(gas))
+            .fold(0.0, f64::max)
     }
 
     pub fn orders(&self) -> Vec<Order> {
@@ -663,6 +702,13 @@ fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
                 "threads must be 1 ... 1024",
             ));
         }
+    }
+    if layer.max_steps == Some(0) {
+        return Err(KfvsError::invalid(
+            name("max_steps"),
+            0,
+            "max_steps must be at least 1",
+        ));
     }
     if let Some(ppc) = layer.ppc {
         if ppc < 1 {

@@ -61,6 +61,12 @@ impl Driven for RunConfig {
         let grid = Grid::new(self.n, problem.domain[0], problem.domain[1]);
         let x = grid.centres();
         let initial = problem.initial_cells(&grid);
+        let k = self.numerics.speed_coefficient(gas);
+        let speed = initial
+            .iter()
+            .map(|w| w.u.abs() + k * w.temperature().sqrt());
+        let rate = speed.fold(0.0, f64::max) / grid.dx;
+        self.numerics.check_steps(problem.t_end, rate)?;
         let exact = ExactRiemann::new(gas, problem.left, problem.right).map_err(|e| {
             KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string())
         })?;

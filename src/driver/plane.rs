@@ -33,8 +33,22 @@ impl Driven for Scene2d {
     }
 
     fn setup(&self) -> Result<(Gas, Grid2d)> {
-        let grid = Grid2d::new(self.nx, self.ny, self.x_range, self.y_range);
-        Ok((Gas::new(self.gamma), grid))
+        let (gas, grid) = (
+            Gas::new(self.gamma),
+            Grid2d::new(self.nx, self.ny, self.x_range, self.y_range),
+        );
+        let k = self.numerics.speed_coefficient(gas);
+        let initial = self.initial_state(gas, &grid)?;
+        let mut rate = 0.0f64;
+        for j in 0..grid.ny {
+            for i in 0..grid.nx {
+                let w = initial.get(i, j).primitive(gas);
+                let a = k * (w.p / w.rho).sqrt();
+                rate = rate.max((w.u.abs() + a) / grid.dx + (w.v.abs() + a) / grid.dy);
+            }
+        }
+        self.numerics.check_steps(self.t_end, rate)?;
+        Ok((gas, grid))
     }
 
     fn methods(&self) -> Vec<(FluxName, Order)> {

@@ -69,9 +69,12 @@ impl Method {
     /// signal speed): 1 at first order, the one-cell condition under which the
     /// kinetic scheme is a positive combination (Perthame 1992; Tang & Xu 1999;
     /// for Maxwell only for the 99.7% of molecules the time step counts) and
-    /// Godunov's Courant limit; 1/2 at second order, where the limited face
-    /// values average to the cell value with weights 1/2 (Perthame & Shu,
-    /// Numer. Math. 73, 1996), and SSP-RK2 keeps the forward-Euler limit.
+    /// Godunov's Courant limit; 1/2 at second order, the limit of Perthame &
+    /// Shu (Numer. Math. 73, 1996) for a reconstruction whose face states
+    /// average to the cell state, with SSP-RK2 keeping the forward-Euler
+    /// limit. Our MUSCL on primitive variables is not such a reconstruction,
+    /// so at second order this is the reference line of the map, not a
+    /// guarantee (README, "Second order does not keep positivity").
     pub fn theoretical_cfl(&self) -> f64 {
         match self.order {
             Order::First => 1.0,
