@@ -178,6 +178,12 @@ pub struct RunSummary {
     /// Reconstructions that fell back to first order (1D: cell-stages; 2D:
     /// cell, direction and stage).
     pub fallbacks: u64,
+    /// Face-stages whose flux the first-order correction replaced to keep
+    /// every cell admissible ([`crate::scheme::correction`]; 0 at first order).
+    pub corrected_faces: u64,
+    /// Cell-stages whose internal energy, lost to round-off, was given the
+    /// round-off floor (the same).
+    pub floored_cells: u64,
     /// `ok` or `failed`.
     pub status: String,
     pub steps: usize,
@@ -259,6 +265,8 @@ impl RunSummary {
             order: result.order.number(),
             limiter: (result.order == Order::Second).then(|| limiter.to_string()),
             fallbacks: result.fallbacks,
+            corrected_faces: result.corrected_faces,
+            floored_cells: result.floored_cells,
             status: match failure {
                 None => "ok",
                 Some(_) => "failed",

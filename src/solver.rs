@@ -11,7 +11,8 @@ use crate::boundary::Boundaries;
 use crate::gas::{Gas, Primitive};
 use crate::grid::{Grid, State};
 use crate::scheme::{
-    advance, with_kernel, FaceKernel, Kernel, KernelVisitor, Measure, Method, Step,
+    advance, correct, with_kernel, FaceKernel, Kernel, KernelVisitor, Measure, Method, Step,
+    StepStats,
 };
 use crate::time_loop::{self, Mesh, NonPhysical, Observer, RunParams, RunResult, Stage, Stepper};
 
@@ -39,14 +40,6 @@ impl Mesh for Grid {
             p: w.p,
         }
     }
-}
-
-/// The first cell of `s` that is not finite with `rho > 0` and `p > 0`.
-pub fn first_bad_cell(gas: Gas, s: &State) -> usize {
-    s.primitives(gas)
-        .iter()
-        .position(|w| !w.is_admissible())
-        .unwrap_or(0)
 }
 
 impl RunResult<Grid> {
@@ -154,7 +147,7 @@ impl<K: FaceKernel<()>> Stepper for LaneStepper<'_, K> {
             dt,
             dt_dx: dt / self.grid.dx,
         };
-        let stats = advance(
+        let mut stats = advance(
             self.kernel,
             &self.measure,
             input,
@@ -163,6 +156,15 @@ impl<K: FaceKernel<()>> Stepper for LaneStepper<'_, K> {
             step,
             self.threads,
         );
+        if !stats.admissible {
+            let (k, m, b) = (self.kernel, &self.measure, &self.boundaries);
+            if let Some(corrected) = correct(k, m, input, base, out, step, b) {
+                stats = StepStats {
+                    fallbacks: stats.fallbacks,
+                    ..corrected
+                };
+            }
+        }
         Stage {
             speed: if stats.admissible {
                 stats.max_speed
@@ -170,6 +172,8 @@ impl<K: FaceKernel<()>> Stepper for LaneStepper<'_, K> {
                 f64::INFINITY
             },
             fallbacks: stats.fallbacks,
+            corrected_faces: stats.corrected_faces,
+            floored_cells: stats.floored_cells,
         }
     }
 
@@ -178,7 +182,14 @@ impl<K: FaceKernel<()>> Stepper for LaneStepper<'_, K> {
     }
 
     fn non_physical(&self, s: &State, step: usize, t: f64) -> NonPhysical<Grid> {
-        let cell = first_bad_cell(self.gas, s);
+        // The first cell the stage's measure finds bad (a `Primitive`, with
+        // `m / rho` in place of `m (1/rho)`, could disagree at round-off).
+        let cell = (0..s.n())
+            .find(|&c| {
+                let k = c + crate::grid::GHOSTS;
+                self.measure.speed(s.rho[k], s.mom[k], s.e_total[k]) == f64::INFINITY
+            })
+            .unwrap_or(0);
         self.grid.non_physical(self.gas, s, [cell], step, t)
     }
 }

@@ -18,7 +18,12 @@
 //! - second order is SSP-RK2 (Shu and Osher 1988; Gottlieb, Shu and Tadmor,
 //!   SIAM Rev. 43, 2001, eq. 3.1): `U1 = E(U^n)`, `U^{n+1} = (U^n + E(U1))/2`,
 //!   the ghosts of `U1` filled at `t + dt`; its SSP coefficient is 1, so it
-//!   takes the forward-Euler time step;
+//!   takes the forward-Euler time step; but its second stage starts from
+//!   `U1`, whose speeds can exceed those of `U^n` by more than `1/CFL` (a
+//!   strong collision), so a second stage that fails beyond the one-cell
+//!   limit ([`FV_CFL_LIMIT`]) of `U1`'s speeds takes the step again with the
+//!   time step `CFL` gives on `U1`'s speeds (and again, until it fits). Runs
+//!   whose stages never fail take the usual step, bit for bit;
 //! - a stage whose new state has a cell that is not finite with `rho > 0` and
 //!   `p > 0` stops the run: the result keeps the last good state and names the
 //!   step, the time it would have reached, the first bad cell and its state;
@@ -34,6 +39,7 @@ use crate::error::Result;
 use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::scheme::limiter::{LimiterName, Order};
+use crate::scheme::FV_CFL_LIMIT;
 
 /// A grid of one dimension and the types that live on it.
 pub trait Mesh: Copy + std::fmt::Debug + PartialEq + Send + Sync {
@@ -165,6 +171,11 @@ pub struct RunResult<M: Mesh> {
     /// Cell-stages (2D: cell, direction and stage) whose reconstruction fell
     /// back to first order, the failed step's included.
     pub fallbacks: u64,
+    /// Face-stages whose flux the first-order correction replaced to keep
+    /// every cell admissible ([`crate::scheme::correction`]).
+    pub corrected_faces: u64,
+    /// Cell-stages given the round-off floor of internal energy (the same).
+    pub floored_cells: u64,
     pub failure: Option<NonPhysical<M>>,
 }
 
@@ -176,6 +187,11 @@ pub struct Stage {
     pub speed: f64,
     /// Reconstructions that fell back to first order.
     pub fallbacks: u64,
+    /// Faces whose flux the first-order correction replaced
+    /// ([`crate::scheme::correction`]).
+    pub corrected_faces: u64,
+    /// Cells given the round-off floor of internal energy (the same).
+    pub floored_cells: u64,
 }
 
 /// One scheme on one mesh, monomorphized: what the time loop calls.
@@ -238,28 +254,47 @@ pub fn run<St: Stepper, B>(
         Order::Second => Some(old.clone()),
     };
     let mut speed = stepper.measure(&old);
-    let (mut t, mut steps, mut fallbacks) = (0.0f64, 0usize, 0u64);
+    let (mut t, mut steps) = (0.0f64, 0usize);
+    let (mut fallbacks, mut corrected_faces, mut floored_cells) = (0u64, 0u64, 0u64);
     let mut failure = (!admissible(speed)).then(|| stepper.non_physical(&old, 0, 0.0));
     let max_steps = params.max_steps.unwrap_or(usize::MAX);
     let clock = Instant::now();
     while failure.is_none() && t < params.t_end && steps < max_steps && speed > 0.0 {
-        let (dt, t_new) = schedule.clamp(t, stepper.time_step(params.cfl, speed));
-        let last = match stage.as_mut() {
-            None => stepper.stage(&old, None, &mut new, dt),
-            Some(stage) => {
-                let first = stepper.stage(&old, None, stage, dt);
-                fallbacks += first.fallbacks;
-                if !admissible(first.speed) {
-                    failure = Some(stepper.non_physical(stage, steps + 1, t_new));
-                    break;
-                }
-                stepper.fill(t_new, stage);
-                stepper.stage(stage, Some(&old), &mut new, dt)
+        let (mut dt, mut t_new) = schedule.clamp(t, stepper.time_step(params.cfl, speed));
+        let last = loop {
+            let Some(stage) = stage.as_mut() else {
+                break stepper.stage(&old, None, &mut new, dt);
+            };
+            let first = stepper.stage(&old, None, stage, dt);
+            fallbacks += first.fallbacks;
+            corrected_faces += first.corrected_faces;
+            floored_cells += first.floored_cells;
+            if !admissible(first.speed) {
+                break first;
             }
+            stepper.fill(t_new, stage);
+            let second = stepper.stage(stage, Some(&old), &mut new, dt);
+            // The second stage is a forward-Euler step from U1 with the dt
+            // chosen on U^n's speeds: if it failed past the one-cell limit
+            // of U1's speeds, the step is taken again on U1's speeds.
+            let retry = stepper.time_step(params.cfl, first.speed);
+            if admissible(second.speed) || dt <= stepper.time_step(FV_CFL_LIMIT, first.speed) {
+                break second;
+            }
+            fallbacks += second.fallbacks;
+            corrected_faces += second.corrected_faces;
+            floored_cells += second.floored_cells;
+            (dt, t_new) = (retry, t + retry);
         };
         fallbacks += last.fallbacks;
+        corrected_faces += last.corrected_faces;
+        floored_cells += last.floored_cells;
         if !admissible(last.speed) {
-            failure = Some(stepper.non_physical(&new, steps + 1, t_new));
+            let bad = match stage.as_ref() {
+                Some(stage) if !admissible(stepper.measure(stage)) => stage,
+                _ => &new,
+            };
+            failure = Some(stepper.non_physical(bad, steps + 1, t_new));
             break;
         }
         std::mem::swap(&mut old, &mut new);
@@ -279,6 +314,8 @@ pub fn run<St: Stepper, B>(
         steps,
         wall_seconds: clock.elapsed().as_secs_f64(),
         fallbacks,
+        corrected_faces,
+        floored_cells,
         failure,
     })
 }

@@ -1,8 +1,8 @@
 //! The robustness study (`kfvs::study::robustness`): random Riemann problems
 //! with vacuum, near vacuum, strong shocks and generic data, every method.
-//! First order never fails on them; second order does (issue 10), so the
-//! default suite checks only what holds today: every first-order run ends
-//! `ok`. The whole table is an ignored test.
+//! No run may stop, turn non-finite or lose conservation: first order by
+//! itself, second order through the first-order flux correction
+//! (`kfvs::scheme::correction`). The printed table is an ignored test.
 
 use kfvs::flux::FluxName;
 use kfvs::scheme::{LimiterName, Order};
@@ -57,27 +57,33 @@ fn robustness_table() {
     println!("{}", table(&t, &methods));
 }
 
-/// 200 problems (50 of each kind), every flux at first order, CFL 0.8: none
-/// stops, turns non-finite or loses mass, momentum or energy (periodic: the
-/// totals to round-off). The conservation check would catch a flux whose
-/// `F+ + F-` is not `F`, or a boundary that leaks.
-#[test]
-fn first_order_never_fails_on_random_problems() {
-    let methods: Vec<_> = FluxName::ALL.iter().map(|&f| (f, Order::First)).collect();
-    let t = tally(
-        &methods,
-        LimiterName::VanLeer,
-        200,
-        2,
-        100,
-        |_| 0.8,
-        |_, _| {},
-    );
+/// Runs `methods` with `limiter` on `count` problems of stream `seed` at
+/// CFL 0.8 (the default) and fails on any outcome but `ok`.
+fn never_fails(methods: &[(FluxName, Order)], limiter: LimiterName, count: usize, seed: u64) {
+    let t = tally(methods, limiter, count, seed, 100, |_| 0.8, |_, _| {});
     let bad: Vec<_> = t
         .counts
         .iter()
         .filter(|((_, _, o), _)| *o != Outcome::Ok)
         .collect();
-    assert!(bad.is_empty(), "{bad:?}\n{}", table(&t, &methods));
-    assert_eq!(t.counts.values().sum::<usize>(), 200 * methods.len());
+    assert!(bad.is_empty(), "{limiter}: {bad:?}\n{}", table(&t, methods));
+    assert_eq!(t.counts.values().sum::<usize>(), count * methods.len());
+}
+
+/// 3000 problems (750 of each kind), every flux at both orders with the
+/// default limiter, and 500 more with each other limiter at second order, at
+/// the default CFL 0.8: none stops, turns non-finite or loses mass, momentum
+/// or energy (periodic: the totals to round-off). Before the first-order
+/// flux correction, 18-68% of the second-order runs stopped on a negative
+/// pressure (README); without the round-off floor, 42 of the 15,000 runs
+/// stopped (maxwell 34, kaniel 5, sanders-prendergast 3). The conservation
+/// check would catch a flux whose `F+ + F-` is not `F`, a boundary that
+/// leaks, or a correction that gives a face two fluxes.
+#[test]
+fn no_method_fails_on_random_problems() {
+    never_fails(&every_method(), LimiterName::VanLeer, 3000, 1);
+    let second: Vec<_> = FluxName::ALL.iter().map(|&f| (f, Order::Second)).collect();
+    for limiter in [LimiterName::Minmod, LimiterName::Mc, LimiterName::Superbee] {
+        never_fails(&second, limiter, 500, 3);
+    }
 }

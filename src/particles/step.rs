@@ -639,6 +639,8 @@ impl<S: Splitting, Sp: Space> Stepper for Particles<'_, S, Sp> {
         Stage {
             speed: measured.speed(),
             fallbacks: 0,
+            corrected_faces: 0,
+            floored_cells: 0,
         }
     }
     fn time_step(&self, cfl: f64, rate: f64) -> f64 {

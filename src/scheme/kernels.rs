@@ -41,6 +41,10 @@ pub trait FaceKernel<T: Tangent>: Sync {
     type Data: Copy + Default + Send + Sync;
     /// The cell's data, and whether its reconstruction fell back to first order.
     fn cell(&self, s: &Stencil<T>) -> (Self::Data, bool);
+    /// The cell's data at first order (zero slope, the centre state as the
+    /// first-order kernel of the same flux takes it): what a face whose flux
+    /// is corrected to first order uses ([`crate::scheme::correction`]).
+    fn cell_first_order(&self, s: &Stencil<T>) -> Self::Data;
     /// The flux through the face between `left` and `right`, for a step (or
     /// stage) of length `dt`.
     fn face(&self, left: &Self::Data, right: &Self::Data, dt: f64) -> FaceFlux<T>;
@@ -72,6 +76,11 @@ impl<S: Splitting, T: Tangent> FaceKernel<T> for SplitKernel<S> {
     }
 
     #[inline(always)]
+    fn cell_first_order(&self, s: &Stencil<T>) -> SplitFlux<T> {
+        <Self as FaceKernel<T>>::cell(self, s).0
+    }
+
+    #[inline(always)]
     fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _dt: f64) -> FaceFlux<T> {
         left.plus + right.minus
     }
@@ -94,6 +103,11 @@ impl<F: InterfaceFlux, T: Tangent> FaceKernel<T> for StateKernel<F> {
     #[inline(always)]
     fn cell(&self, s: &Stencil<T>) -> (FaceState<T>, bool) {
         (s.centre, false)
+    }
+
+    #[inline(always)]
+    fn cell_first_order(&self, s: &Stencil<T>) -> FaceState<T> {
+        s.centre
     }
 
     #[inline(always)]
@@ -192,6 +206,13 @@ impl<S: Splitting, L: Limiter, T: Tangent> FaceKernel<T> for MusclSplitKernel<S,
         )
     }
 
+    /// The first-order splitting's data ([`SplitKernel`]), bit for bit.
+    #[inline(always)]
+    fn cell_first_order(&self, s: &Stencil<T>) -> SplitFlux<T> {
+        let c = &s.centre;
+        split_flux::<S, T>(&self.constants, c.rho, c.u_n, c.u_t, c.temperature)
+    }
+
     #[inline(always)]
     fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _dt: f64) -> FaceFlux<T> {
         left.plus + right.minus
@@ -220,6 +241,15 @@ impl<F: InterfaceFlux, L: Limiter, T: Tangent> FaceKernel<T> for MusclStateKerne
     #[inline(always)]
     fn cell(&self, s: &Stencil<T>) -> (FaceStates<T>, bool) {
         reconstruct::<L, T>(s)
+    }
+
+    /// Both face values the centre state, as [`StateKernel`] takes it.
+    #[inline(always)]
+    fn cell_first_order(&self, s: &Stencil<T>) -> FaceStates<T> {
+        FaceStates {
+            at_left: s.centre,
+            at_right: s.centre,
+        }
     }
 
     #[inline(always)]

@@ -20,6 +20,7 @@
 //! the last good state intact and the lane can be cut into chunks that run in
 //! parallel with bitwise the same result.
 
+pub mod correction;
 pub mod kernels;
 pub mod limiter;
 
@@ -30,11 +31,13 @@ pub use kernels::{
 };
 pub use limiter::{LimiterName, Order};
 
-use crate::equations::FaceState;
+use crate::boundary::{Boundaries, Side};
+use crate::equations::{FaceFlux, FaceState};
 use crate::flux::{FluxName, FluxVisitor, InterfaceFlux, Splitting};
 use crate::gas::Gas;
 use crate::grid::{State, GHOSTS};
 use crate::simd::Variant;
+use correction::CorrectableStage;
 use limiter::{Limiter, LimiterVisitor};
 
 /// The CFL number at which no finite-volume method here moves information
@@ -190,6 +193,10 @@ pub struct StepStats {
     pub admissible: bool,
     /// Cells whose reconstruction fell back to first order.
     pub fallbacks: u64,
+    /// Faces whose flux the first-order correction replaced ([`correct`]).
+    pub corrected_faces: u64,
+    /// Cells given the round-off floor of internal energy ([`correct`]).
+    pub floored_cells: u64,
 }
 
 impl StepStats {
@@ -198,6 +205,8 @@ impl StepStats {
             max_speed: self.max_speed.max(o.max_speed),
             admissible: self.admissible && o.admissible,
             fallbacks: self.fallbacks + o.fallbacks,
+            corrected_faces: self.corrected_faces + o.corrected_faces,
+            floored_cells: self.floored_cells + o.floored_cells,
         }
     }
 
@@ -205,6 +214,8 @@ impl StepStats {
         max_speed: 0.0,
         admissible: true,
         fallbacks: 0,
+        corrected_faces: 0,
+        floored_cells: 0,
     };
 
     fn from_max(max_speed: f64, fallbacks: u64) -> Self {
@@ -212,6 +223,8 @@ impl StepStats {
             max_speed,
             admissible: max_speed.is_finite(),
             fallbacks,
+            corrected_faces: 0,
+            floored_cells: 0,
         }
     }
 }
@@ -289,6 +302,42 @@ fn max_of(values: &[f64]) -> f64 {
     m
 }
 
+/// The face-frame primitive state of a stored cell, `T = p / rho` as
+/// `p * (1/rho)`: the lane kernel's operations, shared with the correction.
+#[inline(always)]
+fn primitive(gamma_minus_1: f64, rho: f64, mom: f64, e_total: f64) -> FaceState<()> {
+    let inv_rho = 1.0 / rho;
+    let u = mom * inv_rho;
+    let p = gamma_minus_1 * (e_total - 0.5 * mom * u);
+    FaceState {
+        rho,
+        u_n: u,
+        u_t: (),
+        p,
+        temperature: p * inv_rho,
+    }
+}
+
+/// The new `(rho, m, E)` of a cell from its old value, the fluxes through its
+/// left (`lo`) and right (`hi`) faces, and with `BLEND` the SSP-RK2 base.
+#[inline(always)]
+fn new_cell<const BLEND: bool>(
+    old: [f64; 3],
+    base: [f64; 3],
+    dt_dx: f64,
+    lo: [f64; 3],
+    hi: [f64; 3],
+) -> [f64; 3] {
+    let mut new = [0.0; 3];
+    for c in 0..3 {
+        new[c] = old[c] - dt_dx * (hi[c] - lo[c]);
+        if BLEND {
+            new[c] = 0.5 * (base[c] + new[c]);
+        }
+    }
+    new
+}
+
 /// Advance the cells `first .. first + new.rho.len()` of the lane by one
 /// forward-Euler step from `input`; with `BLEND`, store `(base + E(input)) / 2`
 /// instead (the second stage of SSP-RK2).
@@ -327,13 +376,11 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
             &input.e_total[lo..lo + m + 4],
         );
         for i in 0..m + 4 {
-            let inv_rho = 1.0 / rho[i];
-            let u = mom[i] * inv_rho;
-            let p = gamma_minus_1 * (e_total[i] - 0.5 * mom[i] * u);
-            prim_rho[i] = rho[i];
-            prim_u[i] = u;
-            prim_p[i] = p;
-            prim_t[i] = p * inv_rho;
+            let w = primitive(gamma_minus_1, rho[i], mom[i], e_total[i]);
+            prim_rho[i] = w.rho;
+            prim_u[i] = w.u_n;
+            prim_p[i] = w.p;
+            prim_t[i] = w.temperature;
         }
         let cell = |i: usize| FaceState {
             rho: prim_rho[i],
@@ -376,14 +423,13 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
             (rho_in, mom_in, e_in)
         };
         for i in 0..m {
-            let mut r = rho_in[i] - dt_dx * (face_rho[i + 1] - face_rho[i]);
-            let mut q = mom_in[i] - dt_dx * (face_mom[i + 1] - face_mom[i]);
-            let mut e = e_in[i] - dt_dx * (face_e[i + 1] - face_e[i]);
-            if BLEND {
-                r = 0.5 * (rho_base[i] + r);
-                q = 0.5 * (mom_base[i] + q);
-                e = 0.5 * (e_base[i] + e);
-            }
+            let [r, q, e] = new_cell::<BLEND>(
+                [rho_in[i], mom_in[i], e_in[i]],
+                [rho_base[i], mom_base[i], e_base[i]],
+                dt_dx,
+                [face_rho[i], face_mom[i], face_e[i]],
+                [face_rho[i + 1], face_mom[i + 1], face_e[i + 1]],
+            );
             rho_out[i] = r;
             mom_out[i] = q;
             e_out[i] = e;
@@ -508,10 +554,142 @@ fn advance_lane<K: FaceKernel<()>, const BLEND: bool>(
         .reduce(|| StepStats::EMPTY, StepStats::merge)
 }
 
+/// A 1D stage for the first-order flux correction ([`correction`]): cell `c`
+/// is stored at `c + GHOSTS`, face `f` lies between cells `f - 1` and `f`.
+struct LaneStage<'a, K> {
+    kernel: &'a K,
+    measure: &'a Measure,
+    input: OldLane<'a>,
+    base: Option<OldLane<'a>>,
+    out: &'a mut State,
+    step: Step,
+    periodic: bool,
+}
+
+impl<K: FaceKernel<()>> LaneStage<'_, K> {
+    fn stencil(&self, k: usize) -> Stencil<()> {
+        let gamma_minus_1 = self.measure.gamma_minus_1;
+        let at = |k: usize| {
+            let i = self.input;
+            primitive(gamma_minus_1, i.rho[k], i.mom[k], i.e_total[k])
+        };
+        Stencil {
+            left: at(k - 1),
+            centre: at(k),
+            right: at(k + 1),
+        }
+    }
+
+    fn flux(&self, face: usize, first_order: bool) -> FaceFlux<()> {
+        let (left, right) = (self.stencil(face + GHOSTS - 1), self.stencil(face + GHOSTS));
+        let k = self.kernel;
+        match first_order {
+            true => k.face(
+                &k.cell_first_order(&left),
+                &k.cell_first_order(&right),
+                self.step.dt,
+            ),
+            false => k.face(&k.cell(&left).0, &k.cell(&right).0, self.step.dt),
+        }
+    }
+}
+
+impl<K: FaceKernel<()>> CorrectableStage for LaneStage<'_, K> {
+    fn cell_count(&self) -> usize {
+        self.out.n()
+    }
+
+    fn face_count(&self) -> usize {
+        self.out.n() + 1
+    }
+
+    fn admissible(&self, cell: usize) -> bool {
+        let k = cell + GHOSTS;
+        let o = &self.out;
+        self.measure.speed(o.rho[k], o.mom[k], o.e_total[k]) < f64::INFINITY
+    }
+
+    fn faces(&self, cell: usize, out: &mut Vec<usize>) {
+        let n = self.out.n();
+        for face in [cell, cell + 1] {
+            out.push(face);
+            if self.periodic && (face == 0 || face == n) {
+                out.push(n - face);
+            }
+        }
+    }
+
+    fn cells(&self, face: usize, out: &mut Vec<usize>) {
+        if face >= 1 {
+            out.push(face - 1);
+        }
+        if face < self.out.n() {
+            out.push(face);
+        }
+    }
+
+    fn recompute(&mut self, cell: usize, first_order: &[bool]) {
+        let [lo, hi] = [cell, cell + 1].map(|f| {
+            let g = self.flux(f, first_order[f]);
+            [g.mass, g.mom_n, g.energy]
+        });
+        let k = cell + GHOSTS;
+        let i = self.input;
+        let old = [i.rho[k], i.mom[k], i.e_total[k]];
+        let dt_dx = self.step.dt_dx;
+        let new = match self.base {
+            None => new_cell::<false>(old, old, dt_dx, lo, hi),
+            Some(b) => new_cell::<true>(old, [b.rho[k], b.mom[k], b.e_total[k]], dt_dx, lo, hi),
+        };
+        [self.out.rho[k], self.out.mom[k], self.out.e_total[k]] = new;
+    }
+
+    fn floor(&mut self, cell: usize) -> bool {
+        let k = cell + GHOSTS;
+        let o = &mut self.out;
+        let w = primitive(self.measure.gamma_minus_1, o.rho[k], o.mom[k], o.e_total[k]);
+        let kinetic = 0.5 * o.mom[k] * w.u_n;
+        match correction::round_off_floor(o.rho[k], kinetic, o.e_total[k]) {
+            Some(e_total) => o.e_total[k] = e_total,
+            None => return false,
+        }
+        self.admissible(cell)
+    }
+}
+
+/// After a stage of [`advance`] with a cell that is not admissible: the
+/// first-order flux correction ([`correction`]) of `out` in place, and the
+/// stats of the corrected state, or `None` if even first order fails.
+pub fn correct<K: FaceKernel<()>>(
+    kernel: &K,
+    measure: &Measure,
+    input: &State,
+    base: Option<&State>,
+    out: &mut State,
+    step: Step,
+    boundaries: &Boundaries,
+) -> Option<StepStats> {
+    let mut stage = LaneStage {
+        kernel,
+        measure,
+        input: lane(input),
+        base: base.map(lane),
+        out,
+        step,
+        periodic: matches!(boundaries.left, Side::Periodic),
+    };
+    let corrected = correction::correct(&mut stage)?;
+    Some(StepStats {
+        corrected_faces: corrected.faces,
+        floored_cells: corrected.floored_cells,
+        ..measure.state(stage.out)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::equations::{FaceFlux, Tangent};
+    use crate::equations::Tangent;
     use crate::gas::{Gas, Primitive};
 
     const STEP: Step = Step {
@@ -574,6 +752,92 @@ mod tests {
         type Output = ();
         fn kernel<K: Kernel>(self, kernel: &K) {
             same_bits(kernel, self.0)
+        }
+    }
+
+    /// A shock tube lane with ghosts filled, and a second state for the blend.
+    fn shock_tube(gas: Gas, n: usize) -> (State, State) {
+        let tube = |shift: f64| -> Vec<Primitive> {
+            (0..n)
+                .map(|i| match (i as f64 / n as f64) < 0.4 + shift {
+                    true => Primitive::new(2.0, 0.3, 4.0),
+                    false => Primitive::new(0.2, -0.7, 0.05),
+                })
+                .collect()
+        };
+        let fill = |mut s: State| {
+            Boundaries::both(Side::Transmissive).fill(gas, &mut s);
+            s
+        };
+        (
+            fill(State::from_primitive(gas, &tube(0.0))),
+            fill(State::from_primitive(gas, &tube(0.1))),
+        )
+    }
+
+    /// The first-order stage of a method, from the one dispatch.
+    struct FirstOrderStage<'a>(&'a State, Option<&'a State>, Measure);
+    impl KernelVisitor for FirstOrderStage<'_> {
+        type Output = State;
+        fn kernel<K: Kernel>(self, kernel: &K) -> State {
+            let mut out = self.0.clone();
+            advance(kernel, &self.2, self.0, self.1, &mut out, STEP, 1);
+            out
+        }
+    }
+
+    /// The correction's recomputation is the stage's arithmetic: with no face
+    /// corrected it gives every cell of the stage bit for bit, with every face
+    /// corrected the first-order stage of the same flux bit for bit (both
+    /// stages of SSP-RK2).
+    struct CorrectionIsTheStage(Gas, FluxName);
+    impl KernelVisitor for CorrectionIsTheStage {
+        type Output = ();
+        fn kernel<K: Kernel>(self, kernel: &K) {
+            let (gas, flux) = (self.0, self.1);
+            let n = 2 * BLOCK + 9;
+            let (old, other) = shock_tube(gas, n);
+            let measure = Measure {
+                gamma_minus_1: gas.gamma - 1.0,
+                speed_coefficient: 3.0,
+            };
+            for base in [None, Some(&other)] {
+                let mut stage = old.clone();
+                advance(kernel, &measure, &old, base, &mut stage, STEP, 1);
+                let first = with_kernel(
+                    gas,
+                    Method::first(flux),
+                    FirstOrderStage(&old, base, measure),
+                );
+                for (corrected, want) in [(false, &stage), (true, &first)] {
+                    let mut out = old.clone();
+                    let mut lane_stage = LaneStage {
+                        kernel,
+                        measure: &measure,
+                        input: lane(&old),
+                        base: base.map(lane),
+                        out: &mut out,
+                        step: STEP,
+                        periodic: false,
+                    };
+                    let faces = vec![corrected; n + 1];
+                    for c in 0..n {
+                        lane_stage.recompute(c, &faces);
+                    }
+                    let what = format!("{flux}, corrected {corrected}, blend {}", base.is_some());
+                    assert_eq!(out.rho, want.rho, "{what}");
+                    assert_eq!(out.mom, want.mom, "{what}");
+                    assert_eq!(out.e_total, want.e_total, "{what}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn correction_recomputes_the_stage_and_the_first_order_stage_bit_for_bit() {
+        let gas = Gas::new(1.4);
+        for method in Method::every() {
+            with_kernel(gas, method, CorrectionIsTheStage(gas, method.flux));
         }
     }
 

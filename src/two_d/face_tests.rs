@@ -2,8 +2,8 @@
 //! orders and for Godunov, the first-order cross-check against the band
 //! kernel, and the isentropic vortex's convergence rates.
 
-use super::faces::FaceUpdate;
 use super::faces::Step2d;
+use super::faces::{correct, FaceUpdate, PlaneStage};
 use super::grid::{Grid2d, Primitive2d, State2d};
 use super::scheme::{advance, Measure2d};
 use super::tests::{assert_rows_are_the_lane, lopsided, profile, Along, Method, MethodParams};
@@ -13,6 +13,7 @@ use crate::boundary::{Boundaries, Side};
 use crate::flux::{FluxName, Kaniel, Maxwell, SandersPrendergast, SplitConstants, Splitting};
 use crate::gas::{Gas, Primitive};
 use crate::grid::State;
+use crate::scheme::correction::CorrectableStage;
 use crate::scheme::{
     self as scheme1d, with_kernel, Kernel, KernelVisitor, LimiterName, Measure, Order, SplitKernel,
     Step,
@@ -22,8 +23,16 @@ use crate::scheme::{
 /// `k2` (the same flux and order), both driven with the same `dt/dx` (and
 /// `dt/dy = dt/dx`), forward Euler or SSP-RK2 with ghosts filled between the
 /// stages, on a profile along `along`: every row (column) equals the 1D lane
-/// bit for bit. Sizes cross the band (16) edges.
-fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, what: &str) {
+/// bit for bit. Sizes cross the band (16) edges. A stage with a bad cell is
+/// corrected as the steppers do ([`scheme1d::correct`], [`super::faces::correct`]);
+/// returns the faces corrected in 1D and in 2D.
+fn face_path_consistent_with_1d<K: Kernel>(
+    k: &K,
+    second: bool,
+    along: Along,
+    what: &str,
+    (profile, steps): (fn(f64) -> Primitive, usize),
+) -> (u64, u64) {
     let (k1, k2) = (k, k);
     let gas = Gas::new(1.4);
     let (n, m) = (120usize, 19usize);
@@ -79,7 +88,8 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
     let (mut lane_stage, mut lane_new) = (lane.clone(), lane.clone());
     let (mut plane_stage, mut plane_new) = (plane.clone(), plane.clone());
     let mut fallbacks = (0u64, 0u64);
-    for step in 0..30 {
+    let mut corrected = (0u64, 0u64);
+    for step in 0..steps {
         let parallel = step % 2 == 0;
         lane_b.fill(gas, &mut lane);
         boundaries.fill(gas, &grid, 0.0, &mut plane);
@@ -93,33 +103,35 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
                 dt_dy: dt_dx,
             },
         );
+        let mut lane_stage_of = |input: &State, base: Option<&State>, out: &mut State| {
+            let a = scheme1d::advance(k1, &measure, input, base, out, step1, 1);
+            fallbacks.0 += a.fallbacks;
+            if !a.admissible {
+                let c = scheme1d::correct(k1, &measure, input, base, out, step1, &lane_b);
+                corrected.0 += c.expect("first order is admissible here").corrected_faces;
+            }
+        };
         if second {
-            let a = scheme1d::advance(k1, &measure, &lane, None, &mut lane_stage, step1, 1);
+            lane_stage_of(&lane, None, &mut lane_stage);
             lane_b.fill(gas, &mut lane_stage);
-            let b = scheme1d::advance(
-                k1,
-                &measure,
-                &lane_stage,
-                Some(&lane),
-                &mut lane_new,
-                step1,
-                1,
-            );
-            fallbacks.0 += a.fallbacks + b.fallbacks;
-            let a = update.advance(&measure_2d, &plane, None, &mut plane_stage, step2, parallel);
-            boundaries.fill(gas, &grid, 0.0, &mut plane_stage);
-            let b = update.advance(
-                &measure_2d,
-                &plane_stage,
-                Some(&plane),
-                &mut plane_new,
-                step2,
-                parallel,
-            );
-            fallbacks.1 += a.fallbacks + b.fallbacks;
+            lane_stage_of(&lane_stage, Some(&lane), &mut lane_new);
         } else {
-            scheme1d::advance(k1, &measure, &lane, None, &mut lane_new, step1, 1);
-            update.advance(&measure_2d, &plane, None, &mut plane_new, step2, parallel);
+            lane_stage_of(&lane, None, &mut lane_new);
+        }
+        let mut plane_stage_of = |input: &State2d, base: Option<&State2d>, out: &mut State2d| {
+            let a = update.advance(&measure_2d, input, base, out, step2, parallel);
+            fallbacks.1 += a.fallbacks;
+            if a.max_rate == f64::INFINITY {
+                let c = correct(k2, &measure_2d, input, base, out, step2, &boundaries);
+                corrected.1 += c.expect("first order is admissible here").faces;
+            }
+        };
+        if second {
+            plane_stage_of(&plane, None, &mut plane_stage);
+            boundaries.fill(gas, &grid, 0.0, &mut plane_stage);
+            plane_stage_of(&plane_stage, Some(&plane), &mut plane_new);
+        } else {
+            plane_stage_of(&plane, None, &mut plane_new);
         }
         std::mem::swap(&mut lane, &mut lane_new);
         std::mem::swap(&mut plane, &mut plane_new);
@@ -130,6 +142,17 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
     if fallbacks.0 == 0 {
         assert_eq!(fallbacks.1, 0, "{what}: fallbacks");
     }
+    corrected
+}
+
+/// Two rarefactions opening a near vacuum (the README's smallest case of a
+/// second-order stage with a negative pressure): second order needs the
+/// first-order correction here.
+fn opening(x: f64) -> Primitive {
+    match x < 0.5 {
+        true => Primitive::new(1.0, -5.0, 0.4),
+        false => Primitive::new(1.0, 5.0, 0.4),
+    }
 }
 
 /// Every method of the flux table at both orders (the second order with
@@ -138,17 +161,29 @@ fn face_path_consistent_with_1d<K: Kernel>(k: &K, second: bool, along: Along, wh
 fn face_path_with_1d_data_reproduces_the_1d_run_bitwise_at_both_orders() {
     struct BothWays(Order, String);
     impl KernelVisitor for BothWays {
-        type Output = ();
-        fn kernel<K: Kernel>(self, k: &K) {
+        type Output = u64;
+        fn kernel<K: Kernel>(self, k: &K) -> u64 {
             let second = self.0 == Order::Second;
-            face_path_consistent_with_1d(k, second, Along::X, &self.1);
-            face_path_consistent_with_1d(k, second, Along::Y, &self.1);
+            let mut corrected_1d = 0;
+            for along in [Along::X, Along::Y] {
+                let what = &self.1;
+                face_path_consistent_with_1d(k, second, along, what, (profile, 30));
+                let corrected = face_path_consistent_with_1d(k, second, along, what, (opening, 80));
+                assert_eq!(corrected.0 == 0, corrected.1 == 0, "{what}: {corrected:?}");
+                corrected_1d += corrected.0;
+            }
+            corrected_1d
         }
     }
     let gas = Gas::new(1.4);
+    let mut corrected = 0;
     for method in Method::every() {
-        with_kernel(gas, method, BothWays(method.order, method.to_string()));
+        corrected += with_kernel(gas, method, BothWays(method.order, method.to_string()));
     }
+    assert!(
+        corrected > 0,
+        "the opening problem exercises the correction"
+    );
 }
 
 /// The face update with a first-order splitting is the band kernel of
@@ -348,5 +383,88 @@ fn every_simd_variant_of_the_face_update_gives_the_same_bits() {
     let gas = Gas::new(1.4);
     for method in Method::every() {
         with_kernel(gas, method, Variants(method.to_string()));
+    }
+}
+
+/// The first-order face-update stage of a method, from the one dispatch.
+struct FirstOrderStage<'a>(&'a State2d, Option<&'a State2d>, Measure2d, Step2d);
+impl KernelVisitor for FirstOrderStage<'_> {
+    type Output = State2d;
+    fn kernel<K: Kernel>(self, kernel: &K) -> State2d {
+        let (input, base, measure, step) = (self.0, self.1, self.2, self.3);
+        let mut out = input.clone();
+        let mut update = FaceUpdate::new(kernel, input.nx, input.ny);
+        update.advance(&measure, input, base, &mut out, step, false);
+        out
+    }
+}
+
+/// The 2D correction's recomputation is the face update's arithmetic: with
+/// no face corrected it gives every cell of the stage bit for bit, with every
+/// face corrected the first-order stage of the same flux bit for bit (both
+/// stages of SSP-RK2, on a grid that is not square, dx != dy).
+struct CorrectionIsTheStage(Gas, FluxName);
+impl KernelVisitor for CorrectionIsTheStage {
+    type Output = ();
+    fn kernel<K: Kernel>(self, kernel: &K) {
+        let (gas, flux) = (self.0, self.1);
+        let grid = Grid2d::new(21, 18, [0.0, 1.0], [0.0, 0.8]);
+        let b = Boundaries2d::all(Side::Transmissive);
+        let mut old = State2d::from_fn(gas, &grid, lopsided);
+        let mut other = State2d::from_fn(gas, &grid, |x, y| lopsided(y, x));
+        b.fill(gas, &grid, 0.0, &mut old);
+        b.fill(gas, &grid, 0.0, &mut other);
+        let measure = Measure2d {
+            gamma_minus_1: gas.gamma - 1.0,
+            speed_coefficient: 3.0,
+            inv_dx: 1.0 / grid.dx,
+            inv_dy: 1.0 / grid.dy,
+        };
+        let dt = 0.4 / measure.state(&old);
+        let step = Step2d {
+            dt,
+            dt_dx: dt / grid.dx,
+            dt_dy: dt / grid.dy,
+        };
+        let mut update = FaceUpdate::new(kernel, grid.nx, grid.ny);
+        for base in [None, Some(&other)] {
+            let mut stage = old.clone();
+            update.advance(&measure, &old, base, &mut stage, step, true);
+            let first = with_kernel(
+                gas,
+                Method::first(flux),
+                FirstOrderStage(&old, base, measure, step),
+            );
+            for (corrected, want) in [(false, &stage), (true, &first)] {
+                let mut out = old.clone();
+                let mut plane_stage = PlaneStage {
+                    kernel,
+                    measure: &measure,
+                    input: &old,
+                    base,
+                    out: &mut out,
+                    step,
+                    periodic: [false; 2],
+                };
+                let faces = vec![corrected; plane_stage.face_count()];
+                for c in 0..plane_stage.cell_count() {
+                    plane_stage.recompute(c, &faces);
+                }
+                let what = format!("{flux}, corrected {corrected}, blend {}", base.is_some());
+                for j in 0..grid.ny {
+                    for i in 0..grid.nx {
+                        assert_eq!(out.get(i, j), want.get(i, j), "{what} at ({i}, {j})");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn correction_recomputes_the_face_update_and_its_first_order_stage_bit_for_bit() {
+    let gas = Gas::new(1.4);
+    for method in Method::every() {
+        with_kernel(gas, method, CorrectionIsTheStage(gas, method.flux));
     }
 }

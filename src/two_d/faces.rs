@@ -37,9 +37,12 @@
 
 use rayon::prelude::*;
 
+use super::boundary::Boundaries2d;
 use super::grid::{State2d, GHOSTS};
 use super::scheme::{max_of, Measure2d};
+use crate::boundary::Side;
 use crate::equations::{FaceFlux, FaceState};
+use crate::scheme::correction::{self, CorrectableStage, Correction};
 use crate::scheme::{FaceKernel, Stencil};
 use crate::simd::Variant;
 
@@ -221,6 +224,11 @@ impl<'k, K: FaceKernel<f64>> FaceUpdate<'k, K> {
         }
     }
 
+    /// The kernel the update runs.
+    pub fn kernel(&self) -> &'k K {
+        self.kernel
+    }
+
     /// The same with a given compiled variant (tests: every variant gives the same bits).
     #[cfg(test)]
     pub(crate) fn with_variant(kernel: &'k K, nx: usize, ny: usize, variant: Variant) -> Self {
@@ -352,16 +360,25 @@ fn load_row(s: &State2d, js: usize, gamma_minus_1: f64, out: &mut PrimRow) {
         &mut t_out[..stride],
     );
     for b in 0..stride {
-        let inv_rho = 1.0 / rho[b];
-        let u = mom_x[b] * inv_rho;
-        let v = mom_y[b] * inv_rho;
-        let p = gamma_minus_1 * (e_total[b] - 0.5 * (mom_x[b] * u + mom_y[b] * v));
-        rho_out[b] = rho[b];
+        let [rho, u, v, p, t] = primitive(gamma_minus_1, rho[b], mom_x[b], mom_y[b], e_total[b]);
+        rho_out[b] = rho;
         u_out[b] = u;
         v_out[b] = v;
         p_out[b] = p;
-        t_out[b] = p * inv_rho;
+        t_out[b] = t;
     }
+}
+
+/// `(rho, u, v, p, T)` of a stored cell: `p = (gamma-1)(E - (m_x u + m_y v)/2)`,
+/// `T = p / rho` as `p * (1/rho)`, the operations of [`load_row`] (shared
+/// with the correction).
+#[inline(always)]
+fn primitive(gamma_minus_1: f64, rho: f64, mom_x: f64, mom_y: f64, e_total: f64) -> [f64; 5] {
+    let inv_rho = 1.0 / rho;
+    let u = mom_x * inv_rho;
+    let v = mom_y * inv_rho;
+    let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
+    [rho, u, v, p, p * inv_rho]
 }
 
 /// Kernel data along y of the interior cells of the row `here`, with the rows
@@ -657,4 +674,202 @@ fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
         max_rate,
         fallbacks,
     }
+}
+
+/// A 2D stage for the first-order flux correction
+/// ([`crate::scheme::correction`]): cell `c = j nx + i`; face `j (nx + 1) + i`
+/// is the x face left of cell `(i, j)`, face `(nx + 1) ny + j nx + i` the y face
+/// below it.
+pub(super) struct PlaneStage<'a, K> {
+    pub(super) kernel: &'a K,
+    pub(super) measure: &'a Measure2d,
+    pub(super) input: &'a State2d,
+    pub(super) base: Option<&'a State2d>,
+    pub(super) out: &'a mut State2d,
+    pub(super) step: Step2d,
+    /// Periodic along x, along y.
+    pub(super) periodic: [bool; 2],
+}
+
+impl<K: FaceKernel<f64>> PlaneStage<'_, K> {
+    fn x_faces(&self) -> usize {
+        (self.input.nx + 1) * self.input.ny
+    }
+
+    /// The face-frame state of stored cell `(is, js)`, normal along x or y.
+    fn state(&self, is: usize, js: usize, along_x: bool) -> FaceState<f64> {
+        let s = self.input;
+        let k = js * s.stride() + is;
+        let [rho, u, v, p, temperature] = primitive(
+            self.measure.gamma_minus_1,
+            s.rho[k],
+            s.mom_x[k],
+            s.mom_y[k],
+            s.e_total[k],
+        );
+        let (u_n, u_t) = if along_x { (u, v) } else { (v, u) };
+        FaceState {
+            rho,
+            u_n,
+            u_t,
+            p,
+            temperature,
+        }
+    }
+
+    /// The flux through the face between stored cells `lower` and the next
+    /// one along x (`along_x`) or y, first order or as the stage has it.
+    fn flux(&self, (is, js): (usize, usize), along_x: bool, first_order: bool) -> FaceFlux<f64> {
+        let step = |d: isize| match along_x {
+            true => (is.wrapping_add_signed(d), js),
+            false => (is, js.wrapping_add_signed(d)),
+        };
+        let stencil = |d: isize| {
+            let at = |e: isize| {
+                let (a, b) = step(d + e);
+                self.state(a, b, along_x)
+            };
+            Stencil {
+                left: at(-1),
+                centre: at(0),
+                right: at(1),
+            }
+        };
+        let (left, right) = (stencil(0), stencil(1));
+        let k = self.kernel;
+        match first_order {
+            true => k.face(
+                &k.cell_first_order(&left),
+                &k.cell_first_order(&right),
+                self.step.dt,
+            ),
+            false => k.face(&k.cell(&left).0, &k.cell(&right).0, self.step.dt),
+        }
+    }
+}
+
+impl<K: FaceKernel<f64>> CorrectableStage for PlaneStage<'_, K> {
+    fn cell_count(&self) -> usize {
+        self.input.nx * self.input.ny
+    }
+
+    fn face_count(&self) -> usize {
+        self.x_faces() + self.input.nx * (self.input.ny + 1)
+    }
+
+    fn admissible(&self, cell: usize) -> bool {
+        let (i, j) = (cell % self.input.nx, cell / self.input.nx);
+        let (o, k) = (&self.out, self.out.index(i, j));
+        self.measure
+            .rate(o.rho[k], o.mom_x[k], o.mom_y[k], o.e_total[k])
+            < f64::INFINITY
+    }
+
+    fn faces(&self, cell: usize, out: &mut Vec<usize>) {
+        let (nx, ny) = (self.input.nx, self.input.ny);
+        let (i, j) = (cell % nx, cell / nx);
+        for fi in [i, i + 1] {
+            out.push(j * (nx + 1) + fi);
+            if self.periodic[0] && (fi == 0 || fi == nx) {
+                out.push(j * (nx + 1) + nx - fi);
+            }
+        }
+        for fj in [j, j + 1] {
+            out.push(self.x_faces() + fj * nx + i);
+            if self.periodic[1] && (fj == 0 || fj == ny) {
+                out.push(self.x_faces() + (ny - fj) * nx + i);
+            }
+        }
+    }
+
+    fn cells(&self, face: usize, out: &mut Vec<usize>) {
+        let (nx, ny) = (self.input.nx, self.input.ny);
+        if face < self.x_faces() {
+            let (fi, j) = (face % (nx + 1), face / (nx + 1));
+            out.extend((fi >= 1).then(|| j * nx + fi - 1));
+            out.extend((fi < nx).then(|| j * nx + fi));
+        } else {
+            let y = face - self.x_faces();
+            let (i, fj) = (y % nx, y / nx);
+            out.extend((fj >= 1).then(|| (fj - 1) * nx + i));
+            out.extend((fj < ny).then(|| fj * nx + i));
+        }
+    }
+
+    fn recompute(&mut self, cell: usize, first_order: &[bool]) {
+        let (nx, x_faces) = (self.input.nx, self.x_faces());
+        let (i, j) = (cell % nx, cell / nx);
+        let (is, js) = (i + GHOSTS, j + GHOSTS);
+        let x_face = |fi: usize| first_order[j * (nx + 1) + fi];
+        let y_face = |fj: usize| first_order[x_faces + fj * nx + i];
+        let f_lo = self.flux((is - 1, js), true, x_face(i));
+        let f_hi = self.flux((is, js), true, x_face(i + 1));
+        let g_lo = self.flux((is, js - 1), false, y_face(j));
+        let g_hi = self.flux((is, js), false, y_face(j + 1));
+        let Step2d { dt_dx, dt_dy, .. } = self.step;
+        let k = self.input.index(i, j);
+        let s = self.input;
+        let mut new = [
+            s.rho[k] - (dt_dx * (f_hi.mass - f_lo.mass) + dt_dy * (g_hi.mass - g_lo.mass)),
+            s.mom_x[k] - (dt_dx * (f_hi.mom_n - f_lo.mom_n) + dt_dy * (g_hi.mom_t - g_lo.mom_t)),
+            s.mom_y[k] - (dt_dx * (f_hi.mom_t - f_lo.mom_t) + dt_dy * (g_hi.mom_n - g_lo.mom_n)),
+            s.e_total[k]
+                - (dt_dx * (f_hi.energy - f_lo.energy) + dt_dy * (g_hi.energy - g_lo.energy)),
+        ];
+        if let Some(b) = self.base {
+            let base = [b.rho[k], b.mom_x[k], b.mom_y[k], b.e_total[k]];
+            for (n, b) in new.iter_mut().zip(base) {
+                *n = 0.5 * (b + *n);
+            }
+        }
+        let o = &mut *self.out;
+        [o.rho[k], o.mom_x[k], o.mom_y[k], o.e_total[k]] = new;
+    }
+
+    fn floor(&mut self, cell: usize) -> bool {
+        let (i, j) = (cell % self.input.nx, cell / self.input.nx);
+        let k = self.out.index(i, j);
+        let o = &mut *self.out;
+        let [_, u, v, _, _] = primitive(
+            self.measure.gamma_minus_1,
+            o.rho[k],
+            o.mom_x[k],
+            o.mom_y[k],
+            o.e_total[k],
+        );
+        let kinetic = 0.5 * (o.mom_x[k] * u + o.mom_y[k] * v);
+        match correction::round_off_floor(o.rho[k], kinetic, o.e_total[k]) {
+            Some(e_total) => o.e_total[k] = e_total,
+            None => return false,
+        }
+        self.admissible(cell)
+    }
+}
+
+/// After a stage of [`FaceUpdate::advance`] with a cell that is not
+/// admissible: the first-order flux correction of `out` in place
+/// ([`crate::scheme::correction`]), or `None` if even first order fails.
+#[allow(clippy::too_many_arguments)]
+pub fn correct<K: FaceKernel<f64>>(
+    kernel: &K,
+    measure: &Measure2d,
+    input: &State2d,
+    base: Option<&State2d>,
+    out: &mut State2d,
+    step: Step2d,
+    boundaries: &Boundaries2d,
+) -> Option<Correction> {
+    let mut stage = PlaneStage {
+        kernel,
+        measure,
+        input,
+        base,
+        out,
+        step,
+        periodic: [
+            matches!(boundaries.left, Side::Periodic),
+            matches!(boundaries.bottom, Side::Periodic),
+        ],
+    };
+    correction::correct(&mut stage)
 }

@@ -36,7 +36,7 @@
 //!
 
 use super::boundary::Boundaries2d;
-use super::faces::{FaceUpdate, Step2d};
+use super::faces::{correct, FaceUpdate, Step2d};
 use super::grid::{Grid2d, State2d};
 use super::scheme::{advance, Measure2d};
 use crate::error::{KfvsError, Result};
@@ -299,10 +299,21 @@ impl<K: FaceKernel<f64>> Stepper for FaceStepper<'_, K> {
         let stats = self
             .update
             .advance(&p.measure, input, base, out, step, p.parallel);
-        Stage {
+        let mut stage = Stage {
             speed: stats.max_rate,
             fallbacks: stats.fallbacks,
+            corrected_faces: 0,
+            floored_cells: 0,
+        };
+        if stats.max_rate == f64::INFINITY {
+            let (k, m, b) = (self.update.kernel(), &p.measure, &p.boundaries);
+            if let Some(c) = correct(k, m, input, base, out, step, b) {
+                stage.speed = m.state(out);
+                stage.corrected_faces = c.faces;
+                stage.floored_cells = c.floored_cells;
+            }
         }
+        stage
     }
 }
 
@@ -329,6 +340,8 @@ impl<S: Splitting> Stepper for BandStepper<S> {
         Stage {
             speed: rate,
             fallbacks: 0,
+            corrected_faces: 0,
+            floored_cells: 0,
         }
     }
 }
