@@ -22,8 +22,9 @@
 //!   `U1`, whose speeds can exceed those of `U^n` by more than `1/CFL` (a
 //!   strong collision), so a second stage that fails beyond the one-cell
 //!   limit ([`FV_CFL_LIMIT`]) of `U1`'s speeds takes the step again with the
-//!   time step `CFL` gives on `U1`'s speeds (and again, until it fits). Runs
-//!   whose stages never fail take the usual step, bit for bit;
+//!   time step `CFL` gives on `U1`'s speeds, if that is shorter (and again,
+//!   at most [`MAX_RETRIES`] times). Runs whose stages never fail take the
+//!   usual step, bit for bit;
 //! - a stage whose new state has a cell that is not finite with `rho > 0` and
 //!   `p > 0` stops the run: the result keeps the last good state and names the
 //!   step, the time it would have reached, the first bad cell and its state;
@@ -40,6 +41,9 @@ use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::scheme::limiter::{LimiterName, Order};
 use crate::scheme::FV_CFL_LIMIT;
+
+/// The most times one step is taken again with a shorter time step.
+pub const MAX_RETRIES: usize = 8;
 
 /// A grid of one dimension and the types that live on it.
 pub trait Mesh: Copy + std::fmt::Debug + PartialEq + Send + Sync {
@@ -261,6 +265,7 @@ pub fn run<St: Stepper, B>(
     let clock = Instant::now();
     while failure.is_none() && t < params.t_end && steps < max_steps && speed > 0.0 {
         let (mut dt, mut t_new) = schedule.clamp(t, stepper.time_step(params.cfl, speed));
+        let mut retries = 0;
         let last = loop {
             let Some(stage) = stage.as_mut() else {
                 break stepper.stage(&old, None, &mut new, dt);
@@ -278,7 +283,9 @@ pub fn run<St: Stepper, B>(
             // chosen on U^n's speeds: if it failed past the one-cell limit
             // of U1's speeds, the step is taken again on U1's speeds.
             let retry = stepper.time_step(params.cfl, first.speed);
-            if admissible(second.speed) || dt <= stepper.time_step(FV_CFL_LIMIT, first.speed) {
+            let limit = stepper.time_step(FV_CFL_LIMIT, first.speed);
+            retries += 1;
+            if admissible(second.speed) || dt <= limit || retry >= dt || retries > MAX_RETRIES {
                 break second;
             }
             fallbacks += second.fallbacks;

@@ -139,32 +139,27 @@ fn stability_conclusions() {
             "maxwell {c}"
         );
     }
-    // Second order: past 1/2 everywhere but godunov-o2 on vacuum; minimum 0.9.
+    // Second order: past 1/2 everywhere, the minimum 0.9.
     for m in [
         "kaniel-o2",
         "maxwell-o2",
         "sanders-prendergast-o2",
         "godunov-o2",
+        "hllc-o2",
     ] {
         for c in &cases {
-            if m == "godunov-o2" && c == "vacuum" {
-                continue;
-            }
             assert!(largest_ok(m, c).is_some_and(|v| v >= 0.9 - 1e-9), "{m} {c}");
         }
     }
-    // The two failures at small CFL.
+    // The one failure at small CFL.
     assert!(rows
         .iter()
         .filter(|r| r["method"] == "sanders-prendergast" && r["case"] == "toro5")
         .all(|r| r["status"] == "oscillatory"));
-    let g = rows
-        .iter()
-        .find(|r| r["method"] == "godunov-o2" && r["case"] == "vacuum" && f(r, "cfl") == 0.1)
-        .unwrap();
-    assert_eq!(g["status"], "negative");
+    // No method goes negative on the vacuum case up to CFL 1 (godunov-o2 did
+    // at 0.1 before the first-order flux correction).
     assert!(rows
         .iter()
-        .filter(|r| r["case"] == "vacuum" && r["method"] != "godunov-o2")
+        .filter(|r| r["case"] == "vacuum")
         .all(|r| r["status"] != "negative" || f(r, "cfl") > 1.0));
 }

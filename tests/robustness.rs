@@ -31,6 +31,32 @@ fn table(t: &Tally, methods: &[(FluxName, Order)]) -> String {
     s
 }
 
+/// Past the one-cell limit a second-order run may fail, but it ends: the
+/// retaken step of the time loop does not repeat forever when the CFL
+/// number itself is above the limit (it did, on the stability study, before
+/// the retry was bounded). 100 problems, CFL 1.5, every flux.
+#[test]
+fn second_order_past_the_one_cell_limit_ends() {
+    let second: Vec<_> = FluxName::ALL.iter().map(|&f| (f, Order::Second)).collect();
+    let t = tally(
+        &second,
+        LimiterName::VanLeer,
+        100,
+        5,
+        100,
+        |_| 1.5,
+        |_, _| {},
+    );
+    assert_eq!(t.counts.values().sum::<usize>(), 100 * second.len());
+    let stopped: usize = t
+        .counts
+        .iter()
+        .filter(|((_, _, o), _)| *o == Outcome::Stopped)
+        .map(|(_, n)| n)
+        .sum();
+    assert!(stopped > 0, "CFL 1.5 is past the limit of some runs");
+}
+
 /// Print the whole table: `KFVS_COUNT=3000 [KFVS_CFL=0.8] cargo test
 /// --release --test robustness -- --ignored --nocapture`.
 #[test]
