@@ -195,19 +195,8 @@ fn usable(v: f64, log: bool) -> bool {
     v.is_finite() && (!log || v > 0.0)
 }
 
-/// The points of a series that can be drawn.
-fn valid_points<'s>(
-    s: &'s Series,
-    log_x: bool,
-    log_y: bool,
-) -> impl Iterator<Item = (f64, f64)> + 's {
-    s.x.iter()
-        .zip(s.y)
-        .map(|(&x, &y)| (x, y))
-        .filter(move |&(x, y)| usable(x, log_x) && usable(y, log_y))
-}
-
-/// Runs of consecutive drawable points: a line is broken at unusable ones.
+/// Runs of consecutive drawable points: a line is broken at unusable ones;
+/// together they are every point of the series that can be drawn.
 fn segments(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
     let points: Vec<(f64, f64)> = s.x.iter().copied().zip(s.y.iter().copied()).collect();
     points
@@ -224,7 +213,8 @@ fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Ra
     let (lo, hi) = min_max(
         fig.series
             .iter()
-            .flat_map(|s| valid_points(s, log_x, log_y))
+            .flat_map(|s| segments(s, log_x, log_y))
+            .flatten()
             .map(|(x, y)| if want_x { x } else { y })
             .map(|v| if log { v.log10() } else { v }),
     )?;
@@ -414,10 +404,10 @@ impl Axis {
         }
     }
 
-    /// Every tick, major ones first, each with whether it is major.
-    fn marks(&self) -> impl Iterator<Item = (f64, bool)> + '_ {
-        let major = self.major.iter().map(|t| (t.0, true));
-        major.chain(self.minor.iter().map(|&t| (t, false)))
+    /// Every tick, major ones first, each with its label (`None`: minor).
+    fn ticks(&self) -> impl Iterator<Item = (f64, Option<&str>)> + '_ {
+        let major = self.major.iter().map(|t| (t.0, Some(t.1.as_str())));
+        major.chain(self.minor.iter().map(|&t| (t, None)))
     }
 
     /// Position of `v` along the axis, 0 at `lo` and 1 at `hi`.
@@ -441,7 +431,7 @@ impl Ranged for Axis {
 
     /// All ticks, sorted.
     fn key_points<Hint: KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
-        let mut ticks: Vec<f64> = self.marks().map(|t| t.0).collect();
+        let mut ticks: Vec<f64> = self.ticks().map(|t| t.0).collect();
         ticks.sort_by(f64::total_cmp);
         ticks
     }
@@ -553,63 +543,76 @@ impl Align {
 
 /// A line of text to draw.
 pub(crate) struct Label<'t> {
-    pub(crate) text: &'t str,
-    pub(crate) size: f64,
-    pub(crate) color: RGBColor,
+    text: &'t str,
+    size: f64,
+    color: RGBColor,
     /// Alignment along the reading direction.
-    pub(crate) along: Align,
+    along: Align,
     /// Alignment across it: `Start` puts the top of the text box (of height
     /// `size`) at the anchor.
-    pub(crate) across: Align,
+    across: Align,
     /// Read bottom to top (a y-axis label).
-    pub(crate) upward: bool,
+    upward: bool,
 }
 
 impl<'t> Label<'t> {
-    /// A black label.
-    pub(crate) fn new(text: &'t str, size: f64, along: Align, across: Align, upward: bool) -> Self {
+    /// A black label, read left to right.
+    pub(crate) fn new(text: &'t str, size: f64, along: Align, across: Align) -> Self {
         Self {
             text,
             size,
             color: BLACK,
             along,
             across,
-            upward,
+            upward: false,
         }
     }
-}
 
-/// Draws `l` anchored at `at`, glyph by glyph.
-pub(crate) fn draw_label(root: &Area, m: &Metrics, l: &Label, at: (i32, i32)) -> DrawResult {
-    let (glyphs, width) = m.layout(l.text, l.size);
-    let s0 = l.along.offset(width);
-    // plotters puts the baseline size/2 below the text position.
-    let baseline = l.across.offset(l.size) + m.ascender * l.size / m.height;
-    let across = baseline - l.size / 2.0;
-    let mut style = TextStyle::from((FONT, l.size).into_font()).color(&l.color);
-    if l.upward {
-        style = style.transform(FontTransform::Rotate270);
-    }
-    let mut buf = [0u8; 4];
-    for (c, ink) in glyphs {
-        if c.is_whitespace() {
-            continue;
+    /// The label read bottom to top (a y-axis label).
+    pub(crate) fn upward(self) -> Self {
+        Self {
+            upward: true,
+            ..self
         }
-        // The glyph's ink box starts at the whole pixel below its bearing.
-        let along = (s0 + ink).floor();
-        let (w, h) = root.dim_in_pixel();
-        let inside = |p: (i32, i32)| p.0 >= 0 && p.1 >= 0 && p.0 < w as i32 && p.1 < h as i32;
-        let pos = if l.upward {
-            (at.0 + across.round() as i32, at.1 - along as i32)
-        } else {
-            (at.0 + along as i32, at.1 + across.round() as i32)
-        };
-        if !inside(pos) {
-            continue; // plotters would pile clipped glyphs up at the edge
-        }
-        root.draw(&Text::new(&*c.encode_utf8(&mut buf), pos, style.clone()))?;
     }
-    Ok(())
+
+    /// The label in `color`.
+    pub(crate) fn color(self, color: RGBColor) -> Self {
+        Self { color, ..self }
+    }
+
+    /// Draws the label anchored at `at`, glyph by glyph.
+    pub(crate) fn draw(&self, root: &Area, m: &Metrics, at: (i32, i32)) -> DrawResult {
+        let (glyphs, width) = m.layout(self.text, self.size);
+        let s0 = self.along.offset(width);
+        // plotters puts the baseline size/2 below the text position.
+        let baseline = self.across.offset(self.size) + m.ascender * self.size / m.height;
+        let across = baseline - self.size / 2.0;
+        let mut style = TextStyle::from((FONT, self.size).into_font()).color(&self.color);
+        if self.upward {
+            style = style.transform(FontTransform::Rotate270);
+        }
+        let mut buf = [0u8; 4];
+        for (c, ink) in glyphs {
+            if c.is_whitespace() {
+                continue;
+            }
+            // The glyph's ink box starts at the whole pixel below its bearing.
+            let along = (s0 + ink).floor();
+            let (w, h) = root.dim_in_pixel();
+            let inside = |p: (i32, i32)| p.0 >= 0 && p.1 >= 0 && p.0 < w as i32 && p.1 < h as i32;
+            let pos = if self.upward {
+                (at.0 + across.round() as i32, at.1 - along as i32)
+            } else {
+                (at.0 + along as i32, at.1 + across.round() as i32)
+            };
+            if !inside(pos) {
+                continue; // plotters would pile clipped glyphs up at the edge
+            }
+            root.draw(&Text::new(&*c.encode_utf8(&mut buf), pos, style.clone()))?;
+        }
+        Ok(())
+    }
 }
 
 /// Draws a black title with its top at `margin`, centred on `mid_x` but
@@ -635,8 +638,41 @@ pub(crate) fn draw_title(
     let fitted = fit_size(m, &[title], size, room).max(smallest);
     let half = (m.width(title, fitted) / 2.0).ceil() as i32;
     let x = mid_x.clamp(margin + half, (w - margin - half).max(margin + half));
-    let l = Label::new(title, fitted, Align::Middle, Align::Start, false);
-    draw_label(root, m, &l, (x, margin))
+    Label::new(title, fitted, Align::Middle, Align::Start).draw(root, m, (x, margin))
+}
+
+/// Tick marks and their labels outside a plot's frame: for the x axis
+/// (`x_axis`) down from the frame's bottom pixel row `edge`, for the y axis
+/// left from its left pixel column `edge`. Each tick is its pixel along the
+/// axis and its label; a labelled tick gets a mark `len` long and its label
+/// (pixel size `size`) `gap` past the mark, an unlabelled one a mark
+/// `minor_len` long. The marks are drawn first, then the labels.
+pub(crate) fn draw_ticks(
+    root: &Area,
+    m: &Metrics,
+    (x_axis, edge): (bool, i32),
+    ticks: &[(i32, Option<&str>)],
+    (len, minor_len, gap, size): (i32, i32, i32, f64),
+) -> DrawResult {
+    for &(p, label) in ticks {
+        let l = if label.is_some() { len } else { minor_len };
+        let ends = if x_axis {
+            vec![(p, edge), (p, edge + l)]
+        } else {
+            vec![(edge - l, p), (edge, p)]
+        };
+        root.draw(&PathElement::new(ends, BLACK.stroke_width(1)))?;
+    }
+    for &(p, label) in ticks {
+        let Some(text) = label else { continue };
+        let (along, across, at) = if x_axis {
+            (Align::Middle, Align::Start, (p, edge + len + gap))
+        } else {
+            (Align::End, Align::Middle, (edge - len - gap, p))
+        };
+        Label::new(text, size, along, across).draw(root, m, at)?;
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------
@@ -753,7 +789,6 @@ fn render(
     let sz = move |v: f64| v * scale;
     let px = move |v: f64| (v * scale).round().max(1.0) as i32;
     let (title_size, tick_size, desc_size, legend_size) = (sz(26.0), sz(15.0), sz(19.0), sz(16.0));
-    let label = Label::new;
 
     root.fill(&WHITE)?;
     let (w, h) = root.dim_in_pixel();
@@ -804,14 +839,17 @@ fn render(
     let major_style = RGBColor(210, 210, 210).stroke_width(1);
     for (axis, vertical) in [(&xa, true), (&ya, false)] {
         for (major, style) in [(false, minor_style), (true, major_style)] {
-            let lines = axis.marks().filter(|t| t.1 == major).map(|(t, _)| {
-                let ends = if vertical {
-                    vec![(t, y_lo), (t, y_hi)]
-                } else {
-                    vec![(x_lo, t), (x_hi, t)]
-                };
-                PathElement::new(ends, style)
-            });
+            let lines = axis
+                .ticks()
+                .filter(|t| t.1.is_some() == major)
+                .map(|(t, _)| {
+                    let ends = if vertical {
+                        vec![(t, y_lo), (t, y_hi)]
+                    } else {
+                        vec![(x_lo, t), (x_hi, t)]
+                    };
+                    PathElement::new(ends, style)
+                });
             chart.draw_series(lines)?;
         }
     }
@@ -839,13 +877,14 @@ fn render(
             r,
             marker_w: px(2.0) as u32,
         };
+        let segments = segments(s, fig.log_x, fig.log_y);
         if has_line {
-            for seg in segments(s, fig.log_x, fig.log_y) {
-                chart.draw_series(LineSeries::new(seg, line_style))?;
+            for seg in &segments {
+                chart.draw_series(LineSeries::new(seg.iter().copied(), line_style))?;
             }
         }
         if has_markers {
-            for (x, y) in valid_points(s, fig.log_x, fig.log_y) {
+            for &(x, y) in segments.iter().flatten() {
                 draw_marker(root, &glyph, to_px(x, y))?;
             }
         }
@@ -860,40 +899,11 @@ fn render(
         [(frame_l, frame_t), (frame_r, frame_b)],
         axis_style,
     ))?;
-    for (t, major) in xa.marks() {
-        let x = to_px(t, y_lo).0;
-        let len = if major { major_len } else { minor_len };
-        root.draw(&PathElement::new(
-            vec![(x, frame_b), (x, frame_b + len)],
-            axis_style,
-        ))?;
-    }
-    for (t, major) in ya.marks() {
-        let y = to_px(x_lo, t).1;
-        let len = if major { major_len } else { minor_len };
-        root.draw(&PathElement::new(
-            vec![(frame_l - len, y), (frame_l, y)],
-            axis_style,
-        ))?;
-    }
-    for (t, s) in &xa.major {
-        let at = (to_px(*t, y_lo).0, frame_b + major_len + tick_gap);
-        draw_label(
-            root,
-            m,
-            &label(s, tick_size, Align::Middle, Align::Start, false),
-            at,
-        )?;
-    }
-    for (t, s) in &ya.major {
-        let at = (frame_l - major_len - tick_gap, to_px(x_lo, *t).1);
-        draw_label(
-            root,
-            m,
-            &label(s, tick_size, Align::End, Align::Middle, false),
-            at,
-        )?;
-    }
+    let tick_style = (major_len, minor_len, tick_gap, tick_size);
+    let x_ticks: Vec<_> = xa.ticks().map(|(t, l)| (to_px(t, y_lo).0, l)).collect();
+    draw_ticks(root, m, (true, frame_b), &x_ticks, tick_style)?;
+    let y_ticks: Vec<_> = ya.ticks().map(|(t, l)| (to_px(x_lo, t).1, l)).collect();
+    draw_ticks(root, m, (false, frame_l), &y_ticks, tick_style)?;
 
     // Title and axis labels, centred on the plot.
     let mid_x = (frame_l + frame_r) / 2;
@@ -908,12 +918,12 @@ fn render(
         margin,
     )?;
     if !fig.x_label.is_empty() {
-        let l = label(&fig.x_label, desc_size, Align::Middle, Align::End, false);
-        draw_label(root, m, &l, (mid_x, h - margin))?;
+        let l = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
+        l.draw(root, m, (mid_x, h - margin))?;
     }
     if !fig.y_label.is_empty() {
-        let l = label(&fig.y_label, desc_size, Align::Middle, Align::Start, true);
-        draw_label(root, m, &l, (margin, mid_y))?;
+        let l = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
+        l.upward().draw(root, m, (margin, mid_y))?;
     }
 
     // Legend.
@@ -948,8 +958,8 @@ fn render(
             if g.has_markers {
                 draw_marker(root, g, (x + sample_w / 2, y))?;
             }
-            let l = label(text, legend_size, Align::Start, Align::Middle, false);
-            draw_label(root, m, &l, (x + sample_w + gap, y))?;
+            let l = Label::new(text, legend_size, Align::Start, Align::Middle);
+            l.draw(root, m, (x + sample_w + gap, y))?;
         }
     }
     Ok(())
@@ -1077,66 +1087,45 @@ pub(crate) fn blit(root: &Area, at: (i32, i32), size: (u32, u32), pixels: Vec<u8
     }
 }
 
-/// A colour bar `w` x `h` pixels with its top-left corner at `at`, each row
-/// in `colour(f)`, `f` from 0 on the bottom row to 1 on the top one.
+/// A vertical colour bar and its key, as the heatmaps and the 2D images
+/// draw it: a block `w` x `h` pixels with its top-left corner at `at`, each
+/// row in `colour(f)`, `f` from 0 on the bottom row to 1 on the top one; a
+/// black frame on the block's edge pixels, or just outside them
+/// (`outside`); right of the frame a mark `len` long for each of `ticks`, at
+/// `frac(value)` up the bar, and its label (pixel size `size`) `gap` after
+/// the mark; and `offset` past where the tick labels start, the bar's label
+/// read upwards, centred on the bar and shrunk from `label_size` to at most
+/// its height. An empty label draws nothing.
 pub(crate) fn draw_colour_bar(
     root: &Area,
-    at: (i32, i32),
-    (w, h): (i32, i32),
+    m: &Metrics,
+    (at, (w, h), outside): ((i32, i32), (i32, i32), bool),
     colour: impl Fn(f64) -> [u8; 3],
+    (ticks, frac): (&[(f64, String)], impl Fn(f64) -> f64),
+    (len, gap, size): (i32, i32, f64),
+    (label, label_size, offset): (&str, f64, i32),
 ) -> DrawResult {
     let mut pixels = Vec::with_capacity(3 * (w * h).max(0) as usize);
     for y in 0..h {
         let c = colour(f64::from(h - 1 - y) / f64::from((h - 1).max(1)));
         (0..w).for_each(|_| pixels.extend_from_slice(&c));
     }
-    blit(root, at, (w as u32, h as u32), pixels)
-}
-
-/// Marks `len` long and labels (`size`, `gap` after the mark) of `ticks`
-/// to the right of a colour bar's edge at `x` whose rows are `top..top + h`,
-/// each at `frac(value)` up the bar, 0 on the bottom row and 1 on the top.
-pub(crate) fn draw_bar_ticks(
-    root: &Area,
-    m: &Metrics,
-    ticks: &[(f64, String)],
-    frac: impl Fn(f64) -> f64,
-    (x, top, h): (i32, i32, i32),
-    (len, gap, size): (i32, i32, f64),
-) -> DrawResult {
+    blit(root, at, (w as u32, h as u32), pixels)?;
+    let (o, frame) = (i32::from(outside), BLACK.stroke_width(1));
+    let corners = [(at.0 - o, at.1 - o), (at.0 + w - 1 + o, at.1 + h - 1 + o)];
+    root.draw(&Rectangle::new(corners, frame))?;
+    let x = corners[1].0;
     for (v, s) in ticks {
-        let y = top + h - 1 - (frac(*v) * f64::from(h - 1)).round() as i32;
-        root.draw(&PathElement::new(
-            vec![(x, y), (x + len, y)],
-            BLACK.stroke_width(1),
-        ))?;
-        let l = Label::new(s, size, Align::Start, Align::Middle, false);
-        draw_label(root, m, &l, (x + len + gap, y))?;
+        let y = at.1 + h - 1 - (frac(*v) * f64::from(h - 1)).round() as i32;
+        root.draw(&PathElement::new(vec![(x, y), (x + len, y)], frame))?;
+        Label::new(s, size, Align::Start, Align::Middle).draw(root, m, (x + len + gap, y))?;
     }
-    Ok(())
-}
-
-/// `text` read upwards, its top at `at.0` and centred on `at.1`, shrunk
-/// from `size` to at most `room` long (a colour bar's label). An empty text
-/// draws nothing.
-pub(crate) fn draw_upward(
-    root: &Area,
-    m: &Metrics,
-    text: &str,
-    size: f64,
-    room: f64,
-    at: (i32, i32),
-) -> DrawResult {
-    if text.is_empty() {
+    if label.is_empty() {
         return Ok(());
     }
-    let size = fit_size(m, &[text], size, room);
-    draw_label(
-        root,
-        m,
-        &Label::new(text, size, Align::Middle, Align::Start, true),
-        at,
-    )
+    let label_size = fit_size(m, &[label], label_size, f64::from(h));
+    let l = Label::new(label, label_size, Align::Middle, Align::Start).upward();
+    l.draw(root, m, (x + len + gap + offset, at.1 + h / 2))
 }
 
 /// A `side` pixel square of `colour` with its top-left corner at `at`, and
@@ -1152,17 +1141,13 @@ pub(crate) fn draw_swatch(
 ) -> DrawResult {
     let corner = (at.0 + side - 1, at.1 + side - 1);
     root.draw(&Rectangle::new([at, corner], colour.filled()))?;
-    let l = Label::new(text, size, Align::Start, Align::Middle, false);
-    draw_label(root, m, &l, (at.0 + side + gap, at.1 + side / 2))
+    let l = Label::new(text, size, Align::Start, Align::Middle);
+    l.draw(root, m, (at.0 + side + gap, at.1 + side / 2))
 }
 
 fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawResult {
     let sz = move |v: f64| v * scale;
     let px = move |v: f64| (v * scale).round().max(1.0) as i32;
-    let label = |text, size, color, along, across, upward| Label {
-        color,
-        ..Label::new(text, size, along, across, upward)
-    };
     let (rows, cols) = (hm.row_labels.len(), hm.column_labels.len());
     root.fill(&WHITE)?;
     let (w, h) = root.dim_in_pixel();
@@ -1276,62 +1261,49 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
                     text_colour_on(bg)
                 };
                 let at = ((xs[j] + xs[j + 1] - sep) / 2, (ys[i] + ys[i + 1] - sep) / 2);
-                let l = label(text, text_size, fg, Align::Middle, Align::Middle, false);
-                draw_label(root, m, &l, at)?;
+                let l = Label::new(text, text_size, Align::Middle, Align::Middle);
+                l.color(fg).draw(root, m, at)?;
             }
         }
     }
 
     // Row and column labels.
-    let black = RGBColor(0, 0, 0);
     for (i, t) in row_texts.iter().enumerate() {
         let at = (gx - gap, (ys[i] + ys[i + 1] - sep) / 2);
-        let l = label(t, row_size, black, Align::End, Align::Middle, false);
-        draw_label(root, m, &l, at)?;
+        Label::new(t, row_size, Align::End, Align::Middle).draw(root, m, at)?;
     }
     let grid_b = ys[rows] - sep;
     for (j, t) in col_texts.iter().enumerate() {
         let x = (xs[j] + xs[j + 1] - sep) / 2;
         let l = if upright {
-            label(t, col_size, black, Align::End, Align::Middle, true)
+            Label::new(t, col_size, Align::End, Align::Middle).upward()
         } else {
-            label(t, col_size, black, Align::Middle, Align::Start, false)
+            Label::new(t, col_size, Align::Middle, Align::Start)
         };
-        draw_label(root, m, &l, (x, grid_b + gap))?;
+        l.draw(root, m, (x, grid_b + gap))?;
     }
 
     // Colour bar: value_range.0 at the bottom, .1 at the top.
     let bx = xs[cols] - sep + px(20.0);
-    let (bt, bb) = (gy, grid_b);
-    let bar_h = (bb - bt).max(1);
+    let bar_h = (grid_b - gy).max(1);
     let (v0, v1) = hm.value_range;
-    draw_colour_bar(root, (bx, bt), (bar_w, bb - bt), |t| {
-        let c = heat_colour(v0 + t * (v1 - v0), (v0, v1));
-        [c.0, c.1, c.2]
-    })?;
-    let frame = BLACK.stroke_width(1);
-    root.draw(&Rectangle::new([(bx, bt), (bx + bar_w - 1, bb - 1)], frame))?;
     let n_ticks = (f64::from(bar_h) / sz(50.0)).clamp(2.0, 8.0) as usize;
     let ticks = linear_ticks(lo, hi, n_ticks);
-    let tx = bx + bar_w - 1;
-    let tick_style = (tick_len, tick_gap, tick_size);
-    draw_bar_ticks(
+    let colour = |t| {
+        let c = heat_colour(v0 + t * (v1 - v0), (v0, v1));
+        [c.0, c.1, c.2]
+    };
+    let bar = ((bx, gy), (bar_w, bar_h), false);
+    let key = (hm.colour_label.as_str(), desc_size, tick_w + gap);
+    let ticks = (&ticks[..], |v| frac(v, v0, v1));
+    draw_colour_bar(
         root,
         m,
-        &ticks,
-        |v| frac(v, v0, v1),
-        (tx, bt, bar_h),
-        tick_style,
-    )?;
-    let x = tx + tick_len + tick_gap + tick_w + gap;
-    let room = f64::from(bar_h);
-    draw_upward(
-        root,
-        m,
-        &hm.colour_label,
-        desc_size,
-        room,
-        (x, (bt + bb) / 2),
+        bar,
+        colour,
+        ticks,
+        (tick_len, tick_gap, tick_size),
+        key,
     )?;
     // A "no data" swatch under the bar.
     let (sy, side) = (grid_b + gap, bar_w.min(px(16.0)));
@@ -1353,21 +1325,14 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     )?;
     if let Some(note) = note {
         let size = fit_size(m, &[note], note_size, f64::from(w - 2 * margin));
-        let l = label(
-            note,
-            size,
-            RGBColor(70, 70, 70),
-            Align::Start,
-            Align::End,
-            false,
-        );
+        let l = Label::new(note, size, Align::Start, Align::End).color(RGBColor(70, 70, 70));
         // Aligned with the row labels when it fits there.
         let x = if m.width(note, size) <= f64::from(w - margin - x0) {
             x0
         } else {
             margin
         };
-        draw_label(root, m, &l, (x, h - margin))?;
+        l.draw(root, m, (x, h - margin))?;
     }
     Ok(())
 }

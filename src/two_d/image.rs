@@ -29,9 +29,9 @@ use super::field::Field;
 use super::grid::{Grid2d, State2d};
 use crate::gas::Gas;
 use crate::plot::{
-    blit, check_target, draw_bar_ticks, draw_colour_bar, draw_label, draw_swatch, draw_title,
-    draw_upward, font_for, frac, linear_ticks, min_max, paint, shortest, ticks_width, Align, Area,
-    DrawResult, Label, Metrics, PlotError,
+    blit, check_target, draw_colour_bar, draw_swatch, draw_ticks, draw_title, font_for, frac,
+    linear_ticks, min_max, paint, shortest, ticks_width, Align, Area, DrawResult, Label, Metrics,
+    PlotError,
 };
 
 /// Colour of non-finite values.
@@ -298,7 +298,6 @@ impl FieldImage<'_> {
     }
 
     fn render(&self, root: &Area, m: &Metrics, l: &Layout) -> DrawResult {
-        let label = Label::new;
         root.fill(&WHITE)?;
         let (pw, ph) = (l.plot.0 as i32, l.plot.1 as i32);
         let (x0, y0) = (l.left, l.top);
@@ -315,44 +314,37 @@ impl FieldImage<'_> {
         let px_of = |v: f64, lo: f64, hi: f64, n: i32| {
             ((frac(v, lo, hi) * f64::from(n)).round() as i32).clamp(0, n - 1)
         };
-        for (v, s) in &l.x_ticks {
-            let x = x0 + px_of(*v, g.x_min, g.x_max, pw);
-            root.draw(&PathElement::new(vec![(x, y1), (x, y1 + TICK_LEN)], frame))?;
-            let t = label(s, TICK_SIZE, Align::Middle, Align::Start, false);
-            draw_label(root, m, &t, (x, y1 + TICK_LEN + TICK_GAP))?;
-        }
-        for (v, s) in &l.y_ticks {
-            let y = y1 - 1 - px_of(*v, g.y_min, g.y_max, ph);
-            root.draw(&PathElement::new(
-                vec![(x0 - 1 - TICK_LEN, y), (x0 - 1, y)],
-                frame,
-            ))?;
-            let t = label(s, TICK_SIZE, Align::End, Align::Middle, false);
-            draw_label(root, m, &t, (x0 - 1 - TICK_LEN - TICK_GAP, y))?;
-        }
+        let tick_style = (TICK_LEN, TICK_LEN, TICK_GAP, TICK_SIZE);
+        let x_ticks: Vec<_> = (l.x_ticks.iter())
+            .map(|(v, s)| (x0 + px_of(*v, g.x_min, g.x_max, pw), Some(s.as_str())))
+            .collect();
+        draw_ticks(root, m, (true, y1), &x_ticks, tick_style)?;
+        let y_ticks: Vec<_> = (l.y_ticks.iter())
+            .map(|(v, s)| (y1 - 1 - px_of(*v, g.y_min, g.y_max, ph), Some(s.as_str())))
+            .collect();
+        draw_ticks(root, m, (false, x0 - 1), &y_ticks, tick_style)?;
         let below = y1 + TICK_LEN + TICK_GAP + TICK_SIZE.ceil() as i32 + GAP;
-        let t = label("x", DESC_SIZE, Align::Middle, Align::Start, false);
-        draw_label(root, m, &t, ((x0 + x1) / 2, below))?;
-        let t = label("y", DESC_SIZE, Align::Middle, Align::Start, true);
-        draw_label(root, m, &t, (MARGIN, (y0 + y1) / 2))?;
+        let t = Label::new("x", DESC_SIZE, Align::Middle, Align::Start);
+        t.draw(root, m, ((x0 + x1) / 2, below))?;
+        let t = Label::new("y", DESC_SIZE, Align::Middle, Align::Start);
+        t.upward().draw(root, m, (MARGIN, (y0 + y1) / 2))?;
 
         // Colour bar: lo at the bottom, hi at the top, as tall as the plot.
         let bx = x1 + BAR_GAP;
         let (scale, bar_h) = (&self.scale, ph.max(2));
-        draw_colour_bar(root, (bx, y0), (BAR_W, bar_h), |f| {
-            scale.colour(scale.lo + f * (scale.hi - scale.lo))
-        })?;
-        root.draw(&Rectangle::new(
-            [(bx - 1, y0 - 1), (bx + BAR_W, y0 + bar_h)],
-            frame,
-        ))?;
-        let tx = bx + BAR_W;
-        let tick_style = (TICK_LEN, TICK_GAP, TICK_SIZE);
-        let at = (tx, y0, bar_h);
-        draw_bar_ticks(root, m, &l.bar_ticks, |v| scale.frac(v), at, tick_style)?;
-        let x = tx + TICK_LEN + TICK_GAP + l.bar_tick_w + GAP;
-        let (room, at) = (f64::from(bar_h), (x, y0 + bar_h / 2));
-        draw_upward(root, m, self.colour_label, DESC_SIZE, room, at)?;
+        let colour = |f| scale.colour(scale.lo + f * (scale.hi - scale.lo));
+        let ticks = (&l.bar_ticks[..], |v| scale.frac(v));
+        let key = (self.colour_label, DESC_SIZE, l.bar_tick_w + GAP);
+        let bar = ((bx, y0), (BAR_W, bar_h), true);
+        draw_colour_bar(
+            root,
+            m,
+            bar,
+            colour,
+            ticks,
+            (TICK_LEN, TICK_GAP, TICK_SIZE),
+            key,
+        )?;
         if self.values.iter().any(|v| !v.is_finite()) {
             let [r, g, b] = NON_FINITE;
             let key = ("non-finite", TICK_SIZE, TICK_GAP);
