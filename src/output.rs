@@ -1,10 +1,25 @@
 //! Files a run writes in every dimension: the output folder, `summary.json`
 //! (one [`RunSummary`] per method, the same record in 1D and 2D), the
 //! effective `config.toml`, CSV files ([`write_csv`]: 1D profiles here, 2D
-//! line cuts in [`crate::two_d::output`]); and the 1D figures.
+//! line cuts in [`crate::two_d::output`]), VTK image data
+//! ([`write_image_data`], with a [`write_pvd`] index for a series; the 2D
+//! arrays in [`crate::two_d::output`]); and the 1D figures.
+//!
+//! **VTK.** [`write_image_data`] writes the VTK XML ImageData format (VTK
+//! file formats, "XML File Formats": `ImageData`, `CellData`, `FieldData`,
+//! `AppendedData`), readable by ParaView and VisIt: `nx x ny` cells, so
+//! `(nx + 1) x (ny + 1) x 1` points (a line of cells is `n x 1`), origin
+//! `(x0, y0, 0)`, spacing `(dx, dy, 1)`; cell arrays of `Float64`, x fastest
+//! then y. The time is `TimeValue` in the field data (the conventional name,
+//! which ParaView uses as the time of a file series; the `.pvd` index of
+//! [`write_pvd`] carries the times too). Arrays are raw binary in the
+//! appended section (`encoding="raw"`, `header_type="UInt64"`, little
+//! endian): each block is its byte count as a `u64`, then the values.
 //!
 //! Profile CSV columns: `x,rho,u,p,T,mom,e_total` (one row per cell centre; `T = p/rho`).
 
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use serde::Serialize;
@@ -164,6 +179,111 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
     atomically(path, io, |partial| {
         std::fs::write(partial, text).map_err(io)
     })
+}
+
+/// Shortest decimal that reads back to the same `f64` (Rust's `Debug`/
+/// `Display` of `f64` is round-trip exact).
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+/// The cells of an image: `[nx, ny]`, the origin and the spacing.
+pub type ImageGrid = ([usize; 2], [f64; 2], [f64; 2]);
+
+/// Write a VTK XML ImageData file (see the module doc) of the cells
+/// `image` at time `t`: one cell array per `(name, components)` of
+/// `arrays` (components 1 or 3; `rho` and `velocity` are named the active
+/// scalars and vectors), the value of array `a` at cell `(i, j)` the first
+/// components of `value(a, i, j)`.
+pub fn write_image_data(
+    path: &Path,
+    image: ImageGrid,
+    t: f64,
+    arrays: &[(&str, usize)],
+    value: impl Fn(usize, usize, usize) -> [f64; 3],
+) -> Result<()> {
+    let io = |e: std::io::Error| KfvsError::io("write", path, e);
+    atomically(path, io, |partial| {
+        let file = File::create(partial).map_err(io)?;
+        let mut w = BufWriter::with_capacity(1 << 20, file);
+        write_image_data_to(&mut w, image, t, arrays, value).map_err(io)?;
+        w.flush().map_err(io)
+    })
+}
+
+fn write_image_data_to(
+    w: &mut impl Write,
+    ([nx, ny], origin, spacing): ImageGrid,
+    t: f64,
+    arrays: &[(&str, usize)],
+    value: impl Fn(usize, usize, usize) -> [f64; 3],
+) -> std::io::Result<()> {
+    let extent = format!("0 {nx} 0 {ny} 0 0");
+    let ([x0, y0], [dx, dy], t) = (origin.map(num), spacing.map(num), num(t));
+    write!(
+        w,
+        r#"<?xml version="1.0"?>
+<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt64">
+  <ImageData WholeExtent="{extent}" Origin="{x0} {y0} 0" Spacing="{dx} {dy} 1">
+    <FieldData>
+      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">{t}</DataArray>
+    </FieldData>
+    <Piece Extent="{extent}">
+      <CellData Scalars="rho" Vectors="velocity">
+"#
+    )?;
+    let mut offset = 0u64;
+    for &(name, components) in arrays {
+        let comp = if components > 1 {
+            format!(r#" NumberOfComponents="{components}""#)
+        } else {
+            String::new()
+        };
+        writeln!(
+            w,
+            r#"        <DataArray type="Float64" Name="{name}"{comp} format="appended" offset="{offset}"/>"#
+        )?;
+        offset += 8 + 8 * (nx * ny * components) as u64;
+    }
+    write!(
+        w,
+        "      </CellData>\n    </Piece>\n  </ImageData>\n  <AppendedData encoding=\"raw\">\n   _"
+    )?;
+    // Each block: the byte count as a `u64`, then the values, x fastest.
+    for (a, &(_, components)) in arrays.iter().enumerate() {
+        w.write_all(&(8 * (nx * ny * components) as u64).to_le_bytes())?;
+        for j in 0..ny {
+            for i in 0..nx {
+                for c in &value(a, i, j)[..components] {
+                    w.write_all(&c.to_le_bytes())?;
+                }
+            }
+        }
+    }
+    write!(w, "\n  </AppendedData>\n</VTKFile>\n")?;
+    w.flush()
+}
+
+/// Write a ParaView collection (`.pvd`) listing the snapshots `(t, file)` of
+/// a series, `file` relative to the `.pvd`'s folder; ParaView then plays
+/// them as one time series.
+pub fn write_pvd<S: AsRef<str>>(path: &Path, snapshots: &[(f64, S)]) -> Result<()> {
+    let mut text = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <Collection>\n",
+    );
+    for (t, file) in snapshots {
+        let file = file
+            .as_ref()
+            .replace('&', "&amp;")
+            .replace('"', "&quot;")
+            .replace('<', "&lt;");
+        text.push_str(&format!(
+            "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{file}\"/>\n",
+            num(*t)
+        ));
+    }
+    text.push_str("  </Collection>\n</VTKFile>\n");
+    write_text(path, &text)
 }
 
 /// The record of one method's run in `summary.json`, the same in 1D and 2D.

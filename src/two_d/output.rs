@@ -1,20 +1,15 @@
 //! Data files of a 2D run: VTK ImageData snapshots (`.vti`, with a `.pvd`
 //! index for a series) and CSV line cuts.
 //!
-//! **VTK.** [`write_vti`] writes the VTK XML ImageData format (VTK file
-//! formats, "XML File Formats": `ImageData`, `CellData`, `FieldData`,
-//! `AppendedData`), readable by ParaView and VisIt. The image has
-//! `(nx + 1) x (ny + 1) x 1` points, origin `(x_min, y_min, 0)` and spacing
-//! `(dx, dy, 1)`, so its cells are the grid's cells. Cell data: `rho`,
-//! `velocity` (3 components `(u, v, 0)`), `p`, `T`, `mach`, `e_total`, all
-//! `Float64`, x fastest then y (VTK's order, the same as the state's rows).
-//! The time is `TimeValue` in the field data (the conventional name, which
-//! ParaView uses as the time of a file series; the `.pvd` index of
-//! [`write_pvd`] carries the times too). Checked by reading a 1000 x 1000
-//! file back with VTK 9.7's `vtkXMLImageDataReader` (dimensions, origin,
-//! spacing, `TimeValue` and every array). Arrays are raw binary in the appended section
-//! (`encoding="raw"`, `header_type="UInt64"`, little endian): each block is
-//! its byte count as a `u64`, then the values; a 1000 x 1000 grid is 64 MB.
+//! **VTK.** [`write_vti`] writes a state as VTK XML ImageData with
+//! [`crate::output::write_image_data`] (the format is described there): the
+//! image's cells are the grid's cells, origin `(x_min, y_min, 0)`, spacing
+//! `(dx, dy, 1)`. Cell data ([`VTI_ARRAYS`]): `rho`, `velocity` (3
+//! components `(u, v, 0)`), `p`, `T`, `mach`, `e_total`, all `Float64`, x
+//! fastest then y (VTK's order, the same as the state's rows). Checked by
+//! reading a 1000 x 1000 file back with VTK 9.7's `vtkXMLImageDataReader`
+//! (dimensions, origin, spacing, `TimeValue` and every array); a 1000 x 1000
+//! grid is 64 MB. [`write_pvd`] indexes a series of them.
 //!
 //! **Line cuts.** [`write_line_cut`] writes one CSV row per cell on a line
 //! ([`Cut`]): along x at a height `y`, along y at a position `x`, or along
@@ -30,15 +25,14 @@
 //! the row's centre, not the asked height).
 
 use std::fmt;
-use std::fs::File;
-use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::str::FromStr;
 
 use super::field::{check_shape, mach, temperature, Field};
-use super::grid::{Grid2d, State2d};
+use super::grid::{Conserved2d, Grid2d, State2d};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
+pub use crate::output::write_pvd;
 
 /// CSV columns of a line cut; the quantities are spelled as [`Field::name`]
 /// (so as the 1D CSV's `rho`, `u`, `p`, `T`).
@@ -238,141 +232,39 @@ pub fn write_line_cut(
     crate::output::write_csv(path, &CUT_HEADER, rows)
 }
 
-/// Names and components of the VTK cell arrays, in file order.
-pub const VTI_ARRAYS: [(&str, usize); 6] = [
-    (Field::Rho.name(), 1),
-    ("velocity", 3),
-    (Field::P.name(), 1),
-    (Field::Temperature.name(), 1),
-    (Field::Mach.name(), 1),
-    (Field::ETotal.name(), 1),
-];
+/// A cell array of a VTK file: name, components (1 or 3) and the value at a
+/// cell (a scalar in the first component).
+pub type VtiArray = (&'static str, usize, fn(Gas, &Conserved2d) -> [f64; 3]);
 
-/// Shortest decimal that reads back to the same `f64` (Rust's `Debug`/
-/// `Display` of `f64` is round-trip exact).
-fn num(v: f64) -> String {
-    format!("{v:?}")
-}
+/// The VTK cell arrays of a 2D state, in file order.
+pub const VTI_ARRAYS: [VtiArray; 6] = [
+    (Field::Rho.name(), 1, |_, c| [c.rho, 0.0, 0.0]),
+    ("velocity", 3, |gas, c| {
+        let w = c.primitive(gas);
+        [w.u, w.v, 0.0]
+    }),
+    (Field::P.name(), 1, |gas, c| [c.primitive(gas).p, 0.0, 0.0]),
+    (Field::Temperature.name(), 1, |gas, c| {
+        [temperature(gas, c), 0.0, 0.0]
+    }),
+    (Field::Mach.name(), 1, |gas, c| [mach(gas, c), 0.0, 0.0]),
+    (Field::ETotal.name(), 1, |_, c| [c.e_total, 0.0, 0.0]),
+];
 
 /// Write `state` at time `t` as a VTK XML ImageData file (see the module doc).
 pub fn write_vti(path: &Path, gas: Gas, grid: &Grid2d, state: &State2d, t: f64) -> Result<()> {
     check_shape(grid, state)?;
-    let io = |e: std::io::Error| KfvsError::io("write", path, e);
-    crate::output::atomically(path, io, |partial| {
-        let file = File::create(partial).map_err(io)?;
-        let mut w = BufWriter::with_capacity(1 << 20, file);
-        write_vti_to(&mut w, gas, grid, state, t).map_err(io)?;
-        w.flush().map_err(io)
-    })
-}
-
-fn write_vti_to(
-    w: &mut impl Write,
-    gas: Gas,
-    grid: &Grid2d,
-    state: &State2d,
-    t: f64,
-) -> std::io::Result<()> {
-    let (nx, ny) = (grid.nx, grid.ny);
-    let cells = (nx * ny) as u64;
-    let extent = format!("0 {nx} 0 {ny} 0 0");
-    writeln!(w, r#"<?xml version="1.0"?>"#)?;
-    writeln!(
-        w,
-        r#"<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#
-    )?;
-    writeln!(
-        w,
-        r#"  <ImageData WholeExtent="{extent}" Origin="{} {} 0" Spacing="{} {} 1">"#,
-        num(grid.x_min),
-        num(grid.y_min),
-        num(grid.dx),
-        num(grid.dy)
-    )?;
-    writeln!(w, "    <FieldData>")?;
-    writeln!(
-        w,
-        r#"      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">{}</DataArray>"#,
-        num(t)
-    )?;
-    writeln!(w, "    </FieldData>")?;
-    writeln!(w, r#"    <Piece Extent="{extent}">"#)?;
-    writeln!(w, r#"      <CellData Scalars="rho" Vectors="velocity">"#)?;
-    let mut offset = 0u64;
-    for (name, components) in VTI_ARRAYS {
-        let comp = if components > 1 {
-            format!(r#" NumberOfComponents="{components}""#)
-        } else {
-            String::new()
-        };
-        writeln!(
-            w,
-            r#"        <DataArray type="Float64" Name="{name}"{comp} format="appended" offset="{offset}"/>"#
-        )?;
-        offset += 8 + 8 * cells * components as u64;
-    }
-    writeln!(w, "      </CellData>")?;
-    writeln!(w, "    </Piece>")?;
-    writeln!(w, "  </ImageData>")?;
-    write!(w, "  <AppendedData encoding=\"raw\">\n   _")?;
-    let prim = |i, j| state.get(i, j).primitive(gas);
-    block(w, nx, ny, 1, |i, j, v| v[0] = state.get(i, j).rho)?;
-    block(w, nx, ny, 3, |i, j, v| {
-        let p = prim(i, j);
-        *v = [p.u, p.v, 0.0];
-    })?;
-    block(w, nx, ny, 1, |i, j, v| v[0] = prim(i, j).p)?;
-    block(w, nx, ny, 1, |i, j, v| {
-        v[0] = temperature(gas, &state.get(i, j))
-    })?;
-    block(w, nx, ny, 1, |i, j, v| v[0] = mach(gas, &state.get(i, j)))?;
-    block(w, nx, ny, 1, |i, j, v| v[0] = state.get(i, j).e_total)?;
-    write!(w, "\n  </AppendedData>\n</VTKFile>\n")?;
-    w.flush()
-}
-
-/// One appended block: the byte count as a `u64`, then `components` values
-/// per cell from `f(i, j, values)`, x fastest.
-fn block(
-    w: &mut impl Write,
-    nx: usize,
-    ny: usize,
-    components: usize,
-    f: impl Fn(usize, usize, &mut [f64; 3]),
-) -> std::io::Result<()> {
-    w.write_all(&(8 * (nx * ny * components) as u64).to_le_bytes())?;
-    let mut v = [0.0; 3];
-    for j in 0..ny {
-        for i in 0..nx {
-            f(i, j, &mut v);
-            for c in &v[..components] {
-                w.write_all(&c.to_le_bytes())?;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Write a ParaView collection (`.pvd`) listing the snapshots `(t, file)` of
-/// a series, `file` relative to the `.pvd`'s folder; ParaView then plays
-/// them as one time series.
-pub fn write_pvd<S: AsRef<str>>(path: &Path, snapshots: &[(f64, S)]) -> Result<()> {
-    let mut text = String::from(
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <Collection>\n",
-    );
-    for (t, file) in snapshots {
-        let file = file
-            .as_ref()
-            .replace('&', "&amp;")
-            .replace('"', "&quot;")
-            .replace('<', "&lt;");
-        text.push_str(&format!(
-            "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{file}\"/>\n",
-            num(*t)
-        ));
-    }
-    text.push_str("  </Collection>\n</VTKFile>\n");
-    crate::output::write_text(path, &text)
+    crate::output::write_image_data(
+        path,
+        (
+            [grid.nx, grid.ny],
+            [grid.x_min, grid.y_min],
+            [grid.dx, grid.dy],
+        ),
+        t,
+        &VTI_ARRAYS.map(|a| (a.0, a.1)),
+        |a, i, j| VTI_ARRAYS[a].2(gas, &state.get(i, j)),
+    )
 }
 
 #[cfg(test)]
