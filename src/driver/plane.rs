@@ -124,21 +124,9 @@ impl Driven for Scene2d {
         let wall = start.elapsed().as_secs_f64();
         let state = &result.state;
         write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
-        for &field in &self.images {
-            let title = image::field_title(
-                &format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny),
-                field,
-                result.t,
-            );
-            image::draw_field_png(
-                &self.out.join(format!("{method}-{}.png", field.name())),
-                gas,
-                &grid,
-                state,
-                field,
-                &title,
-            )?;
-        }
+        let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
+        let names = (method.as_str(), scene.as_str(), result.t);
+        image::write_field_pngs(&self.out, names, &self.images, gas, &grid, state)?;
         let totals = state.totals(grid.dx, grid.dy);
         let min = [Field::Rho, Field::P].map(|f| {
             f.values(gas, state)

@@ -196,30 +196,23 @@ pub fn field_title(scene: &str, field: Field, t: f64) -> String {
     format!("{scene}: {}, t = {}", field.label(), shortest(t))
 }
 
-/// Draw the fields of [`Field::IMAGE_SET`] (`rho`, `p`, `T`, `mach`) into
-/// `dir` (which must exist) as `<prefix>-<name>.png`, titled by
-/// [`field_title`]; returns the files written.
+/// Draw `fields` of `state` at time `t` into `dir` (which must exist) as
+/// `<prefix>-<name>.png`, titled by [`field_title`] with `scene`; returns
+/// the files written.
 pub fn write_field_pngs(
     dir: &Path,
-    prefix: &str,
+    (prefix, scene, t): (&str, &str, f64),
+    fields: &[Field],
     gas: Gas,
     grid: &Grid2d,
     state: &State2d,
-    scene: &str,
-    t: f64,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    Field::IMAGE_SET
+    fields
         .iter()
         .map(|&field| {
             let path = dir.join(format!("{prefix}-{}.png", field.name()));
-            draw_field_png(
-                &path,
-                gas,
-                grid,
-                state,
-                field,
-                &field_title(scene, field, t),
-            )?;
+            let title = field_title(scene, field, t);
+            draw_field_png(&path, gas, grid, state, field, &title)?;
             Ok(path)
         })
         .collect()
@@ -514,7 +507,9 @@ mod tests {
         // A bad cell: drawn magenta, the rest on the finite range.
         let k = s.index(3, 4);
         s.rho[k] = f64::NAN;
-        let files = write_field_pngs(dir.path(), "snap", gas(), &grid, &s, "test", 0.25).unwrap();
+        let names = ("snap", "test", 0.25);
+        let fields = Field::IMAGE_SET;
+        let files = write_field_pngs(dir.path(), names, &fields, gas(), &grid, &s).unwrap();
         let names: Vec<String> = files
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
