@@ -154,6 +154,21 @@ pub fn write_csv<R: AsRef<[f64]>>(
     header: &[&str],
     rows: impl Iterator<Item = R>,
 ) -> Result<()> {
+    write_csv_with(path, |w| {
+        w.write_record(header)?;
+        for row in rows {
+            w.write_record(row.as_ref().iter().map(|v| format!("{v:.15e}")))?;
+        }
+        Ok(())
+    })
+}
+
+/// Write a CSV file ([`atomically`]) with `fill`: every CSV kfvs writes
+/// (profiles, cuts, the studies' tables).
+pub fn write_csv_with(
+    path: &Path,
+    fill: impl FnOnce(&mut csv::Writer<File>) -> csv::Result<()>,
+) -> Result<()> {
     let io = |e: csv::Error| {
         let source = match e.into_kind() {
             csv::ErrorKind::Io(e) => e,
@@ -164,11 +179,7 @@ pub fn write_csv<R: AsRef<[f64]>>(
     let io_error = |e| KfvsError::io("write", path, e);
     atomically(path, io_error, |partial| {
         let mut w = csv::Writer::from_path(partial).map_err(io)?;
-        w.write_record(header).map_err(io)?;
-        for row in rows {
-            w.write_record(row.as_ref().iter().map(|v| format!("{v:.15e}")))
-                .map_err(io)?;
-        }
+        fill(&mut w).map_err(io)?;
         w.flush().map_err(io_error)
     })
 }

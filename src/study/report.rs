@@ -4,17 +4,14 @@
 use std::path::Path;
 
 use super::Rates;
-use crate::error::{KfvsError, Result};
+use crate::error::Result;
 use crate::plot::{draw_png, Figure, Series, Style};
 
-/// Write rows as CSV with a header (serde field names).
+/// Write rows as CSV with a header (serde field names), as every CSV is
+/// written ([`crate::output::write_csv_with`]: never cut off, listed in the
+/// folder's manifest).
 pub fn write_csv<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<()> {
-    let io = |e: csv::Error| KfvsError::io("write", path, std::io::Error::other(e.to_string()));
-    let mut w = csv::Writer::from_path(path).map_err(io)?;
-    for r in rows {
-        w.serialize(r).map_err(io)?;
-    }
-    w.flush().map_err(|e| KfvsError::io("write", path, e))
+    crate::output::write_csv_with(path, |w| rows.iter().try_for_each(|r| w.serialize(r)))
 }
 
 /// `items` grouped by `key`, the groups in first-seen order.
