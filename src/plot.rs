@@ -504,6 +504,16 @@ pub(crate) fn ticks_width(m: &Metrics, ticks: &[(f64, String)], size: f64) -> i3
     m.widest(ticks.iter().map(|t| t.1.as_str()), size).ceil() as i32
 }
 
+/// The room a line of text of pixel size `size` takes across, with `pad`
+/// beside it: none for an empty text.
+pub(crate) fn band(text: &str, size: f64, pad: i32) -> i32 {
+    if text.is_empty() {
+        0
+    } else {
+        size.ceil() as i32 + pad
+    }
+}
+
 /// The embedded font, registered with plotters, and its metrics; `None` if
 /// it could not be loaded.
 pub(crate) fn font() -> Option<&'static Metrics> {
@@ -803,21 +813,10 @@ fn render(
     let (major_len, minor_len, tick_gap) = (px(6.0), px(3.0), px(4.0));
     let y_label_w = ticks_width(m, &ya.major, tick_size);
     let x_label_half = ticks_width(m, &xa.major, tick_size) / 2;
-    let top = if fig.title.is_empty() {
-        margin + px(8.0)
-    } else {
-        margin + title_size.ceil() as i32 + px(14.0)
-    };
-    let x_desc_h = if fig.x_label.is_empty() {
-        0
-    } else {
-        desc_size.ceil() as i32 + px(8.0)
-    };
-    let y_desc_w = if fig.y_label.is_empty() {
-        0
-    } else {
-        desc_size.ceil() as i32 + px(12.0)
-    };
+    // Without a title, a gap.
+    let top = margin + band(&fig.title, title_size, px(14.0)).max(px(8.0));
+    let x_desc_h = band(&fig.x_label, desc_size, px(8.0));
+    let y_desc_w = band(&fig.y_label, desc_size, px(12.0));
     let bottom = h - margin - x_desc_h - tick_size.ceil() as i32 - major_len - tick_gap;
     let left = margin + y_desc_w + y_label_w + major_len + tick_gap;
     let right = w - margin.max(x_label_half + px(4.0));
@@ -917,14 +916,10 @@ fn render(
         mid_x,
         margin,
     )?;
-    if !fig.x_label.is_empty() {
-        let l = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
-        l.draw(root, m, (mid_x, h - margin))?;
-    }
-    if !fig.y_label.is_empty() {
-        let l = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
-        l.upward().draw(root, m, (margin, mid_y))?;
-    }
+    let l = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
+    l.draw(root, m, (mid_x, h - margin))?;
+    let l = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
+    l.upward().draw(root, m, (margin, mid_y))?;
 
     // Legend.
     if !legend.is_empty() {
@@ -1159,17 +1154,9 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let (note_size, desc_size) = (sz(13.0), sz(16.0));
 
     // Vertical bands outside the grid: title, column labels, note.
-    let top = if hm.title.is_empty() {
-        margin
-    } else {
-        margin + title_size.ceil() as i32 + px(14.0)
-    };
+    let top = margin + band(&hm.title, title_size, px(14.0));
     let note = hm.note.as_deref().filter(|s| !s.is_empty());
-    let note_h = if note.is_some() {
-        note_size.ceil() as i32 + gap
-    } else {
-        0
-    };
+    let note_h = band(note.unwrap_or_default(), note_size, gap);
 
     // Row labels, shrunk to at most a third of the width.
     let row_texts: Vec<&str> = hm.row_labels.iter().map(String::as_str).collect();
@@ -1186,11 +1173,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
         hm.value_range.0.max(hm.value_range.1),
     );
     let tick_w = ticks_width(m, &linear_ticks(lo, hi, 6), tick_size);
-    let desc_w = if hm.colour_label.is_empty() {
-        0
-    } else {
-        desc_size.ceil() as i32 + gap
-    };
+    let desc_w = band(&hm.colour_label, desc_size, gap);
     let bar_block = px(20.0) + bar_w + tick_len + tick_gap + tick_w + desc_w;
 
     // Cell size from the width; column labels turned if they do not fit.
@@ -1695,36 +1678,27 @@ pub(crate) mod tests {
         draw_png(&fig, &root.join("example_loglog.png"), 1000, 700).expect("draw");
     }
 
-    const METHODS: [&str; 8] = [
-        "kaniel",
-        "maxwell",
-        "sanders-prendergast",
-        "godunov",
-        "kaniel-o2",
-        "maxwell-o2",
-        "sanders-prendergast-o2",
-        "godunov-o2",
-    ];
-    const CASES: [&str; 12] = [
-        "toro1",
-        "toro2",
-        "toro3",
-        "toro4",
-        "toro5",
-        "seed",
-        "toro1-sonic",
-        "leblanc",
-        "vacuum",
-        "blast-waves",
-        "mach10",
-        "slow-shock",
-    ];
+    /// The rows and columns of the stability study's map: every method
+    /// (every flux at both orders) and its twelve hard cases.
+    fn stability_labels() -> (Vec<String>, Vec<String>) {
+        use crate::scheme::{LimiterName, Order};
+        let orders = [Order::First, Order::Second];
+        let methods =
+            crate::study::methods(crate::flux::FluxName::ALL, &orders, LimiterName::VanLeer);
+        let cases = crate::study::scenario::STABILITY_CASES;
+        (
+            methods.iter().map(|m| m.label()).collect(),
+            cases.iter().map(|c| c.to_string()).collect(),
+        )
+    }
 
-    /// 8 x 12 largest-stable-CFL table, values 0.1..1.5, a few without data.
+    /// A largest-stable-CFL table over [`stability_labels`], values
+    /// 0.1..1.5, a few without data.
     fn cfl_heatmap() -> Heatmap {
-        let values: Vec<Vec<Option<f64>>> = (0..METHODS.len())
+        let (methods, cases) = stability_labels();
+        let values: Vec<Vec<Option<f64>>> = (0..methods.len())
             .map(|i| {
-                (0..CASES.len())
+                (0..cases.len())
                     .map(|j| {
                         if (i * 7 + j * 5) % 17 == 3 {
                             None
@@ -1746,8 +1720,8 @@ pub(crate) mod tests {
             .collect();
         Heatmap {
             title: "Largest stable CFL number per scheme and test case".into(),
-            row_labels: METHODS.iter().map(|s| s.to_string()).collect(),
-            column_labels: CASES.iter().map(|s| s.to_string()).collect(),
+            row_labels: methods,
+            column_labels: cases,
             values,
             cell_text,
             value_range: (0.1, 1.5),
@@ -1768,7 +1742,9 @@ pub(crate) mod tests {
         draw_heatmap_png(&hm, &path, 300, 200).expect("draw small");
         assert_eq!(png_size(&path), (300, 200));
         let hm = Heatmap {
-            column_labels: (0..12).map(|j| format!("{j}")).collect(),
+            column_labels: (0..crate::study::scenario::STABILITY_CASES.len())
+                .map(|j| format!("{j}"))
+                .collect(),
             value_range: (1.5, 0.1),
             note: None,
             ..cfl_heatmap()

@@ -29,7 +29,7 @@ use super::field::Field;
 use super::grid::{Grid2d, State2d};
 use crate::gas::Gas;
 use crate::plot::{
-    blit, check_target, draw_colour_bar, draw_swatch, draw_ticks, draw_title, font_for, frac,
+    band, blit, check_target, draw_colour_bar, draw_swatch, draw_ticks, draw_title, font_for, frac,
     linear_ticks, min_max, paint, shortest, ticks_width, Align, Area, DrawResult, Label, Metrics,
     PlotError,
 };
@@ -264,12 +264,8 @@ impl FieldImage<'_> {
         let bar_tick_w = ticks_width(m, &bar_ticks, TICK_SIZE);
         let tick_h = TICK_SIZE.ceil() as i32;
         let desc_h = DESC_SIZE.ceil() as i32;
-        let title_h = if self.title.is_empty() {
-            GAP
-        } else {
-            TITLE_SIZE.ceil() as i32 + 14
-        };
-        let top = MARGIN + title_h;
+        // Without a title, a gap.
+        let top = MARGIN + band(self.title, TITLE_SIZE, 14).max(GAP);
         let left = MARGIN + desc_h + 12 + ticks_width(m, &y_ticks, TICK_SIZE) + TICK_GAP + TICK_LEN;
         let right = BAR_GAP + BAR_W + TICK_LEN + TICK_GAP + bar_tick_w + GAP + desc_h + MARGIN;
         // Under the plot: ticks, tick labels, the x label, and room for the
