@@ -1,16 +1,18 @@
-//! What one source cell of a line deposits where, in one step (the plane's
-//! kernels are [`super::emit2d`]; [`bin_of`], [`slab_bins`] and [`EmitInfo`]
-//! serve both).
+//! What one source cell deposits where, in one step: what both dimensions
+//! share (the step's constants, the scratch, the bins, the velocity sample and
+//! its moment matching) and the line's two kernels (the plane's are
+//! [`super::emit2d`]).
 //!
-//! A source cell `j` writes `2R + 1` bins, one per landing offset
+//! A source cell `j` of a line writes `2R + 1` bins, one per landing offset
 //! `o = -R..R` (landing cell `j + o` on the unfolded line, before boundaries),
 //! each holding the mass, momentum and energy (times `dx`) it hands to that cell.
 //! The bins of a cell always sum to its content `U_j dx` (to round-off; exactly
 //! in expectation without `--conserve`), which is what makes every layout of
 //! particle and finite-volume cells conservative.
 //!
-//! - [`emit_fv`]: the three-point scheme as emission (KINETIC.md): keep
-//!   `U dx - dt (F+ - F-)`, give `dt F+` to `j + 1` and `-dt F-` to `j - 1`.
+//! - [`emit_fv`] (both dimensions), [`emit_fv_line`]: the three-point scheme
+//!   as emission (KINETIC.md): keep `U dx - dt (F+ - F-)`, give `dt F+` to
+//!   `j + 1` and `-dt F-` to `j - 1`.
 //! - [`emit_particles`]: sample, fly, bin. Particle `i` has velocity
 //!   `v = u + a xi_i` (`a = sqrt(T)`) and position `x_j + p_i dx`; it lands at
 //!   offset `o = floor(p_i + v dt/dx)`. Bins count particles and sum `xi` and
@@ -23,50 +25,99 @@
 //! the sampling a `match` per cell outside the particle loops, and the
 //! scratch belongs to the caller.
 
+use crate::equations::FaceFlux;
 use crate::flux::{split_flux, SplitConstants, Splitting};
+use crate::gas::{Conserved, Gas};
 use crate::particles::sampling::{
-    cell_stream, match_coefficients, open_quantile, shifted, PointTables, Sampling,
+    cell_stream, match_coefficients, open_quantile, shifted, CellRng, PointTables, Sampling,
 };
+use crate::particles::step::Target;
 use crate::particles::{ParticleParams, Shape};
 
-/// Constants of one step, shared by every source cell.
+/// Constants of one step, shared by every source cell of a line (`D = 1`) or
+/// a plane (`D = 2`).
 #[derive(Clone, Copy)]
-pub struct StepContext<'a> {
-    /// Bins reach `R` cells each way.
+pub struct StepContext<'a, const D: usize> {
+    /// Bins reach `R` cells each way in each direction.
     pub reach: usize,
-    pub dx: f64,
-    pub dt: f64,
+    /// `dt / h` per direction, `h` the cell's width along it.
+    pub dt_over_width: [f64; D],
+    /// Volume of a cell (`dx`, `dx dy`): content per unit state.
+    pub volume: f64,
+    /// `dt` times the size of the faces normal to each direction (`dt` on a
+    /// line; `dt dy`, `dt dx` in a plane): a finite-volume cell's transfers.
+    pub dt_face: [f64; D],
     pub gamma_minus_1: f64,
+    /// `I / T = 1/(gamma - 1) - D/2`: the internal energy per unit mass and
+    /// temperature of the degrees of freedom beyond a particle's `D`
+    /// translational ones.
+    pub internal_per_t: f64,
     pub constants: SplitConstants,
     pub params: ParticleParams,
-    pub tables: &'a PointTables,
+    pub tables: &'a PointTables<D>,
+    /// Lattice multipliers of the beams' particle counts (`optimal` in a plane).
+    pub beam_multipliers: &'a [usize],
     /// Step number (0-based), part of every stream's key.
     pub step: u64,
 }
 
-/// Per-worker scratch: the velocities of one cell and the bin accumulators.
-#[derive(Debug, Clone, Default)]
-pub struct Scratch {
-    xi: Vec<f64>,
-    count: Vec<f64>,
-    sum_xi: Vec<f64>,
-    sum_xi2: Vec<f64>,
+impl<'a, const D: usize> StepContext<'a, D> {
+    /// The constants of a step of `dt` on cells `width` wide per direction.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        reach: usize,
+        dt: f64,
+        width: [f64; D],
+        gas: Gas,
+        params: ParticleParams,
+        tables: &'a PointTables<D>,
+        beam_multipliers: &'a [usize],
+        step: u64,
+    ) -> Self {
+        let gamma_minus_1 = gas.gamma - 1.0;
+        Self {
+            reach,
+            dt_over_width: width.map(|h| dt / h),
+            volume: width.iter().product(),
+            dt_face: std::array::from_fn(|d| {
+                (0..D).filter(|&e| e != d).fold(dt, |f, e| f * width[e])
+            }),
+            gamma_minus_1,
+            internal_per_t: 1.0 / gamma_minus_1 - D as f64 / 2.0,
+            constants: SplitConstants::new(gas),
+            params,
+            tables,
+            beam_multipliers,
+            step,
+        }
+    }
 }
 
-impl Scratch {
+/// Per-worker scratch: the velocities of one cell, one array per direction,
+/// and its bins.
+#[derive(Debug, Clone)]
+pub struct Scratch<const D: usize> {
+    pub(crate) xi: [Vec<f64>; D],
+    /// Per bin: mass fraction `c`, `S_x = sum c xi_x`, `S_y = sum c xi_y`
+    /// (0 on a line) and `S_2 = sum c |xi|^2`.
+    pub(crate) bins: Vec<[f64; 4]>,
+}
+
+impl<const D: usize> Scratch<D> {
     pub fn new(ppc: usize) -> Self {
         Self {
-            xi: vec![0.0; ppc],
-            ..Self::default()
+            xi: std::array::from_fn(|_| vec![0.0; ppc]),
+            bins: Vec::new(),
         }
     }
+}
 
-    fn reset_bins(&mut self, width: usize) {
-        for v in [&mut self.count, &mut self.sum_xi, &mut self.sum_xi2] {
-            v.clear();
-            v.resize(width, 0.0);
-        }
-    }
+/// `bins` emptied to `width` zero bins.
+#[inline(always)]
+pub(crate) fn reset_bins(bins: &mut Vec<[f64; 4]>, width: usize) -> &mut [[f64; 4]] {
+    bins.clear();
+    bins.resize(width, [0.0; 4]);
+    bins
 }
 
 /// What a source cell reports: particles it moved, the farthest offset reached.
@@ -85,6 +136,93 @@ impl EmitInfo {
     }
 }
 
+/// Particles of a beam of weight `w` for `ppc` per cell: `max(1, round(ppc w))`.
+#[inline(always)]
+pub fn beam_count(ppc: usize, w: f64) -> usize {
+    ((ppc as f64 * w).round() as usize).max(1)
+}
+
+/// The velocities `xi` of a density's `n` particles, one slice per
+/// direction, from the splitting's `f*` through its inverse distribution
+/// function (`xi = F*^-1(q)`): `random` quantiles from the cell's stream
+/// (a particle's directions in turn), `halton` the tables' quantiles with one
+/// Cranley–Patterson shift per direction, `optimal` the tables themselves.
+/// (Loops rather than array closures here and in [`matching`]: a closure is
+/// compiled apart from the band loop's target features unless inlined.)
+#[inline(always)]
+pub fn sample_velocities<'s, S: Splitting, const D: usize>(
+    sampling: Sampling,
+    n: usize,
+    rng: &mut CellRng,
+    xi: &'s mut [Vec<f64>; D],
+    tables: &'s PointTables<D>,
+) -> [&'s [f64]; D] {
+    let mut out: [&[f64]; D] = [&[]; D];
+    match sampling {
+        // Written per dimension: the zipped loop of the plane is what the
+        // compiler keeps tight (a loop over the directions inside is not).
+        Sampling::Random => match xi.as_mut_slice() {
+            [x] => {
+                for x in x[..n].iter_mut() {
+                    *x = S::inverse_cdf(rng.quantile());
+                }
+            }
+            [x, y] => {
+                for (x, y) in x[..n].iter_mut().zip(&mut y[..n]) {
+                    *x = S::inverse_cdf(rng.quantile());
+                    *y = S::inverse_cdf(rng.quantile());
+                }
+            }
+            _ => unimplemented!("particles on a line or in a plane"),
+        },
+        Sampling::Halton => {
+            let mut shift = [0.0; D];
+            for s in &mut shift {
+                *s = rng.unit();
+            }
+            for ((x, h), s) in xi.iter_mut().zip(&tables.velocity).zip(shift) {
+                for (x, &h) in x[..n].iter_mut().zip(h) {
+                    *x = S::inverse_cdf(open_quantile(shifted(h, s)));
+                }
+            }
+        }
+        Sampling::Optimal => {}
+    }
+    let source = if sampling == Sampling::Optimal {
+        &tables.velocity
+    } else {
+        &*xi
+    };
+    for (o, x) in out.iter_mut().zip(source) {
+        *o = &x[..n];
+    }
+    out
+}
+
+/// Moment matching (`conserve`): per direction the mean and scale `1/std`
+/// ([`match_coefficients`]) that map the sample to mean 0 and variance 1,
+/// `(0, 1)` when `on` is false. A direction without spread (one particle)
+/// moves with the mean and carries its thermal energy `T/2` as internal
+/// energy, added to `internal`.
+#[inline(always)]
+pub fn matching<const D: usize>(
+    xi: [&[f64]; D],
+    on: bool,
+    t: f64,
+    internal: &mut f64,
+) -> [(f64, f64); D] {
+    let mut coefficients = [(0.0, 1.0); D];
+    if on {
+        for (m, x) in coefficients.iter_mut().zip(xi) {
+            *m = match_coefficients(x);
+            if m.1 == 0.0 {
+                *internal += 0.5 * t;
+            }
+        }
+    }
+    coefficients
+}
+
 /// `bins[3 b ..]` += `(mass, mom, energy)`.
 #[inline(always)]
 fn add(bins: &mut [f64], b: usize, mass: f64, mom: f64, energy: f64) {
@@ -93,33 +231,54 @@ fn add(bins: &mut [f64], b: usize, mass: f64, mom: f64, energy: f64) {
     bins[3 * b + 2] += energy;
 }
 
-/// A finite-volume source cell (needs `rho > 0`, `p > 0`; checked per step).
+/// A finite-volume source cell as emission (KINETIC.md), in `D` directions:
+/// with `F+_d`, `F-_d` its split fluxes normal to direction `d` (as
+/// `[mass, momentum.., energy]`), `V` its volume and `A_d` the size of its
+/// faces normal to `d`, it keeps `U V - sum_d dt A_d (F+_d - F-_d)`, gives
+/// `dt A_d F+_d` to its neighbour above along `d` and `-dt A_d F-_d` to the one
+/// below, whatever their kind. The parts sum to its content, so every layout
+/// of kinds conserves the totals. `buffer[source + k]` is the cell's value
+/// `k`, its neighbours along `d` are `stride[d]` values away.
+#[inline(always)]
+pub fn emit_fv<const D: usize, const N: usize>(
+    ctx: &StepContext<'_, D>,
+    content: [f64; N],
+    fluxes: [[[f64; N]; 2]; D],
+    buffer: &mut [f64],
+    source: usize,
+    stride: [usize; D],
+) {
+    for k in 0..N {
+        let mut kept = content[k] * ctx.volume;
+        for ([plus, minus], dt_face) in fluxes.iter().zip(ctx.dt_face) {
+            kept -= dt_face * (plus[k] - minus[k]);
+        }
+        buffer[source + k] += kept;
+        for (([plus, minus], dt_face), stride) in fluxes.iter().zip(ctx.dt_face).zip(stride) {
+            buffer[source + stride + k] += dt_face * plus[k];
+            buffer[source - stride + k] -= dt_face * minus[k];
+        }
+    }
+}
+
+/// A finite-volume source cell of a line (needs `rho > 0`, `p > 0`; checked
+/// per step): the three-point scheme, [`emit_fv`] with the split fluxes
+/// ([`split_flux`]) of its state.
 #[inline]
-pub fn emit_fv<S: Splitting>(ctx: &StepContext<'_>, rho: f64, mom: f64, e: f64, bins: &mut [f64]) {
+pub fn emit_fv_line<S: Splitting>(ctx: &StepContext<'_, 1>, c: Conserved, target: &mut Target<'_>) {
+    let (rho, mom, e) = (c.rho, c.mom, c.e_total);
     let u = mom / rho;
     let t = ctx.gamma_minus_1 * (e - 0.5 * mom * u) / rho;
     let f = split_flux::<S, ()>(&ctx.constants, rho, u, (), t);
-    let (dx, dt, r) = (ctx.dx, ctx.dt, ctx.reach);
-    add(
-        bins,
-        r,
-        rho * dx - dt * (f.plus.mass - f.minus.mass),
-        mom * dx - dt * (f.plus.mom_n - f.minus.mom_n),
-        e * dx - dt * (f.plus.energy - f.minus.energy),
-    );
-    add(
-        bins,
-        r + 1,
-        dt * f.plus.mass,
-        dt * f.plus.mom_n,
-        dt * f.plus.energy,
-    );
-    add(
-        bins,
-        r - 1,
-        -dt * f.minus.mass,
-        -dt * f.minus.mom_n,
-        -dt * f.minus.energy,
+    let moments = |h: &FaceFlux<()>| [h.mass, h.mom_n, h.energy];
+    let fluxes = [[moments(&f.plus), moments(&f.minus)]];
+    emit_fv(
+        ctx,
+        [rho, mom, e],
+        fluxes,
+        target.buffer,
+        target.source,
+        [3],
     );
 }
 
@@ -152,8 +311,8 @@ pub fn slab_bins(shift: f64, reach: usize, far: &mut usize) -> (usize, f64) {
 /// `(rho, mom, e)` per unit length. A cell with `rho <= 0` is vacuum and
 /// emits nothing.
 pub fn emit_particles<S: Splitting>(
-    ctx: &StepContext<'_>,
-    scratch: &mut Scratch,
+    ctx: &StepContext<'_, 1>,
+    scratch: &mut Scratch<1>,
     cell: i64,
     rho: f64,
     mom: f64,
@@ -169,9 +328,9 @@ pub fn emit_particles<S: Splitting>(
     // Round-off can leave p a hair below zero in a cold cell: no spread then.
     let t = (ctx.gamma_minus_1 * (e - 0.5 * mom * u) / rho).max(0.0);
     let a = t.sqrt();
-    let mut internal = ctx.constants.internal_per_t * t;
-    let dt_dx = ctx.dt / ctx.dx;
-    let mass = rho * ctx.dx;
+    let mut internal = ctx.internal_per_t * t;
+    let dt_dx = ctx.dt_over_width[0];
+    let mass = rho * ctx.volume;
     let p = ctx.params;
     let mut rng = cell_stream(p.seed, ctx.step, cell);
     let mut far = 0usize;
@@ -180,18 +339,17 @@ pub fn emit_particles<S: Splitting>(
         // Discrete f*: exact weight per beam, positions from the sampler.
         let mut particles = 0u64;
         for &(xi_b, w_b) in S::BEAMS {
-            let nb = ((p.ppc as f64 * w_b).round() as usize).max(1);
+            let nb = beam_count(p.ppc, w_b);
             let weight = mass * w_b / nb as f64;
             let v = u + a * xi_b;
             let shift = v * dt_dx;
-            scratch.reset_bins(width);
-            let count = &mut scratch.count;
+            let count = reset_bins(&mut scratch.bins, width);
             let mut land = |pos: f64| match p.shape {
-                Shape::Point => count[bin_of(pos + shift, r, &mut far)] += 1.0,
+                Shape::Point => count[bin_of(pos + shift, r, &mut far)][0] += 1.0,
                 Shape::Cell => {
                     let (b, right) = slab_bins(shift, r, &mut far);
-                    count[b] += 1.0 - right;
-                    count[b + 1] += right;
+                    count[b][0] += 1.0 - right;
+                    count[b + 1][0] += right;
                 }
             };
             match p.sampling {
@@ -202,7 +360,7 @@ pub fn emit_particles<S: Splitting>(
                 }
                 Sampling::Halton => {
                     let s = rng.unit();
-                    for &h in &ctx.tables.position[..nb] {
+                    for &h in &ctx.tables.beam_position[0][..nb] {
                         land(shifted(h, s));
                     }
                 }
@@ -216,7 +374,7 @@ pub fn emit_particles<S: Splitting>(
                 }
             }
             let e_particle = 0.5 * v * v + internal;
-            for (b, &c) in count.iter().enumerate() {
+            for (b, &[c, ..]) in count.iter().enumerate() {
                 if c > 0.0 {
                     let m = weight * c;
                     add(bins, b, m, m * v, m * e_particle);
@@ -234,46 +392,9 @@ pub fn emit_particles<S: Splitting>(
     // positions, flight and binning in one pass.
     let n = p.ppc;
     let tables = ctx.tables;
-    let xi: &[f64] = match p.sampling {
-        Sampling::Random => {
-            for x in scratch.xi[..n].iter_mut() {
-                *x = S::inverse_cdf(rng.quantile());
-            }
-            &scratch.xi[..n]
-        }
-        Sampling::Halton => {
-            let s = rng.unit();
-            for (x, &h) in scratch.xi[..n].iter_mut().zip(&tables.velocity) {
-                *x = S::inverse_cdf(open_quantile(shifted(h, s)));
-            }
-            &scratch.xi[..n]
-        }
-        Sampling::Optimal => &tables.velocity[..n],
-    };
-    let (mean, scale) = if p.conserve && !tables.velocity_exact {
-        let (mean, scale) = match_coefficients(xi);
-        if scale == 0.0 {
-            // One particle (or no spread): it moves with u and carries the
-            // thermal energy T/2 of the normal direction as internal energy.
-            internal += 0.5 * t;
-        }
-        (mean, scale)
-    } else {
-        (0.0, 1.0)
-    };
-    let (count, sum_xi, sum_xi2) = {
-        scratch.count.clear();
-        scratch.count.resize(width, 0.0);
-        scratch.sum_xi.clear();
-        scratch.sum_xi.resize(width, 0.0);
-        scratch.sum_xi2.clear();
-        scratch.sum_xi2.resize(width, 0.0);
-        (
-            &mut scratch.count,
-            &mut scratch.sum_xi,
-            &mut scratch.sum_xi2,
-        )
-    };
+    let [xi] = sample_velocities::<S, 1>(p.sampling, n, &mut rng, &mut scratch.xi, tables);
+    let [(mean, scale)] = matching([xi], p.conserve && !tables.velocity_exact, t, &mut internal);
+    let sums = reset_bins(&mut scratch.bins, width);
     let base = u * dt_dx;
     let spread = a * dt_dx;
     let shape = p.shape;
@@ -281,20 +402,20 @@ pub fn emit_particles<S: Splitting>(
         let x = (x - mean) * scale;
         match shape {
             Shape::Point => {
-                let b = bin_of(pos + base + spread * x, r, &mut far);
-                count[b] += 1.0;
-                sum_xi[b] += x;
-                sum_xi2[b] += x * x;
+                let bin = &mut sums[bin_of(pos + base + spread * x, r, &mut far)];
+                bin[0] += 1.0;
+                bin[1] += x;
+                bin[3] += x * x;
             }
             Shape::Cell => {
                 let (b, right) = slab_bins(base + spread * x, r, &mut far);
                 let left = 1.0 - right;
-                count[b] += left;
-                sum_xi[b] += left * x;
-                sum_xi2[b] += left * x * x;
-                count[b + 1] += right;
-                sum_xi[b + 1] += right * x;
-                sum_xi2[b + 1] += right * x * x;
+                for (bin, f) in [(b, left), (b + 1, right)] {
+                    let bin = &mut sums[bin];
+                    bin[0] += f;
+                    bin[1] += f * x;
+                    bin[3] += f * x * x;
+                }
             }
         }
     };
@@ -306,16 +427,14 @@ pub fn emit_particles<S: Splitting>(
         }
         Sampling::Halton | Sampling::Optimal => {
             let s = rng.unit();
-            for (&x, &h) in xi.iter().zip(&tables.position) {
+            for (&x, &h) in xi.iter().zip(&tables.position[0]) {
                 deposit(shifted(h, s), x);
             }
         }
     }
     let w = mass / n as f64;
-    for b in 0..width {
-        let c = count[b];
+    for (b, &[c, s1, _, s2]) in sums.iter().enumerate() {
         if c > 0.0 {
-            let (s1, s2) = (sum_xi[b], sum_xi2[b]);
             add(
                 bins,
                 b,

@@ -24,68 +24,16 @@
 //! dynamic dispatch: the splitting is a type parameter, the sampling a `match`
 //! per cell outside the particle loops, the scratch the caller's.
 
-use crate::flux::{split_flux, SplitConstants, Splitting};
-use crate::particles::emit::{bin_of, slab_bins, EmitInfo};
-use crate::particles::sampling::{
-    beam_lattice, cell_key, cell_stream, match_coefficients, open_quantile, shifted, PointTables2d,
+use crate::equations::FaceFlux;
+use crate::flux::{split_flux, Splitting};
+use crate::particles::emit::{
+    beam_count, bin_of, emit_fv, matching, reset_bins, sample_velocities, slab_bins, EmitInfo,
+    Scratch, StepContext,
 };
+use crate::particles::sampling::{beam_lattice, cell_key, cell_stream, shifted};
 use crate::particles::step::Target;
 use crate::particles::{Sampling, Shape};
 use crate::two_d::grid::Conserved2d;
-
-/// Constants of one step, shared by every source cell.
-#[derive(Clone, Copy)]
-pub struct StepContext2d<'a> {
-    /// Bins reach `R` cells each way in each direction.
-    pub reach: usize,
-    pub dt_dx: f64,
-    pub dt_dy: f64,
-    /// `dx dy`: content per unit state.
-    pub area: f64,
-    pub gamma_minus_1: f64,
-    /// `I / T = 1/(gamma - 1) - 1`.
-    pub internal_per_t: f64,
-    pub ppc: usize,
-    pub sampling: Sampling,
-    pub seed: u64,
-    pub conserve: bool,
-    pub shape: Shape,
-    pub tables: &'a PointTables2d,
-    /// Lattice multipliers of the beams' particle counts (`optimal`).
-    pub beam_multipliers: &'a [usize],
-    /// Step number (0-based), part of every stream's key.
-    pub step: u64,
-    /// Finite-volume cells of a hybrid: `dt dy` and `dt dx` (the face
-    /// lengths times the step), and the split-flux constants.
-    pub dt_dy_face: f64,
-    pub dt_dx_face: f64,
-    pub constants: SplitConstants,
-}
-
-/// Per-worker scratch: one cell's velocities and its bins.
-#[derive(Debug, Clone, Default)]
-pub struct Scratch2d {
-    xi_x: Vec<f64>,
-    xi_y: Vec<f64>,
-    /// Per bin: mass fraction, `S_x`, `S_y`, `S_2`.
-    bins: Vec<[f64; 4]>,
-}
-
-impl Scratch2d {
-    pub fn new(ppc: usize) -> Self {
-        Self {
-            xi_x: vec![0.0; ppc],
-            xi_y: vec![0.0; ppc],
-            bins: Vec::new(),
-        }
-    }
-}
-
-/// Particles of beam `(a, b)` (weight `w`) for `ppc` per cell.
-#[inline(always)]
-pub fn beam_count(ppc: usize, w: f64) -> usize {
-    ((ppc as f64 * w).round() as usize).max(1)
-}
 
 #[inline(always)]
 fn add(bin: &mut [f64; 4], c: f64, xi_x: f64, xi_y: f64) {
@@ -135,8 +83,8 @@ fn land(
 /// compiled variant ([`crate::simd::Variant`]) of [`crate::particles::step`].
 #[inline(always)]
 pub fn emit_cell<S: Splitting>(
-    ctx: &StepContext2d<'_>,
-    scratch: &mut Scratch2d,
+    ctx: &StepContext<'_, 2>,
+    scratch: &mut Scratch<2>,
     i: i64,
     j: i64,
     c: Conserved2d,
@@ -155,13 +103,14 @@ pub fn emit_cell<S: Splitting>(
         (ctx.gamma_minus_1 * (c.e_total - 0.5 * (c.mom_x * u + c.mom_y * v)) * inv_rho).max(0.0);
     let a = t.sqrt();
     let mut internal = ctx.internal_per_t * t;
-    let mut rng = cell_stream(ctx.seed, ctx.step, cell_key(i, j));
+    let p = ctx.params;
+    let mut rng = cell_stream(p.seed, ctx.step, cell_key(i, j));
     let mut far = 0usize;
-    scratch.bins.clear();
-    scratch.bins.resize(width * width, [0.0; 4]);
-    let (shape, sampling) = (ctx.shape, ctx.sampling);
-    let (base_x, base_y) = (u * ctx.dt_dx, v * ctx.dt_dy);
-    let (spread_x, spread_y) = (a * ctx.dt_dx, a * ctx.dt_dy);
+    reset_bins(&mut scratch.bins, width * width);
+    let (shape, sampling) = (p.shape, p.sampling);
+    let [dt_dx, dt_dy] = ctx.dt_over_width;
+    let (base_x, base_y) = (u * dt_dx, v * dt_dy);
+    let (spread_x, spread_y) = (a * dt_dx, a * dt_dy);
     let particles;
     let scale;
 
@@ -179,7 +128,7 @@ pub fn emit_cell<S: Splitting>(
                     count += 1;
                     continue;
                 }
-                let nb = beam_count(ctx.ppc, w);
+                let nb = beam_count(p.ppc, w);
                 let c_particle = w / nb as f64;
                 // A macro rather than a closure: closures are compiled apart
                 // from the band loop's target features unless inlined.
@@ -206,9 +155,8 @@ pub fn emit_cell<S: Splitting>(
                     Sampling::Halton => {
                         let s = (rng.unit(), rng.unit());
                         let tables = ctx.tables;
-                        let halton = tables.beam_halton_x[..nb]
-                            .iter()
-                            .zip(&tables.beam_halton_y[..nb]);
+                        let [hx, hy] = &tables.beam_position;
+                        let halton = hx[..nb].iter().zip(&hy[..nb]);
                         for (&hx, &hy) in halton {
                             put!((shifted(hx, s.0), shifted(hy, s.1)));
                         }
@@ -225,46 +173,17 @@ pub fn emit_cell<S: Splitting>(
             }
         }
         particles = count;
-        scale = c.rho * ctx.area;
+        scale = c.rho * ctx.volume;
     } else {
         // A density: velocities first (so that they can be moment-matched),
         // then positions, flight and binning in one pass.
-        let n = ctx.ppc;
+        let n = p.ppc;
         let tables = ctx.tables;
-        let (xi_x, xi_y): (&[f64], &[f64]) = match sampling {
-            Sampling::Random => {
-                for (x, y) in scratch.xi_x[..n].iter_mut().zip(&mut scratch.xi_y[..n]) {
-                    *x = S::inverse_cdf(rng.quantile());
-                    *y = S::inverse_cdf(rng.quantile());
-                }
-                (&scratch.xi_x[..n], &scratch.xi_y[..n])
-            }
-            Sampling::Halton => {
-                let s = (rng.unit(), rng.unit());
-                for (x, &h) in scratch.xi_x[..n].iter_mut().zip(&tables.velocity_x) {
-                    *x = S::inverse_cdf(open_quantile(shifted(h, s.0)));
-                }
-                for (y, &h) in scratch.xi_y[..n].iter_mut().zip(&tables.velocity_y) {
-                    *y = S::inverse_cdf(open_quantile(shifted(h, s.1)));
-                }
-                (&scratch.xi_x[..n], &scratch.xi_y[..n])
-            }
-            Sampling::Optimal => (&tables.velocity_x[..n], &tables.velocity_y[..n]),
-        };
-        let ((mean_x, scale_x), (mean_y, scale_y)) = if ctx.conserve && !tables.velocity_exact {
-            let mx = match_coefficients(xi_x);
-            let my = match_coefficients(xi_y);
-            // No spread in a component (one particle): the particles move with
-            // the mean there and carry its thermal energy T/2 as internal energy.
-            for m in [mx, my] {
-                if m.1 == 0.0 {
-                    internal += 0.5 * t;
-                }
-            }
-            (mx, my)
-        } else {
-            ((0.0, 1.0), (0.0, 1.0))
-        };
+        let [xi_x, xi_y] =
+            sample_velocities::<S, 2>(sampling, n, &mut rng, &mut scratch.xi, tables);
+        let exact = tables.velocity_exact;
+        let [(mean_x, scale_x), (mean_y, scale_y)] =
+            matching([xi_x, xi_y], p.conserve && !exact, t, &mut internal);
         let bins = &mut scratch.bins;
         macro_rules! put {
             ($pos:expr, $x:expr, $y:expr) => {{
@@ -286,14 +205,14 @@ pub fn emit_cell<S: Splitting>(
             }
             (Sampling::Halton | Sampling::Optimal, Shape::Point) => {
                 let s = (rng.unit(), rng.unit());
-                let positions = tables.position_x.iter().zip(&tables.position_y);
+                let positions = tables.position[0].iter().zip(&tables.position[1]);
                 for ((&x, &y), (&hx, &hy)) in xi_x.iter().zip(xi_y).zip(positions) {
                     put!((shifted(hx, s.0), shifted(hy, s.1)), x, y);
                 }
             }
         }
         particles = n as u64;
-        scale = c.rho * ctx.area / n as f64;
+        scale = c.rho * ctx.volume / n as f64;
     }
 
     // Moments of each bin, added to the landing cell.
@@ -321,17 +240,15 @@ pub fn emit_cell<S: Splitting>(
 
 /// A finite-volume source cell of a hybrid (needs `rho > 0`, `p > 0`; checked
 /// per step): the unsplit first-order update of [`crate::two_d::scheme`]
-/// written as what the cell emits (KINETIC.md; as [`super::emit::emit_fv`]
-/// on a line). With `F±` its split fluxes normal to x and `G±` normal to y
-/// ([`split_flux`], the tangential velocity carried), it keeps
-/// `U dx dy - dt dy (F+ - F-) - dt dx (G+ - G-)`, gives `dt dy F+` to its
-/// right neighbour, `-dt dy F-` to its left one, `dt dx G+` to the one above
-/// and `-dt dx G-` to the one below, whatever their kind. The five parts sum
-/// to its content, so every layout of kinds conserves the totals.
+/// written as what the cell emits, [`emit_fv`] with `F±` its split fluxes
+/// normal to x and `G±` normal to y ([`split_flux`], the tangential velocity
+/// carried): it keeps `U dx dy - dt dy (F+ - F-) - dt dx (G+ - G-)`, gives
+/// `dt dy F+` to its right neighbour, `-dt dy F-` to its left one, `dt dx G+`
+/// to the one above and `-dt dx G-` to the one below.
 // Not inlined: kept out of the particle kernel's band loop, whose code it
 // would otherwise enlarge (measured: 6% more instructions for kaniel cells).
 #[inline(never)]
-pub fn emit_fv2d<S: Splitting>(ctx: &StepContext2d<'_>, c: Conserved2d, target: &mut Target<'_>) {
+pub fn emit_fv2d<S: Splitting>(ctx: &StepContext<'_, 2>, c: Conserved2d, target: &mut Target<'_>) {
     let inv_rho = 1.0 / c.rho;
     let u = c.mom_x * inv_rho;
     let v = c.mom_y * inv_rho;
@@ -339,19 +256,11 @@ pub fn emit_fv2d<S: Splitting>(ctx: &StepContext2d<'_>, c: Conserved2d, target: 
     let t = p * inv_rho;
     let f = split_flux::<S, f64>(&ctx.constants, c.rho, u, v, t);
     let g = split_flux::<S, f64>(&ctx.constants, c.rho, v, u, t);
-    let (sx, sy) = (ctx.dt_dy_face, ctx.dt_dx_face);
     // [mass, m_x, m_y, E] of the x fluxes (normal x) and the y fluxes (normal y).
-    let fx = |h: &crate::equations::FaceFlux<f64>| [h.mass, h.mom_n, h.mom_t, h.energy];
-    let gy = |h: &crate::equations::FaceFlux<f64>| [h.mass, h.mom_t, h.mom_n, h.energy];
-    let (fp, fm, gp, gm) = (fx(&f.plus), fx(&f.minus), gy(&g.plus), gy(&g.minus));
+    let fx = |h: &FaceFlux<f64>| [h.mass, h.mom_n, h.mom_t, h.energy];
+    let gy = |h: &FaceFlux<f64>| [h.mass, h.mom_t, h.mom_n, h.energy];
+    let fluxes = [[fx(&f.plus), fx(&f.minus)], [gy(&g.plus), gy(&g.minus)]];
     let content = [c.rho, c.mom_x, c.mom_y, c.e_total];
-    let (s, stride) = (target.source, target.row_stride);
-    let out = &mut target.buffer;
-    for k in 0..4 {
-        out[s + k] += content[k] * ctx.area - sx * (fp[k] - fm[k]) - sy * (gp[k] - gm[k]);
-        out[s + 4 + k] += sx * fp[k];
-        out[s - 4 + k] -= sx * fm[k];
-        out[s + stride + k] += sy * gp[k];
-        out[s - stride + k] -= sy * gm[k];
-    }
+    let stride = [4, target.row_stride];
+    emit_fv(ctx, content, fluxes, target.buffer, target.source, stride);
 }

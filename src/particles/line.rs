@@ -3,29 +3,22 @@
 //! A line is [`super::step`]'s frame with one column of `n` rows and one
 //! source per band, gathered from the last band to the first: each cell's sum
 //! runs over its sources in the order of the landing offsets `-R..R`. The
-//! three-point scheme's cells ([`emit_fv`]) and the particle cells
+//! three-point scheme's cells ([`emit_fv_line`]) and the particle cells
 //! ([`emit_particles`]) are [`super::emit`]'s.
 
-use crate::boundary::{Boundaries, Side};
+use crate::boundary::Boundaries;
 use crate::error::{KfvsError, Result};
-use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, SplitConstants, Splitting};
+use crate::flux::{particle_refusal, FluxVisitor, InterfaceFlux, Splitting};
 use crate::gas::{Conserved, Gas, Primitive};
 use crate::grid::{Grid, State};
-use crate::particles::emit::{emit_fv, emit_particles, EmitInfo, Scratch, StepContext};
+use crate::particles::emit::{emit_fv_line, emit_particles, EmitInfo, Scratch, StepContext};
 use crate::particles::sampling::PointTables;
 use crate::particles::step::{self, Edge, Frame, Measured, Space, Target};
-use crate::particles::{CellKinds, ParticleParams, ParticleStats};
+use crate::particles::{CellKinds, ParticleParams, ParticleRun};
 use crate::simd::Variant;
-use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams, RunResult};
+use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams};
 
-/// A finished particle or hybrid run.
-#[derive(Debug, Clone)]
-pub struct ParticleRun {
-    pub result: RunResult<Grid>,
-    pub stats: ParticleStats,
-}
-
-impl ParticleRun {
+impl ParticleRun<Grid> {
     /// Primitive states, with empty (vacuum) cells as `(0, 0, 0)` rather than NaN.
     pub fn primitives(&self) -> Vec<Primitive> {
         primitives_with_vacuum(&self.result.state, self.result.gas)
@@ -128,21 +121,8 @@ struct Line<'a> {
     grid: Grid,
     frame: Frame<'a, Conserved>,
     particles: ParticleParams,
-    tables: PointTables,
-    constants: SplitConstants,
+    tables: PointTables<1>,
     speed_coefficient: f64,
-}
-
-/// How particles meet an end: an inflow end's ghost sources hold its state
-/// (as in 2D); a split end is refused by [`Boundaries::validate`].
-fn edge(gas: Gas, b: Side<Primitive>) -> Edge<Conserved> {
-    match b {
-        Side::Transmissive => Edge::Open,
-        Side::Reflective => Edge::Reflective,
-        Side::Periodic => Edge::Periodic,
-        Side::Inflow(w) => Edge::Inflow(gas.conserved(&w)),
-        Side::Split(_) => unreachable!("refused by Boundaries::validate"),
-    }
 }
 
 impl<'a> Line<'a> {
@@ -153,6 +133,10 @@ impl<'a> Line<'a> {
         particles: &ParticleParams,
         kinds: &'a CellKinds,
     ) -> Self {
+        // An inflow end's ghost sources hold its state (as in 2D).
+        let edge = |name, side| {
+            Edge::of(name, side, |w| gas.conserved(w)).expect("refused by Boundaries::validate")
+        };
         Self {
             gas,
             grid,
@@ -161,7 +145,10 @@ impl<'a> Line<'a> {
                 rows: grid.n,
                 // One column: nothing crosses it.
                 col_edges: [Edge::Periodic, Edge::Periodic],
-                row_edges: [edge(gas, boundaries.left), edge(gas, boundaries.right)],
+                row_edges: [
+                    edge("left", boundaries.left),
+                    edge("right", boundaries.right),
+                ],
                 kinds,
                 volume: grid.dx,
             },
@@ -170,9 +157,9 @@ impl<'a> Line<'a> {
                 particles.sampling,
                 particles.ppc,
                 particles.conserve,
+                !S::BEAMS.is_empty(),
                 S::inverse_cdf,
             ),
-            constants: SplitConstants::new(gas),
             speed_coefficient: S::XI_MAX,
         }
     }
@@ -183,9 +170,9 @@ impl Space for Line<'_> {
     type Cell = Conserved;
     type State = State;
     type Mesh = Grid;
-    type Scratch = Scratch;
+    type Scratch = Scratch<1>;
     type Context<'c>
-        = StepContext<'c>
+        = StepContext<'c, 1>
     where
         Self: 'c;
     const N: usize = 3;
@@ -202,7 +189,7 @@ impl Space for Line<'_> {
     fn gas(&self) -> Gas {
         self.gas
     }
-    fn scratch(&self) -> Scratch {
+    fn scratch(&self) -> Scratch<1> {
         Scratch::new(self.particles.ppc)
     }
     #[inline]
@@ -250,36 +237,28 @@ impl Space for Line<'_> {
         cfl * self.grid.dx / max_speed
     }
 
-    fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext<'_> {
-        StepContext {
-            reach,
-            dx: self.grid.dx,
-            dt,
-            gamma_minus_1: self.gas.gamma - 1.0,
-            constants: self.constants,
-            params: self.particles,
-            tables: &self.tables,
-            step,
-        }
+    fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext<'_, 1> {
+        let (dx, gas, p) = ([self.grid.dx], self.gas, self.particles);
+        StepContext::new(reach, dt, dx, gas, p, &self.tables, &[], step)
     }
 
     #[inline(always)]
     fn emit<S: Splitting>(
-        ctx: &StepContext<'_>,
-        scratch: &mut Scratch,
+        ctx: &StepContext<'_, 1>,
+        scratch: &mut Scratch<1>,
         _i: i64,
         j: i64,
         c: Conserved,
         particle: bool,
         target: &mut Target<'_>,
     ) -> EmitInfo {
-        // One column: the bins of offsets -R..R are consecutive.
-        let r = ctx.reach;
-        let bins = &mut target.buffer[target.source - 3 * r..target.source + 3 * (r + 1)];
         if particle {
+            // One column: the bins of offsets -R..R are consecutive.
+            let r = ctx.reach;
+            let bins = &mut target.buffer[target.source - 3 * r..target.source + 3 * (r + 1)];
             emit_particles::<S>(ctx, scratch, j, c.rho, c.mom, c.e_total, bins)
         } else {
-            emit_fv::<S>(ctx, c.rho, c.mom, c.e_total, bins);
+            emit_fv_line::<S>(ctx, c, target);
             EmitInfo::default()
         }
     }

@@ -66,14 +66,15 @@ pub mod study;
 #[cfg(test)]
 mod plane_tests;
 
-pub use line::{run_particles, run_particles_observed, ParticleRun};
-pub use plane::{run_particles2d, run_particles2d_observed, ParticleParams2d, ParticleRun2d};
+pub use line::{run_particles, run_particles_observed};
+pub use plane::{run_particles2d, run_particles2d_observed, ParticleParams2d};
 pub use sampling::Sampling;
 
 use serde::Serialize;
 
 use crate::error::{KfvsError, Result};
 use crate::grid::Grid;
+use crate::time_loop::{Mesh, RunResult};
 
 /// Finite-volume or particle: the scheme of a whole run.
 #[derive(
@@ -171,6 +172,23 @@ pub fn memory_estimate(n: usize, ppc: usize, threads: usize, reach: usize) -> f6
 
 /// Check `ppc` against the memory budget, naming the number it would need.
 pub fn check_ppc(what: &str, ppc: usize, n: usize, threads: usize) -> Result<()> {
+    let parts = format!(
+        "the particle tables and the per-thread scratch (8 bytes per particle times \
+         (2 + threads) = {:.0} bytes per particle, plus the cells)",
+        8.0 * (2.0 + threads as f64)
+    );
+    check_ppc_budget(what, ppc, memory_estimate(n, ppc, threads, 3), "", &parts)
+}
+
+/// Refuse `ppc < 1`, and a `ppc` (on `cells`, said in the message) whose run
+/// would need `need` bytes (for `parts`) beyond [`MEMORY_BUDGET_BYTES`].
+pub(crate) fn check_ppc_budget(
+    what: &str,
+    ppc: usize,
+    need: f64,
+    cells: &str,
+    parts: &str,
+) -> Result<()> {
     if ppc < 1 {
         return Err(KfvsError::invalid(
             what,
@@ -178,17 +196,13 @@ pub fn check_ppc(what: &str, ppc: usize, n: usize, threads: usize) -> Result<()>
             "ppc (particles per cell) must be >= 1",
         ));
     }
-    let need = memory_estimate(n, ppc, threads, 3);
     if need > MEMORY_BUDGET_BYTES {
         return Err(KfvsError::invalid(
             what,
             ppc,
             format!(
-                "ppc = {ppc} would need {:.1} GB for the particle tables and the per-thread scratch \
-                 (8 bytes per particle times (2 + threads) = {:.0} bytes per particle, plus the cells); \
-                 the budget is {:.1} GB",
+                "ppc = {ppc}{cells} would need {:.1} GB for {parts}; the budget is {:.1} GB",
                 need / 1e9,
-                8.0 * (2.0 + threads as f64),
                 MEMORY_BUDGET_BYTES / 1e9
             ),
         ));
@@ -212,32 +226,32 @@ impl CellKinds {
 
     /// Cells whose centre lies in one of the intervals `[a, b]` are particle cells.
     pub fn from_regions(grid: &Grid, regions: &[[f64; 2]]) -> Self {
-        Self {
-            particle: (0..grid.n)
-                .map(|i| {
-                    let x = grid.x(i);
-                    regions.iter().any(|&[a, b]| x >= a && x <= b)
-                })
-                .collect(),
-        }
+        Self::from_boxes((0..grid.n).map(|i| [grid.x(i)]), regions)
     }
 
     /// Cells of a 2D grid whose centre lies in one of the rectangles
     /// `[x0, x1, y0, y1]` (edges included) are particle cells; row by row.
     pub fn from_rectangles(grid: &crate::two_d::Grid2d, rectangles: &[[f64; 4]]) -> Self {
-        let mut particle = Vec::with_capacity(grid.nx * grid.ny);
-        for j in 0..grid.ny {
-            let y = grid.y(j);
-            for i in 0..grid.nx {
-                let x = grid.x(i);
-                particle.push(
-                    rectangles
-                        .iter()
-                        .any(|&[x0, x1, y0, y1]| x >= x0 && x <= x1 && y >= y0 && y <= y1),
-                );
-            }
+        let centres = (0..grid.ny).flat_map(|j| (0..grid.nx).map(move |i| [grid.x(i), grid.y(j)]));
+        Self::from_boxes(centres, rectangles)
+    }
+
+    /// The cells of `centres` inside one of `boxes` (`[lo, hi]` per axis,
+    /// flat, edges included) are particle cells.
+    fn from_boxes<const D: usize, B: AsRef<[f64]>>(
+        centres: impl Iterator<Item = [f64; D]>,
+        boxes: &[B],
+    ) -> Self {
+        let inside = |c: [f64; D], b: &[f64]| {
+            c.iter()
+                .zip(b.chunks(2))
+                .all(|(&x, r)| x >= r[0] && x <= r[1])
+        };
+        Self {
+            particle: centres
+                .map(|c| boxes.iter().any(|b| inside(c, b.as_ref())))
+                .collect(),
         }
-        Self { particle }
     }
 
     pub fn count(&self) -> usize {
@@ -314,6 +328,18 @@ pub fn check_regions<B: AsRef<[f64]>>(
     }
     Ok(())
 }
+/// A finished particle or hybrid run on a line (`M = Grid`) or a plane:
+/// the time loop's result (last good state, `t`, steps, wall seconds,
+/// failure) and what the particles did.
+#[derive(Debug, Clone)]
+pub struct ParticleRun<M: Mesh = Grid> {
+    pub result: RunResult<M>,
+    pub stats: ParticleStats,
+}
+
+/// A finished run in a plane.
+pub type ParticleRun2d = ParticleRun<crate::two_d::Grid2d>;
+
 /// What the particle part of a run did, for the summary.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct ParticleStats {

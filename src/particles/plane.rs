@@ -81,21 +81,18 @@
 //! that vary along one axis only, and cannot be removed without giving up the
 //! particles' free flight.
 
-use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
-use crate::flux::{
-    particle_refusal, FluxName, FluxVisitor, InterfaceFlux, SplitConstants, Splitting,
-};
+use crate::flux::{particle_refusal, FluxName, FluxVisitor, InterfaceFlux, Splitting};
 use crate::gas::Gas;
-use crate::particles::emit::EmitInfo;
-use crate::particles::emit2d::{beam_count, emit_cell, emit_fv2d, Scratch2d, StepContext2d};
-use crate::particles::sampling::{lattice_multiplier, PointTables2d};
+use crate::particles::emit::{beam_count, EmitInfo, Scratch, StepContext};
+use crate::particles::emit2d::{emit_cell, emit_fv2d};
+use crate::particles::sampling::{lattice_multiplier, PointTables};
 use crate::particles::step::{self, Edge, Frame, Measured, Space, Target};
 use crate::particles::{
-    CellKinds, ParticleParams, ParticleStats, Sampling, Shape, MEMORY_BUDGET_BYTES,
+    check_ppc_budget, CellKinds, ParticleParams, ParticleRun2d, Sampling, Shape,
 };
 use crate::simd::Variant;
-use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams, RunResult};
+use crate::time_loop::{Mesh, NonPhysical, Observer, RunParams};
 use crate::two_d::grid::Conserved2d;
 use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, State2d};
 
@@ -173,14 +170,6 @@ impl ParticleParams2d {
     }
 }
 
-/// A finished 2D particle run: the 2D result (last good state, `t`, steps,
-/// wall seconds, failure) and the particle counters of the 1D mode.
-#[derive(Debug, Clone)]
-pub struct ParticleRun2d {
-    pub result: RunResult<Grid2d>,
-    pub stats: ParticleStats,
-}
-
 impl ParticleRun2d {
     /// Primitive state of cell `(i, j)`, exact vacuum (`rho = 0`) as all zeros
     /// rather than NaN.
@@ -224,29 +213,10 @@ pub fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &ParticleParams2d
         ));
     }
     crate::two_d::solver::check_run(p.cfl, p.t_end, p.threads, grid, initial)?;
-    if p.ppc < 1 {
-        return Err(KfvsError::invalid(
-            "ppc",
-            p.ppc,
-            "ppc (particles per cell) must be >= 1",
-        ));
-    }
     let need = memory_estimate(grid.nx, grid.ny, p.ppc, p.threads, 3);
-    if need > MEMORY_BUDGET_BYTES {
-        return Err(KfvsError::invalid(
-            "ppc",
-            p.ppc,
-            format!(
-                "ppc = {} on {} x {} cells would need {:.1} GB for the particle tables, the \
-                 per-thread scratch and the deposit buffers; the budget is {:.1} GB",
-                p.ppc,
-                grid.nx,
-                grid.ny,
-                need / 1e9,
-                MEMORY_BUDGET_BYTES / 1e9
-            ),
-        ));
-    }
+    let cells = format!(" on {} x {} cells", grid.nx, grid.ny);
+    let parts = "the particle tables, the per-thread scratch and the deposit buffers";
+    check_ppc_budget("ppc", p.ppc, need, &cells, parts)?;
     edges(gas, p.boundaries)?;
     p.boundaries.validate()
 }
@@ -254,18 +224,7 @@ pub fn validate(gas: Gas, grid: &Grid2d, initial: &State2d, p: &ParticleParams2d
 /// The sides as the particles see them, `([left, right], [bottom, top])`;
 /// a split side is refused.
 fn edges(gas: Gas, b: Boundaries2d) -> Result<[[Edge<Conserved2d>; 2]; 2]> {
-    let edge = |name: &str, side: Side<Primitive2d>| match side {
-        Side::Transmissive => Ok(Edge::Open),
-        Side::Reflective => Ok(Edge::Reflective),
-        Side::Periodic => Ok(Edge::Periodic),
-        Side::Inflow(w) => Ok(Edge::Inflow(Conserved2d::of(gas, &w))),
-        Side::Split(_) => Err(KfvsError::invalid(
-            format!("{name} boundary (2D particle mode)"),
-            "split",
-            "transmissive, reflective, periodic or inflow: split sides (a moving switch \
-             point, for the double Mach reflection) are finite-volume only",
-        )),
-    };
+    let edge = |name, side| Edge::of(name, side, |w| Conserved2d::of(gas, w));
     Ok([
         [edge("left", b.left)?, edge("right", b.right)?],
         [edge("bottom", b.bottom)?, edge("top", b.top)?],
@@ -422,9 +381,8 @@ struct Plane<'a> {
     grid: Grid2d,
     params: &'a ParticleParams2d,
     frame: Frame<'a, Conserved2d>,
-    tables: PointTables2d,
+    tables: PointTables<2>,
     beam_multipliers: Vec<usize>,
-    constants: SplitConstants,
     gamma_minus_1: f64,
     /// The splitting's `XI_MAX`.
     k: f64,
@@ -452,13 +410,12 @@ impl<'a> Plane<'a> {
                 kinds,
                 volume: grid.dx * grid.dy,
             },
-            tables: PointTables2d::new(p.sampling, p.ppc, p.conserve, beams, S::inverse_cdf),
+            tables: PointTables::new(p.sampling, p.ppc, p.conserve, beams, S::inverse_cdf),
             beam_multipliers: S::BEAMS
                 .iter()
                 .flat_map(|&(_, w_a)| S::BEAMS.iter().map(move |&(_, w_b)| w_a * w_b))
                 .map(|w| lattice_multiplier(beam_count(p.ppc, w)))
                 .collect(),
-            constants: SplitConstants::new(gas),
             gamma_minus_1: gas.gamma - 1.0,
             k: S::XI_MAX,
         }
@@ -470,9 +427,9 @@ impl Space for Plane<'_> {
     type Cell = Conserved2d;
     type State = State2d;
     type Mesh = Grid2d;
-    type Scratch = Scratch2d;
+    type Scratch = Scratch<2>;
     type Context<'c>
-        = StepContext2d<'c>
+        = StepContext<'c, 2>
     where
         Self: 'c;
     const N: usize = 4;
@@ -489,8 +446,8 @@ impl Space for Plane<'_> {
     fn gas(&self) -> Gas {
         self.gas
     }
-    fn scratch(&self) -> Scratch2d {
-        Scratch2d::new(self.params.ppc)
+    fn scratch(&self) -> Scratch<2> {
+        Scratch::new(self.params.ppc)
     }
     #[inline]
     fn cell(state: &State2d, i: usize, j: usize) -> Conserved2d {
@@ -563,33 +520,32 @@ impl Space for Plane<'_> {
         cfl / rate
     }
 
-    fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext2d<'_> {
+    fn context(&self, reach: usize, dt: f64, step: u64) -> StepContext<'_, 2> {
         let (grid, p) = (&self.grid, self.params);
-        StepContext2d {
-            reach,
-            dt_dx: dt / grid.dx,
-            dt_dy: dt / grid.dy,
-            area: grid.dx * grid.dy,
-            gamma_minus_1: self.gamma_minus_1,
-            internal_per_t: 1.0 / self.gamma_minus_1 - 1.0,
+        let particles = ParticleParams {
             ppc: p.ppc,
             sampling: p.sampling,
             seed: p.seed,
             conserve: p.conserve,
             shape: p.shape,
-            tables: &self.tables,
-            beam_multipliers: &self.beam_multipliers,
+        };
+        let (tables, beams) = (&self.tables, &self.beam_multipliers);
+        StepContext::new(
+            reach,
+            dt,
+            [grid.dx, grid.dy],
+            self.gas,
+            particles,
+            tables,
+            beams,
             step,
-            dt_dy_face: dt * grid.dy,
-            dt_dx_face: dt * grid.dx,
-            constants: self.constants,
-        }
+        )
     }
 
     #[inline(always)]
     fn emit<S: Splitting>(
-        ctx: &StepContext2d<'_>,
-        scratch: &mut Scratch2d,
+        ctx: &StepContext<'_, 2>,
+        scratch: &mut Scratch<2>,
         i: i64,
         j: i64,
         c: Conserved2d,

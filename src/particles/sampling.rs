@@ -187,51 +187,103 @@ pub fn lattice_multiplier(n: usize) -> usize {
         .unwrap_or(1)
 }
 
-/// Point tables shared by every cell of a run (read-only in the step).
+/// Halton bases, the first primes: the velocity quantiles of a `D`-dimensional
+/// density take the first `D`, its positions the next `D`.
+const HALTON_BASES: [u64; 6] = [2, 3, 5, 7, 11, 13];
+
+/// Point tables shared by every cell of a run (read-only in the step), one
+/// table per direction (`D = 1` on a line, 2 in a plane).
 #[derive(Debug, Clone)]
-pub struct PointTables {
-    /// `halton`: base-2 radical inverses (velocity quantiles), `optimal`: the
-    /// velocities `xi_i` themselves (moment-matched once when conserving).
-    pub velocity: Vec<f64>,
-    /// `halton`: base-3 radical inverses, `optimal`: lattice positions `iK/N mod 1`.
-    pub position: Vec<f64>,
-    /// `optimal` with `--conserve`: the table already has mean 0 and variance 1.
+pub struct PointTables<const D: usize> {
+    /// `halton`: radical inverses in bases `2, 3, ..` (the first `D` primes;
+    /// quantiles); `optimal`: the velocities `xi` themselves (moment-matched
+    /// once when conserving).
+    pub velocity: [Vec<f64>; D],
+    /// `halton`: radical inverses in the next `D` primes; `optimal`: lattice
+    /// positions `i K^(D + d) / N mod 1` of direction `d`.
+    pub position: [Vec<f64>; D],
+    /// `optimal` with `conserve`: the velocity tables already have mean 0 and
+    /// variance 1 in each direction.
     pub velocity_exact: bool,
+    /// Beams with `halton`: the positions of a beam's particles, radical
+    /// inverses in base 3 on a line (its density's position base) and in bases
+    /// 2, 3 in a plane (kept so that both give the bits they gave).
+    pub beam_position: [Vec<f64>; D],
 }
 
-impl PointTables {
-    /// Tables for `n` points per cell; `inverse_cdf` maps quantiles to `xi`.
+/// `i k mod n` as a fraction of `n`, without overflow.
+fn lattice_point(i: usize, k: u128, n: usize) -> f64 {
+    ((i as u128 * k) % n as u128) as f64 / n as f64
+}
+
+impl<const D: usize> PointTables<D> {
+    fn empty() -> Self {
+        Self {
+            velocity: std::array::from_fn(|_| Vec::new()),
+            position: std::array::from_fn(|_| Vec::new()),
+            velocity_exact: false,
+            beam_position: std::array::from_fn(|_| Vec::new()),
+        }
+    }
+
+    /// Tables for `n` points per cell (`beams`: the splitting is discrete, and
+    /// only the beam position tables are needed); `inverse_cdf` maps quantiles
+    /// to `xi`. `optimal` is the rank-1 (Korobov) lattice
+    /// `(i, i K, .., i K^(2D - 1)) mod N` (module doc), its first `D`
+    /// coordinates centred on the strata, `q = (k + 1/2)/N`.
     pub fn new(
         sampling: Sampling,
         n: usize,
         conserve: bool,
+        beams: bool,
         inverse_cdf: impl Fn(f64) -> f64,
     ) -> Self {
-        match sampling {
-            Sampling::Random => Self {
-                velocity: Vec::new(),
-                position: Vec::new(),
-                velocity_exact: false,
+        let halton = |base| (1..=n as u64).map(|i| radical_inverse(i, base)).collect();
+        match (sampling, beams) {
+            (Sampling::Halton, true) => Self {
+                beam_position: std::array::from_fn(|d| {
+                    halton(if D == 1 { 3 } else { HALTON_BASES[d] })
+                }),
+                ..Self::empty()
             },
-            Sampling::Halton => Self {
-                velocity: (1..=n as u64).map(|i| radical_inverse(i, 2)).collect(),
-                position: (1..=n as u64).map(|i| radical_inverse(i, 3)).collect(),
-                velocity_exact: false,
+            (Sampling::Random, _) | (_, true) => Self::empty(),
+            (Sampling::Halton, false) => Self {
+                velocity: std::array::from_fn(|d| halton(HALTON_BASES[d])),
+                position: std::array::from_fn(|d| halton(HALTON_BASES[D + d])),
+                ..Self::empty()
             },
-            Sampling::Optimal => {
-                let mut xi: Vec<f64> = (0..n)
-                    .map(|i| inverse_cdf((2 * i + 1) as f64 / (2 * n) as f64))
-                    .collect();
+            (Sampling::Optimal, false) => {
+                let k = lattice_multiplier(n) as u128;
+                // K^c mod N for the coordinates c = 0..2D.
+                let mut multiplier = [1u128; 6];
+                for c in 1..2 * D {
+                    multiplier[c] = (multiplier[c - 1] * k) % n as u128;
+                }
+                let quantile = |i: usize, m: u128| {
+                    let stratum = (i as u128 * m) % n as u128;
+                    (2 * stratum + 1) as f64 / (2 * n) as f64
+                };
+                let mut velocity: [Vec<f64>; D] = std::array::from_fn(|d| {
+                    (0..n)
+                        .map(|i| inverse_cdf(quantile(i, multiplier[d])))
+                        .collect()
+                });
                 let mut exact = false;
                 if conserve {
-                    exact = moment_match(&mut xi);
+                    exact = true;
+                    for v in &mut velocity {
+                        exact &= moment_match(v);
+                    }
                 }
-                let k = lattice_multiplier(n);
-                let position = (0..n).map(|i| ((i * k) % n) as f64 / n as f64).collect();
                 Self {
-                    velocity: xi,
-                    position,
+                    velocity,
+                    position: std::array::from_fn(|d| {
+                        (0..n)
+                            .map(|i| lattice_point(i, multiplier[D + d], n))
+                            .collect()
+                    }),
                     velocity_exact: exact,
+                    ..Self::empty()
                 }
             }
         }
@@ -268,92 +320,6 @@ pub fn match_coefficients(xi: &[f64]) -> (f64, f64) {
 #[inline]
 pub fn cell_key(i: i64, j: i64) -> i64 {
     (j << 32) ^ (i & 0xFFFF_FFFF)
-}
-
-/// Point tables shared by every cell of a run (read-only in the step).
-#[derive(Debug, Clone, Default)]
-pub struct PointTables2d {
-    /// `halton`: radical inverses in bases 2 and 3 (quantiles); `optimal`: the
-    /// velocities `xi_x`, `xi_y` themselves (moment-matched when conserving).
-    pub velocity_x: Vec<f64>,
-    pub velocity_y: Vec<f64>,
-    /// `halton`: radical inverses in bases 5 and 7; `optimal`: lattice
-    /// positions `i K^2 / N`, `i K^3 / N` mod 1.
-    pub position_x: Vec<f64>,
-    pub position_y: Vec<f64>,
-    /// `optimal` with `conserve`: the velocity tables already have mean 0 and
-    /// variance 1 in each component.
-    pub velocity_exact: bool,
-    /// Beams with `halton`: radical inverses in bases 2 and 3 (positions).
-    pub beam_halton_x: Vec<f64>,
-    pub beam_halton_y: Vec<f64>,
-}
-
-/// `i k mod n` as a fraction of `n`, without overflow.
-fn lattice_point(i: usize, k: u128, n: usize) -> f64 {
-    ((i as u128 * k) % n as u128) as f64 / n as f64
-}
-
-impl PointTables2d {
-    /// Tables for `n` points per cell (`beams`: the splitting is discrete, and
-    /// only the beam position tables are needed); `inverse_cdf` maps quantiles
-    /// to `xi`.
-    pub fn new(
-        sampling: Sampling,
-        n: usize,
-        conserve: bool,
-        beams: bool,
-        inverse_cdf: impl Fn(f64) -> f64,
-    ) -> Self {
-        if beams {
-            return match sampling {
-                Sampling::Halton => Self {
-                    beam_halton_x: (1..=n as u64).map(|i| radical_inverse(i, 2)).collect(),
-                    beam_halton_y: (1..=n as u64).map(|i| radical_inverse(i, 3)).collect(),
-                    ..Self::default()
-                },
-                _ => Self::default(),
-            };
-        }
-        match sampling {
-            Sampling::Random => Self::default(),
-            Sampling::Halton => {
-                let table = |base| (1..=n as u64).map(|i| radical_inverse(i, base)).collect();
-                Self {
-                    velocity_x: table(2),
-                    velocity_y: table(3),
-                    position_x: table(5),
-                    position_y: table(7),
-                    ..Self::default()
-                }
-            }
-            Sampling::Optimal => {
-                let k = lattice_multiplier(n) as u128;
-                let (k2, k3) = ((k * k) % n as u128, (k * k * k) % n as u128);
-                let quantile = |i: usize, m: u128| {
-                    let stratum = (i as u128 * m) % n as u128;
-                    (2 * stratum + 1) as f64 / (2 * n) as f64
-                };
-                let mut velocity_x: Vec<f64> =
-                    (0..n).map(|i| inverse_cdf(quantile(i, 1))).collect();
-                let mut velocity_y: Vec<f64> =
-                    (0..n).map(|i| inverse_cdf(quantile(i, k))).collect();
-                let mut exact = false;
-                if conserve {
-                    exact = moment_match(&mut velocity_x);
-                    exact &= moment_match(&mut velocity_y);
-                }
-                Self {
-                    velocity_x,
-                    velocity_y,
-                    position_x: (0..n).map(|i| lattice_point(i, k2, n)).collect(),
-                    position_y: (0..n).map(|i| lattice_point(i, k3, n)).collect(),
-                    velocity_exact: exact,
-                    ..Self::default()
-                }
-            }
-        }
-    }
 }
 
 /// The 2D rank-1 lattice of `n` points, `((i + s_x)/n, frac(i K/n + s_y))`,
@@ -409,9 +375,8 @@ mod tests {
     #[test]
     fn lattice_positions_are_stratified() {
         for n in [1, 2, 3, 10, 100, 1000, 1024] {
-            let t = PointTables::new(Sampling::Optimal, n, false, |q| q);
-            let mut strata: Vec<usize> = t
-                .position
+            let t = PointTables::<1>::new(Sampling::Optimal, n, false, false, |q| q);
+            let mut strata: Vec<usize> = t.position[0]
                 .iter()
                 .map(|p| (p * n as f64).round() as usize)
                 .collect();
@@ -458,12 +423,12 @@ mod tests {
     #[test]
     fn optimal_tables_stratify_every_coordinate() {
         for n in [1usize, 2, 9, 100, 1000] {
-            let t = PointTables2d::new(Sampling::Optimal, n, false, false, |q| q);
+            let t = PointTables::<2>::new(Sampling::Optimal, n, false, false, |q| q);
             for (what, v, centred) in [
-                ("q_x", &t.velocity_x, true),
-                ("q_y", &t.velocity_y, true),
-                ("p_x", &t.position_x, false),
-                ("p_y", &t.position_y, false),
+                ("q_x", &t.velocity[0], true),
+                ("q_y", &t.velocity[1], true),
+                ("p_x", &t.position[0], false),
+                ("p_y", &t.position[1], false),
             ] {
                 let mut strata: Vec<usize> = v
                     .iter()
@@ -484,11 +449,11 @@ mod tests {
 
     #[test]
     fn conserving_optimal_tables_have_unit_moments_in_each_component() {
-        let t = PointTables2d::new(Sampling::Optimal, 100, true, false, |q| {
+        let t = PointTables::<2>::new(Sampling::Optimal, 100, true, false, |q| {
             crate::special::inverse_normal_cdf(q)
         });
         assert!(t.velocity_exact);
-        for v in [&t.velocity_x, &t.velocity_y] {
+        for v in &t.velocity {
             let mean = v.iter().sum::<f64>() / 100.0;
             let var = v.iter().map(|x| x * x).sum::<f64>() / 100.0;
             // Round-off of sums of 100 O(1) terms.

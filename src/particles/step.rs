@@ -38,7 +38,8 @@ use std::marker::PhantomData;
 
 use rayon::prelude::*;
 
-use crate::error::Result;
+use crate::boundary::Side;
+use crate::error::{KfvsError, Result};
 use crate::flux::Splitting;
 use crate::gas::Gas;
 use crate::particles::emit::EmitInfo;
@@ -62,6 +63,26 @@ pub enum Edge<C> {
 }
 
 impl<C> Edge<C> {
+    /// Side `name` as the particles see it; `conserved` turns an inflow state
+    /// into the conserved state of its ghost sources. A split side (a moving
+    /// switch point, for the double Mach reflection) is refused with the reason
+    /// (only a plane gets here with one: a line's are refused before, by
+    /// [`crate::boundary::Boundaries::validate`]).
+    pub fn of<W>(name: &str, side: Side<W>, conserved: impl Fn(&W) -> C) -> Result<Self> {
+        match side {
+            Side::Transmissive => Ok(Edge::Open),
+            Side::Reflective => Ok(Edge::Reflective),
+            Side::Periodic => Ok(Edge::Periodic),
+            Side::Inflow(w) => Ok(Edge::Inflow(conserved(&w))),
+            Side::Split(_) => Err(KfvsError::invalid(
+                format!("{name} boundary (2D particle mode)"),
+                "split",
+                "transmissive, reflective, periodic or inflow: split sides (a moving switch \
+                 point, for the double Mach reflection) are finite-volume only",
+            )),
+        }
+    }
+
     /// Whether the side has ghost source cells (it lets gas in).
     fn emits(&self) -> bool {
         matches!(self, Edge::Open | Edge::Inflow(_))
