@@ -41,16 +41,25 @@
 //! sides, deposit buffers in fixed bands, the gather in a fixed order,
 //! boundary folding (periodic, reflective, transmissive, inflow), the redo
 //! with a larger reach, and the [`crate::time_loop::Stepper`] through which
-//! the one time loop ([`crate::time_loop::run`]) runs it. The per-dimension
+//! the one time loop ([`crate::time_loop::run`]) runs it. Generic over the
+//! number of directions `D` are the point tables ([`sampling::PointTables`]),
+//! the step's constants and the scratch ([`emit::StepContext`],
+//! [`emit::Scratch`]), the velocity sample and its moment matching
+//! ([`emit::sample_velocities`], [`emit::matching`]), the finite-volume cell
+//! as emission ([`emit::emit_fv`]), the sides ([`step::Edge::of`]), the
+//! result ([`ParticleRun`]) and the ppc and region checks. The per-dimension
 //! part is [`line`] and [`plane`] (what a cell holds, the time-step rate,
-//! admissibility, failures, validation) and the emission kernels, [`emit`]
-//! (line) and [`emit2d`] (plane): their arithmetic differs (the 1D kernel
-//! turns each beam into moments at once and sums `(c xi) xi`, the 2D one
-//! bins the product distribution's beams and sums `c (xi_x^2 + xi_y^2)`), so
-//! merging them would change the results' bits, which are kept.
+//! admissibility, failures, validation) and the particle kernels,
+//! [`emit::emit_particles`] (line) and [`emit2d::emit_cell`] (plane): their
+//! arithmetic differs (the 1D kernel turns each beam into moments at once and
+//! sums `(c xi) xi`, the 2D one bins the product distribution's beams and sums
+//! `c (xi_x^2 + xi_y^2)`; the 1D time-step rate is `|u| + k a` per `dx`, the
+//! 2D one sums the directions), so merging them would change the results'
+//! bits, which are kept.
 //!
 //! Modules: [`sampling`] (point sets and seeded streams, both dimensions),
-//! [`emit`], [`emit2d`] (what one source cell deposits where), [`step`] (one
+//! [`emit`] (what one source cell deposits where: the shared parts and the
+//! line's kernels), [`emit2d`] (the plane's kernels), [`step`] (one
 //! step: every source, then the gather with boundaries; its stepper and run),
 //! [`line`], [`plane`] (the two [`step::Space`]s and their run functions),
 //! [`study`] (the noise study).
