@@ -7,7 +7,9 @@
 //! * star pressure: root of the pressure function `f(p) = f_L(p) + f_R(p) + (u_R - u_L)`
 //!   (eq. 4.5), with `f_K` from eqs. 4.6-4.8 and its derivative from sec. 4.3.1;
 //! * root finding: Newton-Raphson, eq. 4.44, started from the adaptive guess of
-//!   sec. 4.3.2 (PVRS, two-rarefaction or two-shock approximation);
+//!   sec. 4.3.2 (PVRS, two-rarefaction or two-shock approximation), safeguarded by
+//!   a bracket on which `f` changes sign (bisection in `log p` when a step leaves
+//!   it), so that it answers for any gamma > 1 and any ratio of the data;
 //! * star velocity: eq. 4.9;
 //! * star densities and the wave structure: sec. 4.4;
 //! * sampling of the self-similar solution `W(x/t)`: sec. 4.5, fig. 4.14,
@@ -37,8 +39,18 @@ pub const VACUUM: Primitive = Primitive::new(0.0, 0.0, 0.0);
 /// `2 |p_k - p_{k-1}| / (p_k + p_{k-1})` (Toro's `CHA`, sec. 4.3.2).
 const TOLERANCE: f64 = 1e-14;
 
-/// Maximum number of Newton steps before [`RiemannError::NoConvergence`].
-const MAX_ITERATIONS: usize = 100;
+/// Steps of Newton's iteration with Toro's clamp (the fast path of [`star_pressure`])
+/// before the safeguarded iteration takes over. Equal to the former cap of plain
+/// Newton, so that every problem that converged then gives the same bits; the
+/// problems of the tests converge in 2-20 steps.
+const NEWTON_ONLY: usize = 100;
+
+/// Hard cap on the steps of [`star_pressure`], never reached: after [`NEWTON_ONLY`]
+/// every other step is a safeguard step; the bracket search (its divisor squared at
+/// each use) spans the whole range of `f64` in at most 10 of them, and bisection in
+/// `log p` halves a bracket of at most 2100 binary orders of magnitude to a relative
+/// width of 1e-14 in at most 57, so at most 100 + 2 (10 + 57) + 2 = 236 < 300.
+const MAX_ITERATIONS: usize = 300;
 
 /// Which wave the left/right family is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +73,9 @@ pub enum StarRegion {
         right: Wave,
     },
     /// generated or given vacuum: no star region; the vacuum lies between the two fronts
-    /// `front_l <= xi <= front_r`. `front_l = u_L + 2 c_L / (gamma - 1)` is the front of
+    /// `front_l <= xi <= front_r` (at the threshold to within rounding `front_l` may
+    /// exceed `front_r` by a few ulps: a vacuum of zero width, the left fluid up to
+    /// `front_l` and the right fluid beyond). `front_l = u_L + 2 c_L / (gamma - 1)` is the front of
     /// the left fluid (`-inf` if the left state is a vacuum), `front_r = u_R - 2 c_R /
     /// (gamma - 1)` the front of the right fluid (`+inf` if the right state is a vacuum).
     Vacuum { front_l: f64, front_r: f64 },
@@ -81,14 +95,17 @@ pub struct ExactRiemann {
 pub enum RiemannError {
     /// A state is neither admissible (finite, `rho > 0`, `p > 0`, finite `u`) nor a
     /// vacuum (`rho = 0` and `p = 0`), or both states are a vacuum (`side = "both"`).
-    #[error("{side} state is not admissible for the exact Riemann solver: rho = {rho}, p = {p}")]
+    #[error(
+        "{side} state is not admissible for the exact Riemann solver: rho = {rho:e}, p = {p:e}"
+    )]
     NotAdmissible {
         side: &'static str,
         rho: f64,
         p: f64,
     },
-    /// Newton's iteration for the star pressure did not converge.
-    #[error("exact Riemann solver: no convergence of the star pressure after {iterations} iterations (last p = {p})")]
+    /// The safeguarded iteration for the star pressure did not converge (not reachable:
+    /// see [`MAX_ITERATIONS`]).
+    #[error("exact Riemann solver: no convergence of the star pressure after {iterations} iterations (last p = {p:e})")]
     NoConvergence { iterations: usize, p: f64 },
     /// The ratio of specific heats is not a finite number greater than 1.
     #[error("exact Riemann solver: gamma = {gamma} must be finite and > 1")]
@@ -172,47 +189,125 @@ fn initial_guess(g: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -> f64 
     }
 }
 
-/// Star pressure and velocity by Newton's iteration (eq. 4.44) on `f(p) = 0` (eq. 4.5),
-/// then `u*` from eq. 4.9; also returns the number of Newton steps. Requires two admissible states and no generated vacuum
-/// (`f(0) < 0`), in which case `f` is increasing and concave on `p > 0` with exactly
-/// one root.
+/// What [`star_pressure`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum StarPressure {
+    /// `p*`, `u*` (eq. 4.9) and the number of steps taken.
+    Root { p: f64, u: f64, iterations: usize },
+    /// `f >= 0` already at the smallest pressure where `f` is evaluated,
+    /// `f64::MIN_POSITIVE * max(p_L, p_R)`: the root is below it, a vacuum to
+    /// within rounding (the data lie at the vacuum threshold `f(0) = 0`).
+    BelowFloor,
+}
+
+/// `f(p)` (eq. 4.5), Newton's next iterate from `p` (eq. 4.44), and whether `f(p)`
+/// is zero to rounding, `|f| <= 8 eps (|f_L| + |f_R| + |u_R - u_L|)`.
+#[inline(always)]
+fn newton_step(g: f64, p: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -> (f64, f64, bool) {
+    let du = r.u - l.u;
+    let (fl, dfl) = pressure_function(g, p, l, cl);
+    let (fr, dfr) = pressure_function(g, p, r, cr);
+    let f = fl + fr + du;
+    let at_rounding = f.abs() <= 8.0 * f64::EPSILON * (fl.abs() + fr.abs() + du.abs());
+    (f, p - f / (dfl + dfr), at_rounding)
+}
+
+/// Star pressure and velocity by a safeguarded Newton iteration on `f(p) = 0`
+/// (eq. 4.5, Newton's step eq. 4.44), then `u*` from eq. 4.9. Requires two
+/// admissible states and no generated vacuum by the test of [`ExactRiemann::new`]
+/// (`f(0) < 0` up to rounding), in which case `f` is increasing and concave on
+/// `p > 0` with exactly one root (Toro sec. 4.3.1), and any gamma > 1.
+///
+/// Below `floor = f64::MIN_POSITIVE * max(p_L, p_R)` (where `p / p_K` would no
+/// longer be a normal number) `f` is never evaluated: a root below it is
+/// [`StarPressure::BelowFloor`].
+///
+/// 1. Up to [`NEWTON_ONLY`] steps of Newton's iteration from Toro's guess, a step
+///    to `p <= 0` replaced by `p / 100` (Toro's clamp). On concave `f` Newton from
+///    the right lands left of the root and from the left stays left, so this
+///    converges whenever the clamp is not needed too often; this is the fast path,
+///    unchanged (to the bit) from the unguarded solver. A step below `floor` or not
+///    finite goes to 2.
+/// 2. The safeguarded iteration from there: a bracket `p_lo < p* < p_hi`
+///    (`f(p_lo) < 0 < f(p_hi)`, from `[0, inf)`) from the sign of `f` at every
+///    iterate; every other step is Newton's if it stays inside the bracket, and the
+///    others (and a Newton step that leaves the bracket) are:
+///    * while `p_lo = 0`: `max(p_hi / d, floor)` with `d = 100, 1e4, 1e8, ...`,
+///      squared after each use, a search that spans the whole range of `f64` in at
+///      most 10 steps; if `f(floor) >= 0` the answer is [`StarPressure::BelowFloor`];
+///    * while `p_hi = inf`: the mirror search upward from `p_lo`;
+///    * else bisection in `log p`, `sqrt(p_lo p_hi)`.
 ///
 /// Stops when the relative change `2 |p_k - p_{k-1}| / (p_k + p_{k-1}) < 1e-14`, or
 /// when `|f(p)|` is at rounding level (`8 eps (|f_L| + |f_R| + |u_R - u_L|)`), which
-/// is the attainable accuracy close to vacuum. A step giving `p <= 0` is replaced by
-/// `p / 100` (the role of Toro's `TOL` clamp); by concavity all later iterates then
-/// increase monotonically towards `p*`.
+/// is the attainable accuracy close to vacuum; both relative to the data. In 2 also
+/// when the bracket is narrower than 1e-14 relative.
 fn star_pressure(
     g: f64,
     l: &Primitive,
     r: &Primitive,
     cl: f64,
     cr: f64,
-) -> Result<(f64, f64, usize), RiemannError> {
-    let du = r.u - l.u;
-    let mut p = initial_guess(g, l, r, cl, cr);
-    for iteration in 1..=MAX_ITERATIONS {
-        let (fl, dfl) = pressure_function(g, p, l, cl);
-        let (fr, dfr) = pressure_function(g, p, r, cr);
-        let f = fl + fr + du;
-        let at_rounding = f.abs() <= 8.0 * f64::EPSILON * (fl.abs() + fr.abs() + du.abs());
-        let mut p_new = p - f / (dfl + dfr);
-        if !p_new.is_finite() {
-            return Err(RiemannError::NoConvergence {
-                iterations: iteration,
-                p,
-            });
-        }
+) -> Result<StarPressure, RiemannError> {
+    let newton = |p: f64| newton_step(g, p, l, r, cl, cr);
+    // u* from eq. 4.9 at the accepted p*.
+    let root = |p: f64, iterations: usize| {
+        let (fl, _) = pressure_function(g, p, l, cl);
+        let (fr, _) = pressure_function(g, p, r, cr);
+        let u = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
+        StarPressure::Root { p, u, iterations }
+    };
+    let floor = f64::MIN_POSITIVE * l.p.max(r.p);
+    let mut p = initial_guess(g, l, r, cl, cr).max(floor);
+    // 1. Newton with Toro's clamp.
+    for iteration in 1..=NEWTON_ONLY {
+        let (_, mut p_new, at_rounding) = newton(p);
         if p_new <= 0.0 {
             p_new = 0.01 * p;
+        }
+        if !(floor < p_new && p_new < f64::INFINITY) {
+            break;
         }
         let change = 2.0 * (p_new - p).abs() / (p_new + p);
         p = p_new;
         if change < TOLERANCE || at_rounding {
-            let (fl, _) = pressure_function(g, p, l, cl);
-            let (fr, _) = pressure_function(g, p, r, cr);
-            return Ok((p, 0.5 * (l.u + r.u) + 0.5 * (fr - fl), iteration));
+            return Ok(root(p, iteration));
         }
+    }
+    // 2. Safeguarded by a bracket.
+    let (mut p_lo, mut p_hi) = (0.0, f64::INFINITY);
+    let mut divisor = 100.0;
+    for iteration in NEWTON_ONLY + 1..=MAX_ITERATIONS {
+        let (f, p_newton, at_rounding) = newton(p);
+        if f < 0.0 {
+            p_lo = p;
+        } else {
+            p_hi = p;
+        }
+        let inside = p_lo.max(floor) < p_newton && p_newton < p_hi;
+        if at_rounding || (inside && 2.0 * (p_newton - p).abs() / (p_newton + p) < TOLERANCE) {
+            return Ok(root(if inside { p_newton } else { p }, iteration));
+        }
+        p = if inside && iteration % 2 == 1 {
+            p_newton
+        } else if p_lo == 0.0 {
+            if p_hi <= floor {
+                return Ok(StarPressure::BelowFloor);
+            }
+            let down = (p_hi / divisor).max(floor);
+            divisor *= divisor;
+            down
+        } else if p_hi == f64::INFINITY {
+            let up = (p_lo * divisor).min(f64::MAX);
+            divisor *= divisor;
+            up
+        } else {
+            let mid = p_lo.sqrt() * p_hi.sqrt();
+            if p_hi - p_lo < TOLERANCE * p_lo {
+                return Ok(root(mid, iteration));
+            }
+            mid
+        };
     }
     Err(RiemannError::NoConvergence {
         iterations: MAX_ITERATIONS,
@@ -265,13 +360,18 @@ impl ExactRiemann {
     /// Errors: [`RiemannError::NotAdmissible`] for a state that is neither admissible nor
     /// a vacuum, or for vacuum on both sides (`side = "both"`);
     /// [`RiemannError::InvalidGamma`] unless `gamma` is finite and `> 1`;
-    /// [`RiemannError::NoConvergence`] if Newton's iteration fails (not observed for
-    /// admissible data). Never panics, never returns NaN star values.
+    /// [`RiemannError::NoConvergence`] never for admissible data (the iteration is
+    /// bracketed and capped far above its bound, see [`MAX_ITERATIONS`]). Never panics,
+    /// never returns NaN star values.
     ///
     /// Vacuum cases (Toro sec. 4.6) give [`StarRegion::Vacuum`]; a generated vacuum is
-    /// detected by `2 (c_L + c_R) / (gamma - 1) <= u_R - u_L`, i.e. `f(0) >= 0`. Otherwise
-    /// the star pressure solves eq. 4.5 by Newton (eq. 4.44), `u*` is eq. 4.9 and the star
-    /// densities are those of sec. 4.4.
+    /// detected by `2 (c_L + c_R) / (gamma - 1) <= u_R - u_L`, i.e. `f(0) >= 0`, written
+    /// as `front_l <= front_r`. Otherwise the star pressure solves eq. 4.5 by a
+    /// safeguarded Newton iteration (eq. 4.44, [`star_pressure`]), `u*` is eq. 4.9 and
+    /// the star densities are those of sec. 4.4; when the data are so close to the
+    /// threshold that `p*` is below `f64::MIN_POSITIVE * max(p_L, p_R)`, the answer is
+    /// the vacuum of the fronts as computed (then `front_l` may exceed `front_r` by
+    /// rounding).
     pub fn new(gas: Gas, left: Primitive, right: Primitive) -> Result<Self, RiemannError> {
         let g = gas.gamma;
         if !(g.is_finite() && g > 1.0) {
@@ -300,19 +400,24 @@ impl ExactRiemann {
                 let cr = gas.sound_speed(&right);
                 let front_l = left.u + 2.0 * cl / (g - 1.0);
                 let front_r = right.u - 2.0 * cr / (g - 1.0);
+                let vacuum = StarRegion::Vacuum { front_l, front_r };
                 if front_l <= front_r {
-                    StarRegion::Vacuum { front_l, front_r }
+                    vacuum
                 } else {
-                    let (p, u, _) = star_pressure(g, &left, &right, cl, cr)?;
-                    let (rho_l, wl) = star_density(g, p, &left);
-                    let (rho_r, wr) = star_density(g, p, &right);
-                    StarRegion::Star {
-                        p,
-                        u,
-                        rho_l,
-                        rho_r,
-                        left: wl,
-                        right: wr,
+                    match star_pressure(g, &left, &right, cl, cr)? {
+                        StarPressure::BelowFloor => vacuum,
+                        StarPressure::Root { p, u, .. } => {
+                            let (rho_l, wl) = star_density(g, p, &left);
+                            let (rho_r, wr) = star_density(g, p, &right);
+                            StarRegion::Star {
+                                p,
+                                u,
+                                rho_l,
+                                rho_r,
+                                left: wl,
+                                right: wr,
+                            }
+                        }
                     }
                 }
             }
@@ -1006,8 +1111,11 @@ mod tests {
                 assert!((u - (l.u - fl)).abs() <= 1e-12 * scale);
                 assert!((u - (r.u + fr)).abs() <= 1e-12 * scale);
                 assert!(p > 0.0 && rho_l > 0.0 && rho_r > 0.0);
-                let (.., n) = star_pressure(g, &l, &r, cl, cr).unwrap();
-                max_iter = max_iter.max(n);
+                let Ok(StarPressure::Root { iterations, .. }) = star_pressure(g, &l, &r, cl, cr)
+                else {
+                    panic!("{l:?} {r:?} {g}: no root")
+                };
+                max_iter = max_iter.max(iterations);
                 stars += 1;
             }
             let w = s.sample(0.0);
@@ -1015,7 +1123,155 @@ mod tests {
         }
         assert!(stars > 1000);
         // Newton from Toro's guess: typically 2-5 steps, 12 at worst here (strong shocks
-        // with a poor two-shock guess); 20 leaves margin and is far below the cap of 100.
+        // with a poor two-shock guess); 20 leaves margin and is far below the plain-Newton steps (100).
         assert!(max_iter <= 20, "max Newton steps {max_iter}");
+    }
+
+    /// `∫ rho(x, 1) dx` over `[-half, half]` of the sampled solution at `t = 1`
+    /// (`x = xi`): composite Simpson on each piece between consecutive wave speeds
+    /// (shocks, fan heads and tails, the contact, vacuum fronts), so that every piece
+    /// is smooth; `n` intervals per piece.
+    fn mass(s: &ExactRiemann, half: f64, n: usize) -> f64 {
+        let (hl, tl) = s.left_wave_speeds();
+        let (hr, tr) = s.right_wave_speeds();
+        let mut cuts = vec![-half, half];
+        let mut speeds = vec![hl, tl, hr, tr];
+        if let StarRegion::Star { u, .. } = s.star {
+            speeds.push(u);
+        }
+        cuts.extend(
+            speeds
+                .into_iter()
+                .filter(|x| x.is_finite() && x.abs() < half),
+        );
+        cuts.sort_by(f64::total_cmp);
+        let mut total = 0.0;
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let h = (b - a) / n as f64;
+            if h <= 0.0 {
+                continue;
+            }
+            // The ends are the jumps themselves: sample one ulp inside the piece.
+            let at = |x: f64| s.sample(x).rho;
+            let mut sum = at(a.next_up()) + at(b.next_down());
+            for k in 1..n {
+                sum += if k % 2 == 1 { 4.0 } else { 2.0 } * at(a + k as f64 * h);
+            }
+            total += sum * h / 3.0;
+        }
+        total
+    }
+
+    #[test]
+    fn always_answers_and_is_consistent() {
+        // Random problems over gamma 1.01..3, rho and p 1e-6..1e6 (log-uniform) on each
+        // side, u up to ±50 c of its side; one in two is put at the vacuum threshold
+        // du = 2 (c_L + c_R) / (gamma - 1), exactly as computed, 1-4 ulps either side,
+        // or 1e-15..1e-12 relative either side. Every problem must be solved, with:
+        // * a star region: p* > 0 finite, rho* > 0, and eq. 4.5
+        //   |f_L(p*) + f_R(p*) + du| <= 1e-12 (|f_L| + |f_R| + |du|) (the iteration stops
+        //   at 1e-14 relative change or a residual at rounding; near vacuum the root is
+        //   ill-conditioned but the residual is not), u* = u_L - f_L = u_R + f_R alike;
+        // * a vacuum: f(0) = du - 2 (c_L + c_R) / (gamma - 1) >= -1e-12 (c_L + c_R) /
+        //   (gamma - 1) (at or beyond the threshold, up to rounding of the data);
+        // * the sampled solution finite (rho, p >= 0) everywhere, and in one problem of
+        //   ten its mass at t = 1 equal to the flux balance:
+        //   ∫ rho(x, 1) dx over [-X, X] = X (rho_L + rho_R) + (rho_L u_L - rho_R u_R),
+        //   X beyond every wave, to 1e-6 of the scale X (rho_L + rho_R) + |rho_L u_L| +
+        //   |rho_R u_R| (Simpson with 2048 intervals per smooth piece: its error on a fan
+        //   rho ~ (1 - s)^(2 / (gamma - 1)) is (2 / (gamma - 1) / 2048)^4 / 180 < 1e-7 of
+        //   the fan's mass at gamma = 1.01; the constant pieces are exact).
+        let mut rng = crate::particles::sampling::cell_stream(0x5eed_0010, 0, 0);
+        let mut unit = || rng.unit();
+        let (mut stars, mut vacua, mut below_floor_vacua) = (0, 0, 0);
+        for k in 0..40_000 {
+            let g = 1.01 + 1.99 * unit();
+            let mut side = || {
+                let rho = 10f64.powf(12.0 * unit() - 6.0);
+                let p = 10f64.powf(12.0 * unit() - 6.0);
+                let c = (g * p / rho).sqrt();
+                Primitive::new(rho, 50.0 * c * (2.0 * unit() - 1.0), p)
+            };
+            let l = side();
+            let mut r = side();
+            let gas = Gas::new(g);
+            let (cl, cr) = (gas.sound_speed(&l), gas.sound_speed(&r));
+            let critical = 2.0 * (cl + cr) / (g - 1.0);
+            if k % 2 == 1 {
+                let du = match (k / 2) % 4 {
+                    0 => critical,
+                    1 => {
+                        let ulps = 1 + (4.0 * unit()) as u64;
+                        let bits = critical.to_bits();
+                        f64::from_bits(if unit() < 0.5 {
+                            bits + ulps
+                        } else {
+                            bits - ulps
+                        })
+                    }
+                    _ => {
+                        let rel = 10f64.powf(-15.0 + 3.0 * unit());
+                        critical * (1.0 + if unit() < 0.5 { rel } else { -rel })
+                    }
+                };
+                r.u = l.u + du;
+            }
+            let s = ExactRiemann::new(gas, l, r)
+                .unwrap_or_else(|e| panic!("g = {g:e}, {l:?} | {r:?}: {e}"));
+            let du = r.u - l.u;
+            match s.star {
+                StarRegion::Star {
+                    p, u, rho_l, rho_r, ..
+                } => {
+                    let (fl, _) = pressure_function(g, p, &l, cl);
+                    let (fr, _) = pressure_function(g, p, &r, cr);
+                    let scale = fl.abs() + fr.abs() + du.abs();
+                    let what = format!("g = {g:e}, {l:?} | {r:?}: p* = {p:e}");
+                    assert!(
+                        p.is_finite() && p > 0.0 && rho_l > 0.0 && rho_r > 0.0,
+                        "{what}"
+                    );
+                    assert!((fl + fr + du).abs() <= 1e-12 * scale, "{what}");
+                    assert!((u - (l.u - fl)).abs() <= 1e-12 * scale, "{what}");
+                    assert!((u - (r.u + fr)).abs() <= 1e-12 * scale, "{what}");
+                    stars += 1;
+                }
+                StarRegion::Vacuum { front_l, front_r } => {
+                    assert!(
+                        du - critical >= -1e-12 * critical,
+                        "g = {g:e}, {l:?} | {r:?}"
+                    );
+                    vacua += 1;
+                    below_floor_vacua += usize::from(front_l > front_r);
+                }
+            }
+            let (a, b) = s.wave_speeds();
+            let half = 1.0 + 1.1 * a.abs().max(b.abs());
+            for j in 0..=64 {
+                let w = s.sample(-half + 2.0 * half * (j as f64 + 0.5) / 65.0);
+                assert!(
+                    w.rho.is_finite() && w.u.is_finite() && w.p.is_finite(),
+                    "g = {g:e}, {l:?} | {r:?}: {w:?}"
+                );
+                assert!(
+                    w.rho >= 0.0 && w.p >= 0.0,
+                    "g = {g:e}, {l:?} | {r:?}: {w:?}"
+                );
+            }
+            if k % 10 == 0 {
+                let balance = half * (l.rho + r.rho) + (l.rho * l.u - r.rho * r.u);
+                let scale = half * (l.rho + r.rho) + (l.rho * l.u).abs() + (r.rho * r.u).abs();
+                let m = mass(&s, half, 2048);
+                assert!(
+                    (m - balance).abs() <= 1e-6 * scale,
+                    "g = {g:e}, {l:?} | {r:?}: mass {m:e} vs {balance:e}"
+                );
+            }
+        }
+        // Both outcomes well represented, and the threshold cases include roots below
+        // the floor (answered as a vacuum of zero width).
+        assert!(stars > 5000 && vacua > 5000, "{stars} stars, {vacua} vacua");
+        assert!(below_floor_vacua > 0);
     }
 }
