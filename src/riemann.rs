@@ -212,6 +212,40 @@ fn newton_step(g: f64, p: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -
     (f, p - f / (dfl + dfr), at_rounding)
 }
 
+/// The star pressure `p` accepted with its step count: `u*` from eq. 4.9,
+/// `u* = (u_L + u_R) / 2 + (f_R(p) - f_L(p)) / 2`.
+#[inline(always)]
+fn root(
+    g: f64,
+    p: f64,
+    l: &Primitive,
+    r: &Primitive,
+    cl: f64,
+    cr: f64,
+    iterations: usize,
+) -> StarPressure {
+    let (fl, _) = pressure_function(g, p, l, cl);
+    let (fr, _) = pressure_function(g, p, r, cr);
+    let u = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
+    StarPressure::Root { p, u, iterations }
+}
+
+/// The floor of [`star_pressure`], `f64::MIN_POSITIVE * p_max` with
+/// `p_max = max(p_L, p_R)`: below it `p / p_K` is no longer a normal number.
+/// Subnormal whenever `p_max < 1`, and arithmetic on subnormal numbers is slow
+/// (a microcode assist per operation), so the Newton loop computes it only here,
+/// out of line, for an iterate below [`FLOOR_GUARD`]` * p_max`.
+#[cold]
+#[inline(never)]
+fn floor_of(p_max: f64) -> f64 {
+    f64::MIN_POSITIVE * p_max
+}
+
+/// `FLOOR_GUARD * p_max` is at least the floor `f64::MIN_POSITIVE * p_max` (rounding
+/// is monotone) and a normal number for `p_max >= 2.3e-158`: an iterate above it is
+/// above the floor without the floor being computed.
+const FLOOR_GUARD: f64 = 1e-150;
+
 /// Star pressure and velocity by a safeguarded Newton iteration on `f(p) = 0`
 /// (eq. 4.5, Newton's step eq. 4.44), then `u*` from eq. 4.9. Requires two
 /// admissible states and no generated vacuum by the test of [`ExactRiemann::new`]
@@ -222,26 +256,17 @@ fn newton_step(g: f64, p: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -
 /// longer be a normal number) `f` is never evaluated: a root below it is
 /// [`StarPressure::BelowFloor`].
 ///
-/// 1. Up to [`NEWTON_ONLY`] steps of Newton's iteration from Toro's guess, a step
-///    to `p <= 0` replaced by `p / 100` (Toro's clamp). On concave `f` Newton from
-///    the right lands left of the root and from the left stays left, so this
-///    converges whenever the clamp is not needed too often; this is the fast path,
-///    unchanged (to the bit) from the unguarded solver. A step below `floor` or not
-///    finite goes to 2.
-/// 2. The safeguarded iteration from there: a bracket `p_lo < p* < p_hi`
-///    (`f(p_lo) < 0 < f(p_hi)`, from `[0, inf)`) from the sign of `f` at every
-///    iterate; every other step is Newton's if it stays inside the bracket, and the
-///    others (and a Newton step that leaves the bracket) are:
-///    * while `p_lo = 0`: `max(p_hi / d, floor)` with `d = 100, 1e4, 1e8, ...`,
-///      squared after each use, a search that spans the whole range of `f64` in at
-///      most 10 steps; if `f(floor) >= 0` the answer is [`StarPressure::BelowFloor`];
-///    * while `p_hi = inf`: the mirror search upward from `p_lo`;
-///    * else bisection in `log p`, `sqrt(p_lo p_hi)`.
+/// 1. Up to [`NEWTON_ONLY`] steps of Newton's iteration from Toro's guess (raised
+///    to `floor` if below it), a step to `p <= 0` replaced by `p / 100` (Toro's
+///    clamp). On concave `f` Newton from the right lands left of the root and from
+///    the left stays left, so this converges whenever the clamp is not needed too
+///    often; this is the fast path, unchanged (to the bit) from the unguarded
+///    solver. A step to `p <= floor` or not finite goes to 2 ([`bracketed`]).
+/// 2. The safeguarded iteration from there, see [`bracketed`].
 ///
 /// Stops when the relative change `2 |p_k - p_{k-1}| / (p_k + p_{k-1}) < 1e-14`, or
 /// when `|f(p)|` is at rounding level (`8 eps (|f_L| + |f_R| + |u_R - u_L|)`), which
-/// is the attainable accuracy close to vacuum; both relative to the data. In 2 also
-/// when the bracket is narrower than 1e-14 relative.
+/// is the attainable accuracy close to vacuum; both relative to the data.
 fn star_pressure(
     g: f64,
     l: &Primitive,
@@ -249,36 +274,60 @@ fn star_pressure(
     cl: f64,
     cr: f64,
 ) -> Result<StarPressure, RiemannError> {
-    let newton = |p: f64| newton_step(g, p, l, r, cl, cr);
-    // u* from eq. 4.9 at the accepted p*.
-    let root = |p: f64, iterations: usize| {
-        let (fl, _) = pressure_function(g, p, l, cl);
-        let (fr, _) = pressure_function(g, p, r, cr);
-        let u = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
-        StarPressure::Root { p, u, iterations }
-    };
-    let floor = f64::MIN_POSITIVE * l.p.max(r.p);
-    let mut p = initial_guess(g, l, r, cl, cr).max(floor);
-    // 1. Newton with Toro's clamp.
+    let p_max = l.p.max(r.p);
+    let guard = FLOOR_GUARD * p_max;
+    // `p > floor` for a finite p, the floor computed only next to it.
+    let above_floor = |p: f64| p > guard || p > floor_of(p_max);
+    let mut p = initial_guess(g, l, r, cl, cr);
+    if !above_floor(p) {
+        p = floor_of(p_max);
+    }
     for iteration in 1..=NEWTON_ONLY {
-        let (_, mut p_new, at_rounding) = newton(p);
+        let (_, mut p_new, at_rounding) = newton_step(g, p, l, r, cl, cr);
         if p_new <= 0.0 {
             p_new = 0.01 * p;
         }
-        if !(floor < p_new && p_new < f64::INFINITY) {
-            break;
+        if !(p_new < f64::INFINITY && above_floor(p_new)) {
+            return bracketed(g, l, r, cl, cr, p);
         }
         let change = 2.0 * (p_new - p).abs() / (p_new + p);
         p = p_new;
         if change < TOLERANCE || at_rounding {
-            return Ok(root(p, iteration));
+            return Ok(root(g, p, l, r, cl, cr, iteration));
         }
     }
-    // 2. Safeguarded by a bracket.
+    bracketed(g, l, r, cl, cr, p)
+}
+
+/// Step 2 of [`star_pressure`], from its last iterate `p` (above the floor):
+/// a bracket `p_lo < p* < p_hi` (`f(p_lo) < 0 < f(p_hi)`, from `[0, inf)`) from the
+/// sign of `f` at every iterate; every other step is Newton's if it stays inside the
+/// bracket, and the others (and a Newton step that leaves the bracket) are:
+/// * while `p_lo = 0`: `max(p_hi / d, floor)` with `d = 100, 1e4, 1e8, ...`,
+///   squared after each use, a search that spans the whole range of `f64` in at
+///   most 10 steps; if `f(floor) >= 0` the answer is [`StarPressure::BelowFloor`];
+/// * while `p_hi = inf`: the mirror search upward from `p_lo`;
+/// * else bisection in `log p`, `sqrt(p_lo p_hi)`.
+///
+/// Stops at a relative change below 1e-14 of a Newton step inside the bracket, at
+/// `|f(p)|` at rounding level (as step 1), or when the bracket is narrower than
+/// 1e-14 relative. Out of line and cold: the Godunov flux calls the solver on every
+/// face, and step 1 answers all but problems at the vacuum threshold.
+#[cold]
+#[inline(never)]
+fn bracketed(
+    g: f64,
+    l: &Primitive,
+    r: &Primitive,
+    cl: f64,
+    cr: f64,
+    mut p: f64,
+) -> Result<StarPressure, RiemannError> {
+    let floor = floor_of(l.p.max(r.p));
     let (mut p_lo, mut p_hi) = (0.0, f64::INFINITY);
     let mut divisor = 100.0;
     for iteration in NEWTON_ONLY + 1..=MAX_ITERATIONS {
-        let (f, p_newton, at_rounding) = newton(p);
+        let (f, p_newton, at_rounding) = newton_step(g, p, l, r, cl, cr);
         if f < 0.0 {
             p_lo = p;
         } else {
@@ -286,7 +335,8 @@ fn star_pressure(
         }
         let inside = p_lo.max(floor) < p_newton && p_newton < p_hi;
         if at_rounding || (inside && 2.0 * (p_newton - p).abs() / (p_newton + p) < TOLERANCE) {
-            return Ok(root(if inside { p_newton } else { p }, iteration));
+            let p = if inside { p_newton } else { p };
+            return Ok(root(g, p, l, r, cl, cr, iteration));
         }
         p = if inside && iteration % 2 == 1 {
             p_newton
@@ -304,7 +354,7 @@ fn star_pressure(
         } else {
             let mid = p_lo.sqrt() * p_hi.sqrt();
             if p_hi - p_lo < TOLERANCE * p_lo {
-                return Ok(root(mid, iteration));
+                return Ok(root(g, mid, l, r, cl, cr, iteration));
             }
             mid
         };
