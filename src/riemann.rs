@@ -45,8 +45,8 @@ const TOLERANCE: f64 = 1e-14;
 /// problems of the tests converge in 2-20 steps.
 const NEWTON_ONLY: usize = 100;
 
-/// Hard cap on the steps of [`star_pressure`], never reached: after [`NEWTON_ONLY`]
-/// every other step is a safeguard step; the bracket search (its divisor squared at
+/// Hard cap on the steps of the star-pressure solve ([`star_pressure`], then
+/// [`bracketed`]), never reached: after [`NEWTON_ONLY`] every other step is a safeguard step; the bracket search (its divisor squared at
 /// each use) spans the whole range of `f64` in at most 10 of them, and bisection in
 /// `log p` halves a bracket of at most 2100 binary orders of magnitude to a relative
 /// width of 1e-14 in at most 57, so at most 100 + 2 (10 + 57) + 2 = 236 < 300.
@@ -189,10 +189,20 @@ fn initial_guess(g: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -> f64 
     }
 }
 
-/// What [`star_pressure`] found.
+/// What the Newton phase of the star-pressure solve, [`star_pressure`], found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Newton {
+    /// Converged: `p*`, `u*` (eq. 4.9) and the number of steps taken.
+    Root { p: f64, u: f64, iterations: usize },
+    /// A step left `(floor, inf)`, or [`NEWTON_ONLY`] steps did not converge: the
+    /// last iterate `p` (above the floor), from which [`bracketed`] goes on.
+    HandOver { p: f64 },
+}
+
+/// What the safeguarded phase of the star-pressure solve, [`bracketed`], found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum StarPressure {
-    /// `p*`, `u*` (eq. 4.9) and the number of steps taken.
+    /// `p*`, `u*` (eq. 4.9) and the number of steps taken (both phases).
     Root { p: f64, u: f64, iterations: usize },
     /// `f >= 0` already at the smallest pressure where `f` is evaluated,
     /// `f64::MIN_POSITIVE * max(p_L, p_R)`: the root is below it, a vacuum to
@@ -212,29 +222,21 @@ fn newton_step(g: f64, p: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -
     (f, p - f / (dfl + dfr), at_rounding)
 }
 
-/// The star pressure `p` accepted with its step count: `u*` from eq. 4.9,
+/// The star velocity at the star pressure `p`, eq. 4.9:
 /// `u* = (u_L + u_R) / 2 + (f_R(p) - f_L(p)) / 2`.
 #[inline(always)]
-fn root(
-    g: f64,
-    p: f64,
-    l: &Primitive,
-    r: &Primitive,
-    cl: f64,
-    cr: f64,
-    iterations: usize,
-) -> StarPressure {
+fn star_velocity(g: f64, p: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -> f64 {
     let (fl, _) = pressure_function(g, p, l, cl);
     let (fr, _) = pressure_function(g, p, r, cr);
-    let u = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
-    StarPressure::Root { p, u, iterations }
+    0.5 * (l.u + r.u) + 0.5 * (fr - fl)
 }
 
-/// The floor of [`star_pressure`], `f64::MIN_POSITIVE * p_max` with
+/// The floor of the star-pressure solve, `f64::MIN_POSITIVE * p_max` with
 /// `p_max = max(p_L, p_R)`: below it `p / p_K` is no longer a normal number.
-/// Subnormal whenever `p_max < 1`, and arithmetic on subnormal numbers is slow
-/// (a microcode assist per operation), so the Newton loop computes it only here,
-/// out of line, for an iterate below [`FLOOR_GUARD`]` * p_max`.
+/// It is subnormal whenever `p_max < 1`, and arithmetic that makes or reads a
+/// subnormal number is slow (a microcode assist, not seen in instruction counts),
+/// so [`star_pressure`] computes it only here, out of line, for an iterate at or
+/// below [`FLOOR_GUARD`]` * p_max`.
 #[cold]
 #[inline(never)]
 fn floor_of(p_max: f64) -> f64 {
@@ -246,34 +248,26 @@ fn floor_of(p_max: f64) -> f64 {
 /// above the floor without the floor being computed.
 const FLOOR_GUARD: f64 = 1e-150;
 
-/// Star pressure and velocity by a safeguarded Newton iteration on `f(p) = 0`
-/// (eq. 4.5, Newton's step eq. 4.44), then `u*` from eq. 4.9. Requires two
-/// admissible states and no generated vacuum by the test of [`ExactRiemann::new`]
-/// (`f(0) < 0` up to rounding), in which case `f` is increasing and concave on
-/// `p > 0` with exactly one root (Toro sec. 4.3.1), and any gamma > 1.
+/// The Newton phase of the star-pressure solve of eq. 4.5, `f(p) = 0`, then `u*`
+/// from eq. 4.9. Requires two admissible states and no generated vacuum by the test
+/// of [`ExactRiemann::new`] (`f(0) < 0` up to rounding), in which case `f` is
+/// increasing and concave on `p > 0` with exactly one root (Toro sec. 4.3.1), and
+/// any gamma > 1.
 ///
 /// Below `floor = f64::MIN_POSITIVE * max(p_L, p_R)` (where `p / p_K` would no
-/// longer be a normal number) `f` is never evaluated: a root below it is
-/// [`StarPressure::BelowFloor`].
+/// longer be a normal number) `f` is never evaluated.
 ///
-/// 1. Up to [`NEWTON_ONLY`] steps of Newton's iteration from Toro's guess (raised
-///    to `floor` if below it), a step to `p <= 0` replaced by `p / 100` (Toro's
-///    clamp). On concave `f` Newton from the right lands left of the root and from
-///    the left stays left, so this converges whenever the clamp is not needed too
-///    often; this is the fast path, unchanged (to the bit) from the unguarded
-///    solver. A step to `p <= floor` or not finite goes to 2 ([`bracketed`]).
-/// 2. The safeguarded iteration from there, see [`bracketed`].
-///
+/// Up to [`NEWTON_ONLY`] steps of Newton's iteration (eq. 4.44) from Toro's guess
+/// (raised to `floor` if below it), a step to `p <= 0` replaced by `p / 100`
+/// (Toro's clamp). On concave `f` Newton from the right lands left of the root and
+/// from the left stays left, so this converges whenever the clamp is not needed too
+/// often; this is the fast path, unchanged (to the bit) from the unguarded solver.
 /// Stops when the relative change `2 |p_k - p_{k-1}| / (p_k + p_{k-1}) < 1e-14`, or
 /// when `|f(p)|` is at rounding level (`8 eps (|f_L| + |f_R| + |u_R - u_L|)`), which
-/// is the attainable accuracy close to vacuum; both relative to the data.
-fn star_pressure(
-    g: f64,
-    l: &Primitive,
-    r: &Primitive,
-    cl: f64,
-    cr: f64,
-) -> Result<StarPressure, RiemannError> {
+/// is the attainable accuracy close to vacuum; both relative to the data. A step to
+/// `p <= floor` or not finite, or no convergence in [`NEWTON_ONLY`] steps, hands
+/// over to the safeguarded phase ([`Newton::HandOver`], [`bracketed`]).
+fn star_pressure(g: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -> Newton {
     let p_max = l.p.max(r.p);
     let guard = FLOOR_GUARD * p_max;
     // `p > floor` for a finite p, the floor computed only next to it.
@@ -288,33 +282,39 @@ fn star_pressure(
             p_new = 0.01 * p;
         }
         if !(p_new < f64::INFINITY && above_floor(p_new)) {
-            return bracketed(g, l, r, cl, cr, p);
+            return Newton::HandOver { p };
         }
         let change = 2.0 * (p_new - p).abs() / (p_new + p);
         p = p_new;
-        if change < TOLERANCE || at_rounding {
-            return Ok(root(g, p, l, r, cl, cr, iteration));
+        // `at_rounding` first: it ends most solves of a flux (equal or nearly equal
+        // face states, where the first guess is the root), before `change` is needed.
+        if at_rounding || change < TOLERANCE {
+            let u = star_velocity(g, p, l, r, cl, cr);
+            return Newton::Root {
+                p,
+                u,
+                iterations: iteration,
+            };
         }
     }
-    bracketed(g, l, r, cl, cr, p)
+    Newton::HandOver { p }
 }
 
-/// Step 2 of [`star_pressure`], from its last iterate `p` (above the floor):
-/// a bracket `p_lo < p* < p_hi` (`f(p_lo) < 0 < f(p_hi)`, from `[0, inf)`) from the
-/// sign of `f` at every iterate; every other step is Newton's if it stays inside the
-/// bracket, and the others (and a Newton step that leaves the bracket) are:
+/// The safeguarded phase of the star-pressure solve, from the last iterate `p`
+/// (above the floor) of [`star_pressure`]: a bracket `p_lo < p* < p_hi`
+/// (`f(p_lo) < 0 < f(p_hi)`, from `[0, inf)`) from the sign of `f` at every iterate;
+/// every other step is Newton's (eq. 4.44) if it stays inside the bracket, and the
+/// others (and a Newton step that leaves the bracket) are:
 /// * while `p_lo = 0`: `max(p_hi / d, floor)` with `d = 100, 1e4, 1e8, ...`,
 ///   squared after each use, a search that spans the whole range of `f64` in at
 ///   most 10 steps; if `f(floor) >= 0` the answer is [`StarPressure::BelowFloor`];
 /// * while `p_hi = inf`: the mirror search upward from `p_lo`;
 /// * else bisection in `log p`, `sqrt(p_lo p_hi)`.
 ///
-/// Stops at a relative change below 1e-14 of a Newton step inside the bracket, at
-/// `|f(p)|` at rounding level (as step 1), or when the bracket is narrower than
-/// 1e-14 relative. Out of line and cold: the Godunov flux calls the solver on every
-/// face, and step 1 answers all but problems at the vacuum threshold.
-#[cold]
-#[inline(never)]
+/// Stops as the Newton phase does (a relative change below 1e-14 of a Newton step
+/// inside the bracket, or `|f(p)|` at rounding level), or when the bracket is
+/// narrower than 1e-14 relative; then `u*` from eq. 4.9. Only problems at the vacuum
+/// threshold come here.
 fn bracketed(
     g: f64,
     l: &Primitive,
@@ -323,6 +323,11 @@ fn bracketed(
     cr: f64,
     mut p: f64,
 ) -> Result<StarPressure, RiemannError> {
+    let root = |p: f64, iterations: usize| StarPressure::Root {
+        p,
+        u: star_velocity(g, p, l, r, cl, cr),
+        iterations,
+    };
     let floor = floor_of(l.p.max(r.p));
     let (mut p_lo, mut p_hi) = (0.0, f64::INFINITY);
     let mut divisor = 100.0;
@@ -335,8 +340,7 @@ fn bracketed(
         }
         let inside = p_lo.max(floor) < p_newton && p_newton < p_hi;
         if at_rounding || (inside && 2.0 * (p_newton - p).abs() / (p_newton + p) < TOLERANCE) {
-            let p = if inside { p_newton } else { p };
-            return Ok(root(g, p, l, r, cl, cr, iteration));
+            return Ok(root(if inside { p_newton } else { p }, iteration));
         }
         p = if inside && iteration % 2 == 1 {
             p_newton
@@ -354,7 +358,7 @@ fn bracketed(
         } else {
             let mid = p_lo.sqrt() * p_hi.sqrt();
             if p_hi - p_lo < TOLERANCE * p_lo {
-                return Ok(root(g, mid, l, r, cl, cr, iteration));
+                return Ok(root(mid, iteration));
             }
             mid
         };
@@ -363,6 +367,30 @@ fn bracketed(
         iterations: MAX_ITERATIONS,
         p,
     })
+}
+
+/// The fronts of the fluids next to a generated vacuum (Toro sec. 4.6):
+/// `front_l = u_L + 2 c_L / (gamma - 1)`, `front_r = u_R - 2 c_R / (gamma - 1)`;
+/// a vacuum is generated when `front_l <= front_r`.
+#[inline(always)]
+fn vacuum_fronts(g: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64) -> (f64, f64) {
+    (l.u + 2.0 * cl / (g - 1.0), r.u - 2.0 * cr / (g - 1.0))
+}
+
+/// The star region at `p*` and `u*`: the densities and wave types of sec. 4.4
+/// ([`star_density`]).
+#[inline(always)]
+fn star_region(g: f64, p: f64, u: f64, l: &Primitive, r: &Primitive) -> StarRegion {
+    let (rho_l, left) = star_density(g, p, l);
+    let (rho_r, right) = star_density(g, p, r);
+    StarRegion::Star {
+        p,
+        u,
+        rho_l,
+        rho_r,
+        left,
+        right,
+    }
 }
 
 /// Density behind a shock (`p* > p_K`) or at the tail of a rarefaction (`p* <= p_K`)
@@ -417,7 +445,7 @@ impl ExactRiemann {
     /// Vacuum cases (Toro sec. 4.6) give [`StarRegion::Vacuum`]; a generated vacuum is
     /// detected by `2 (c_L + c_R) / (gamma - 1) <= u_R - u_L`, i.e. `f(0) >= 0`, written
     /// as `front_l <= front_r`. Otherwise the star pressure solves eq. 4.5 by a
-    /// safeguarded Newton iteration (eq. 4.44, [`star_pressure`]), `u*` is eq. 4.9 and
+    /// safeguarded Newton iteration (eq. 4.44; [`star_pressure`], then [`bracketed`]), `u*` is eq. 4.9 and
     /// the star densities are those of sec. 4.4; when the data are so close to the
     /// threshold that `p*` is below `f64::MIN_POSITIVE * max(p_L, p_R)`, the answer is
     /// the vacuum of the fronts as computed (then `front_l` may exceed `front_r` by
@@ -448,28 +476,48 @@ impl ExactRiemann {
             (Kind::Fluid, Kind::Fluid) => {
                 let cl = gas.sound_speed(&left);
                 let cr = gas.sound_speed(&right);
-                let front_l = left.u + 2.0 * cl / (g - 1.0);
-                let front_r = right.u - 2.0 * cr / (g - 1.0);
-                let vacuum = StarRegion::Vacuum { front_l, front_r };
+                let (front_l, front_r) = vacuum_fronts(g, &left, &right, cl, cr);
                 if front_l <= front_r {
-                    vacuum
+                    StarRegion::Vacuum { front_l, front_r }
                 } else {
-                    match star_pressure(g, &left, &right, cl, cr)? {
-                        StarPressure::BelowFloor => vacuum,
-                        StarPressure::Root { p, u, .. } => {
-                            let (rho_l, wl) = star_density(g, p, &left);
-                            let (rho_r, wr) = star_density(g, p, &right);
-                            StarRegion::Star {
-                                p,
-                                u,
-                                rho_l,
-                                rho_r,
-                                left: wl,
-                                right: wr,
-                            }
+                    match star_pressure(g, &left, &right, cl, cr) {
+                        Newton::Root { p, u, .. } => star_region(g, p, u, &left, &right),
+                        Newton::HandOver { p } => {
+                            return Self::after_hand_over(gas, left, right, p)
                         }
                     }
                 }
+            }
+        };
+        Ok(Self {
+            gas,
+            left,
+            right,
+            star,
+        })
+    }
+
+    /// The solution for two fluid states whose Newton phase handed over at `p`
+    /// ([`Newton::HandOver`]): [`bracketed`] from there, and a root below the floor
+    /// answered as the vacuum of the fronts ([`vacuum_fronts`]; then `front_l` exceeds
+    /// `front_r` by rounding). Out of line and cold, so that the Godunov flux, which
+    /// solves on every face, carries none of it; the sound speeds are recomputed here
+    /// (the same operations, the same bits as in [`Self::new`]).
+    #[cold]
+    #[inline(never)]
+    fn after_hand_over(
+        gas: Gas,
+        left: Primitive,
+        right: Primitive,
+        p: f64,
+    ) -> Result<Self, RiemannError> {
+        let g = gas.gamma;
+        let (cl, cr) = (gas.sound_speed(&left), gas.sound_speed(&right));
+        let star = match bracketed(g, &left, &right, cl, cr, p)? {
+            StarPressure::Root { p, u, .. } => star_region(g, p, u, &left, &right),
+            StarPressure::BelowFloor => {
+                let (front_l, front_r) = vacuum_fronts(g, &left, &right, cl, cr);
+                StarRegion::Vacuum { front_l, front_r }
             }
         };
         Ok(Self {
@@ -1161,9 +1209,8 @@ mod tests {
                 assert!((u - (l.u - fl)).abs() <= 1e-12 * scale);
                 assert!((u - (r.u + fr)).abs() <= 1e-12 * scale);
                 assert!(p > 0.0 && rho_l > 0.0 && rho_r > 0.0);
-                let Ok(StarPressure::Root { iterations, .. }) = star_pressure(g, &l, &r, cl, cr)
-                else {
-                    panic!("{l:?} {r:?} {g}: no root")
+                let Newton::Root { iterations, .. } = star_pressure(g, &l, &r, cl, cr) else {
+                    panic!("{l:?} {r:?} {g}: Newton handed over")
                 };
                 max_iter = max_iter.max(iterations);
                 stars += 1;
