@@ -46,10 +46,11 @@ const TOLERANCE: f64 = 1e-14;
 const NEWTON_ONLY: usize = 100;
 
 /// Hard cap on the steps of the star-pressure solve ([`star_pressure`], then
-/// [`bracketed`]), never reached: after [`NEWTON_ONLY`] every other step is a safeguard step; the bracket search (its divisor squared at
-/// each use) spans the whole range of `f64` in at most 10 of them, and bisection in
-/// `log p` halves a bracket of at most 2100 binary orders of magnitude to a relative
-/// width of 1e-14 in at most 57, so at most 100 + 2 (10 + 57) + 2 = 236 < 300.
+/// [`bracketed`]), never reached: after [`NEWTON_ONLY`] every other step is a
+/// safeguard step; the bracket search (its divisor squared at each use) spans the
+/// whole range of `f64` in at most 10 of them, and bisection in `log p` halves a
+/// bracket of at most 2100 binary orders of magnitude to a relative width of 1e-14
+/// in at most 57, so at most 100 + 2 (10 + 57) + 2 = 236 < 300.
 const MAX_ITERATIONS: usize = 300;
 
 /// Which wave the left/right family is.
@@ -234,9 +235,10 @@ fn star_velocity(g: f64, p: f64, l: &Primitive, r: &Primitive, cl: f64, cr: f64)
 /// The floor of the star-pressure solve, `f64::MIN_POSITIVE * p_max` with
 /// `p_max = max(p_L, p_R)`: below it `p / p_K` is no longer a normal number.
 /// It is subnormal whenever `p_max < 1`, and arithmetic that makes or reads a
-/// subnormal number is slow (a microcode assist, not seen in instruction counts),
-/// so [`star_pressure`] computes it only here, out of line, for an iterate at or
-/// below [`FLOOR_GUARD`]` * p_max`.
+/// subnormal number is slow (microcode assists, not seen in instruction counts:
+/// computed on every solve it made the Godunov flux 12% slower), so
+/// [`star_pressure`] computes it only here, out of line, for an iterate at or below
+/// [`FLOOR_GUARD`]` * p_max`.
 #[cold]
 #[inline(never)]
 fn floor_of(p_max: f64) -> f64 {
@@ -445,11 +447,11 @@ impl ExactRiemann {
     /// Vacuum cases (Toro sec. 4.6) give [`StarRegion::Vacuum`]; a generated vacuum is
     /// detected by `2 (c_L + c_R) / (gamma - 1) <= u_R - u_L`, i.e. `f(0) >= 0`, written
     /// as `front_l <= front_r`. Otherwise the star pressure solves eq. 4.5 by a
-    /// safeguarded Newton iteration (eq. 4.44; [`star_pressure`], then [`bracketed`]), `u*` is eq. 4.9 and
-    /// the star densities are those of sec. 4.4; when the data are so close to the
-    /// threshold that `p*` is below `f64::MIN_POSITIVE * max(p_L, p_R)`, the answer is
-    /// the vacuum of the fronts as computed (then `front_l` may exceed `front_r` by
-    /// rounding).
+    /// safeguarded Newton iteration (eq. 4.44; [`star_pressure`], then [`bracketed`]),
+    /// `u*` is eq. 4.9 and the star densities are those of sec. 4.4; when the data are
+    /// so close to the threshold that `p*` is below `f64::MIN_POSITIVE * max(p_L, p_R)`,
+    /// the answer is the vacuum of the fronts as computed (then `front_l` may exceed
+    /// `front_r` by rounding).
     pub fn new(gas: Gas, left: Primitive, right: Primitive) -> Result<Self, RiemannError> {
         let g = gas.gamma;
         if !(g.is_finite() && g > 1.0) {
