@@ -81,7 +81,7 @@ pub fn round_off_floor(rho: f64, kinetic: f64, e_total: f64) -> Option<f64> {
     let eps = f64::EPSILON;
     let unresolved = internal >= -16.0 * eps * e_total && internal <= 0.0;
     let finite = rho.is_finite() && kinetic.is_finite() && e_total.is_finite();
-    (finite && rho > 0.0 && e_total > 0.0 && unresolved).then(|| kinetic + 64.0 * eps * e_total)
+    (finite && rho > 0.0 && e_total > 0.0 && unresolved).then_some(kinetic + 64.0 * eps * e_total)
 }
 
 /// Correct `stage` until every cell is admissible (module doc), or `None` if
