@@ -282,10 +282,13 @@ pub fn run<St: Stepper, B>(
             // The second stage is a forward-Euler step from U1 with the dt
             // chosen on U^n's speeds: if it failed past the one-cell limit
             // of U1's speeds, the step is taken again on U1's speeds.
+            if admissible(second.speed) {
+                break second;
+            }
             let retry = stepper.time_step(params.cfl, first.speed);
             let limit = stepper.time_step(FV_CFL_LIMIT, first.speed);
             retries += 1;
-            if admissible(second.speed) || dt <= limit || retry >= dt || retries > MAX_RETRIES {
+            if dt <= limit || retry >= dt || retries > MAX_RETRIES {
                 break second;
             }
             fallbacks += second.fallbacks;

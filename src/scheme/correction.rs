@@ -6,7 +6,7 @@
 //! can leave a cell with `rho <= 0` or `p <= 0` (near vacuum, strong
 //! rarefactions) even though every face value is admissible. After such a
 //! stage, the faces of each bad cell get the first-order flux of the same
-//! method (both neighbours at zero slope, [`FaceKernel::cell_first_order`]),
+//! method (both neighbours at zero slope, [`crate::scheme::FaceKernel::cell_first_order`]),
 //! the cells next to them are recomputed, and this repeats until every cell
 //! is admissible: the first-order flux correction of Lemaster & Stone
 //! (ApJ 691, 2009, sec. 2; Athena++'s `fofc`), iterated to a fixed point
@@ -17,21 +17,25 @@
 //! 2D with both directions), which is admissible under the first-order
 //! scheme's own CFL condition for a positivity-preserving first-order flux
 //! (the kinetic splittings: Perthame, SIAM J. Numer. Anal. 29, 1992; the exact
-//! Godunov flux and HLLC with Einfeldt's speeds: Einfeldt et al., J. Comput.
-//! Phys. 92, 1991, and Batten et al., SIAM J. Sci. Comput. 18, 1997). Every
+//! Godunov flux: Einfeldt et al., J. Comput. Phys. 92, 1991; HLLC is proved
+//! positive with Einfeldt's wave speeds, Batten et al., SIAM J. Sci. Comput.
+//! 18, 1997, while ours takes Davis's, so for it this rests on the random
+//! problems of `tests/robustness.rs` only). Every
 //! pass corrects at least one more face or stops, so the loop ends; if a
 //! cell with every face corrected is still bad, the first-order step itself
 //! failed and the stage is reported non-physical as before. Limits: the
 //! guarantee is that of the first-order scheme at the stage's time step
-//! (the second SSP-RK2 stage uses the step chosen from `U^n`); conservation
+//! (the second SSP-RK2 stage uses the step chosen from `U^n`; the time loop
+//! retakes a step whose second stage fails past `U1`'s one-cell limit); conservation
 //! is kept because each face has one flux, periodic twins included (a face
 //! and its periodic copy are corrected together).
 //!
-//! The round-off floor: where a cell that takes the first-order update is
-//! still bad, it is because its internal energy `E - m^2/(2 rho)` is below the
-//! round-off of its total energy (cold gas at Mach numbers of 10^7 and more
-//! next to vacuum, where `p / E` is of the order of the machine epsilon): a
-//! computed `E - m u / 2` in `[-16 eps E, 0]`, `eps` = [`f64::EPSILON`]. No
+//! The round-off floor: on the random problems of `tests/robustness.rs`,
+//! every cell that was still bad after taking the first-order update had an
+//! internal energy `E - m^2/(2 rho)` below the round-off of its total energy
+//! (cold gas at Mach numbers of 10^7 and more next to vacuum, `p / E` between
+//! -4e-16 and 0). The floor takes exactly such cells: a computed
+//! `E - m u / 2` in `[-16 eps E, 0]`, `eps` = [`f64::EPSILON`]. No
 //! scheme in double precision resolves that internal energy; it is set to
 //! `64 eps E` (energy added: at most `80 eps E` of that cell; counted in
 //! [`Correction::floored_cells`]). Anything below `-16 eps E`, or a density

@@ -7,8 +7,11 @@
 //! method of Shu & Osher (J. Comput. Phys. 77, 1988, eq. 2.15). We chose it over
 //! MUSCL–Hancock because it uses the flux as a black box (the kinetic `F+`/`F-`
 //! unchanged, no primitive-variable predictor), and because as a convex
-//! combination of forward-Euler steps it keeps their positivity and TVD property
-//! under the same CFL number.
+//! combination of forward-Euler steps it keeps whatever property those steps
+//! have under the same CFL number. The MUSCL forward-Euler step by itself is
+//! not positive (primitive face values do not average to the cell state); a
+//! stage with a bad cell is mended by the first-order flux correction
+//! ([`correction`]).
 //!
 //! The kernel walks the lane in blocks of [`BLOCK`] cells: primitives of the
 //! block and two neighbours each side into stack buffers, then the per-cell data

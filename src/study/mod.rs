@@ -74,7 +74,8 @@ impl Method {
     /// average to the cell state, with SSP-RK2 keeping the forward-Euler
     /// limit. Our MUSCL on primitive variables is not such a reconstruction,
     /// so at second order this is the reference line of the map, not a
-    /// guarantee (README, "Second order does not keep positivity").
+    /// guarantee (what keeps second order admissible is the first-order flux
+    /// correction, [`crate::scheme::correction`], at first order's limit).
     pub fn theoretical_cfl(&self) -> f64 {
         match self.order {
             Order::First => 1.0,

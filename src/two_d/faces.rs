@@ -717,7 +717,7 @@ impl<K: FaceKernel<f64>> PlaneStage<'_, K> {
         }
     }
 
-    /// The flux through the face between stored cells `lower` and the next
+    /// The flux through the face between stored cell `(is, js)` and the next
     /// one along x (`along_x`) or y, first order or as the stage has it.
     fn flux(&self, (is, js): (usize, usize), along_x: bool, first_order: bool) -> FaceFlux<f64> {
         let step = |d: isize| match along_x {

@@ -24,10 +24,11 @@
 //!
 //! Second order (MUSCL per direction + SSP-RK2, [`super::faces`]) takes the
 //! same time step, as 1D does: SSP-RK2 has SSP coefficient 1, each stage is a
-//! forward-Euler step under the same condition. No positivity bound is claimed
-//! for the MUSCL stages beyond this; a face value that is not admissible falls
-//! back to zero slope (counted in [`RunResult::fallbacks`]), and a bad cell
-//! after any stage stops the run cleanly.
+//! forward-Euler step under the same condition. A face value that is not
+//! admissible falls back to zero slope (counted in [`RunResult::fallbacks`]);
+//! a stage that leaves a bad cell is mended by the first-order flux correction
+//! ([`crate::scheme::correction`], counted in [`RunResult::corrected_faces`]),
+//! and one that first order cannot mend stops the run cleanly.
 //!
 //! Which update runs (one `match` per run, monomorphized over flux x order x
 //! limiter): first-order kinetic splittings use the band kernel of
