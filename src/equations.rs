@@ -176,6 +176,12 @@ impl<T: Tangent> FaceFlux<T> {
         }
     }
 
+    /// Every component times `s`.
+    #[inline(always)]
+    pub fn scaled(self, s: f64) -> Self {
+        self.zip(self, |x, _| x * s)
+    }
+
     /// `f` applied to each pair of components.
     #[inline(always)]
     pub fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64 + Copy) -> Self {

@@ -338,10 +338,11 @@ pub fn run<St: Stepper, B>(
         .map_or((0.0f64, 0usize), |at| (at.t, at.steps));
     stepper.fill(t, &mut old);
     let mut new = old.clone();
-    // The first stage of SSP-RK2; not allocated at first order.
-    let mut stage = match params.order {
-        Order::First => None,
-        Order::Second => Some(old.clone()),
+    // The first stage of SSP-RK2; not allocated at first order nor for a
+    // one-stage second order.
+    let mut stage = match (params.order, params.flux.one_stage()) {
+        (Order::Second, false) => Some(old.clone()),
+        _ => None,
     };
     let (mut fallbacks, mut corrected_faces, mut floored_cells) = (0u64, 0u64, 0u64);
     let mut retaken_steps = 0u64;

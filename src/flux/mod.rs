@@ -23,6 +23,7 @@
 //! so that `F-(U) = -R F+(R U)` (R flips the velocity) holds bit for bit, and
 //! mirror-image problems give mirror-image solutions to round-off.
 
+pub mod gks;
 pub mod godunov;
 pub mod hllc;
 pub mod kaniel;
@@ -30,6 +31,7 @@ pub mod maxwell;
 pub mod sanders_prendergast;
 pub mod sanders_prendergast_stable;
 
+pub use gks::Gks;
 pub use godunov::Godunov;
 pub use hllc::Hllc;
 pub use kaniel::Kaniel;
@@ -39,6 +41,7 @@ pub use sanders_prendergast_stable::SandersPrendergastStable;
 
 use crate::equations::{FaceFlux, FaceState, Tangent};
 use crate::gas::{Conserved, Gas, Primitive};
+use crate::scheme::Step;
 
 /// The four moments `M0..M3` of one half of a velocity density.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -200,6 +203,36 @@ pub trait InterfaceFlux: Copy + Send + Sync + 'static {
     fn flux<T: Tangent>(&self, left: &FaceState<T>, right: &FaceState<T>, dt: f64) -> FaceFlux<T>;
 }
 
+/// A gas-kinetic flux: the face's distribution evolved by the BGK equation
+/// over the step. Its second order takes the cells' slopes and evolves them
+/// in time itself, so it runs in one stage (forward Euler, no SSP-RK2); its
+/// collisionless limit is a kinetic splitting, the positivity-preserving flux
+/// the first-order correction ([`crate::scheme::correction`]) falls back to.
+pub trait GasKinetic: InterfaceFlux {
+    /// The flux through the face from each side's centre state and face
+    /// value over `step`.
+    fn flux_second_order<T: Tangent>(
+        &self,
+        left: &Side<T>,
+        right: &Side<T>,
+        step: Step,
+    ) -> FaceFlux<T>;
+    /// The collisionless limit (`tau -> infinity`) between two cell states.
+    fn flux_collisionless<T: Tangent>(
+        &self,
+        left: &FaceState<T>,
+        right: &FaceState<T>,
+    ) -> FaceFlux<T>;
+}
+
+/// One side of a face at second order: the cell's centre state and its
+/// reconstructed value at this face.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Side<T> {
+    pub centre: FaceState<T>,
+    pub face: FaceState<T>,
+}
+
 /// The 1D flux of an interface flux between two primitive states.
 pub fn flux_1d<F: InterfaceFlux>(flux: &F, left: &Primitive, right: &Primitive) -> Conserved {
     let state = |w: &Primitive| FaceState::new(w.rho, w.u, (), w.p);
@@ -226,6 +259,13 @@ pub trait FluxVisitor {
     type Output;
     fn splitting<S: Splitting>(self) -> Self::Output;
     fn interface<F: InterfaceFlux>(self) -> Self::Output;
+    /// A gas-kinetic flux: by default as any interface flux.
+    fn gas_kinetic<G: GasKinetic>(self) -> Self::Output
+    where
+        Self: Sized,
+    {
+        self.interface::<G>()
+    }
 }
 
 /// The flux table: each flux once, with its type. Everything that lists or
@@ -238,6 +278,7 @@ macro_rules! flux_table {
     (
         splittings { $($s_variant:ident => $s_type:ty),* $(,)? }
         interface { $($i_variant:ident => $i_type:ty),* $(,)? }
+        gas_kinetic { $($g_variant:ident => $g_type:ty),* $(,)? }
         variants { $($v_variant:ident => $v_type:ty),* $(,)? }
     ) => {
         /// The interface fluxes a user can choose: the kinetic splittings and the
@@ -246,21 +287,24 @@ macro_rules! flux_table {
         pub enum FluxName {
             $($s_variant,)*
             $($i_variant,)*
+            $($g_variant,)*
             $($v_variant,)*
         }
 
         impl FluxName {
             /// Every flux of `all`, splittings first, in table order.
-            pub const ALL: &'static [FluxName] = &[$(FluxName::$s_variant,)* $(FluxName::$i_variant,)*];
+            pub const ALL: &'static [FluxName] =
+                &[$(FluxName::$s_variant,)* $(FluxName::$i_variant,)* $(FluxName::$g_variant,)*];
             /// [`Self::ALL`] and the variants: every flux a name selects.
             pub const EVERY: &'static [FluxName] =
-                &[$(FluxName::$s_variant,)* $(FluxName::$i_variant,)* $(FluxName::$v_variant,)*];
+                &[$(FluxName::$s_variant,)* $(FluxName::$i_variant,)* $(FluxName::$g_variant,)* $(FluxName::$v_variant,)*];
 
             /// The name used on the command line, in TOML, file names and legends.
             pub fn as_str(self) -> &'static str {
                 match self {
                     $(FluxName::$s_variant => <$s_type as Splitting>::NAME,)*
                     $(FluxName::$i_variant => <$i_type as InterfaceFlux>::NAME,)*
+                    $(FluxName::$g_variant => <$g_type as InterfaceFlux>::NAME,)*
                     $(FluxName::$v_variant => <$v_type as Splitting>::NAME,)*
                 }
             }
@@ -270,6 +314,7 @@ macro_rules! flux_table {
                 match self {
                     $(FluxName::$s_variant => <$s_type as Splitting>::ALIASES,)*
                     $(FluxName::$i_variant => <$i_type as InterfaceFlux>::ALIASES,)*
+                    $(FluxName::$g_variant => <$g_type as InterfaceFlux>::ALIASES,)*
                     $(FluxName::$v_variant => <$v_type as Splitting>::ALIASES,)*
                 }
             }
@@ -280,6 +325,7 @@ macro_rules! flux_table {
                 match self {
                     $(FluxName::$s_variant => true,)*
                     $(FluxName::$i_variant => false,)*
+                    $(FluxName::$g_variant => false,)*
                     $(FluxName::$v_variant => true,)*
                 }
             }
@@ -291,7 +337,19 @@ macro_rules! flux_table {
                 match self {
                     $(FluxName::$s_variant => <$s_type as Splitting>::XI_MAX,)*
                     $(FluxName::$i_variant => <$i_type as InterfaceFlux>::speed_coefficient(gas),)*
+                    $(FluxName::$g_variant => <$g_type as InterfaceFlux>::speed_coefficient(gas),)*
                     $(FluxName::$v_variant => <$v_type as Splitting>::XI_MAX,)*
+                }
+            }
+
+            /// Whether the flux's second order takes one stage (the gas-kinetic
+            /// fluxes, [`GasKinetic`]; MUSCL + SSP-RK2 otherwise).
+            pub fn one_stage(self) -> bool {
+                match self {
+                    $(FluxName::$s_variant => false,)*
+                    $(FluxName::$i_variant => false,)*
+                    $(FluxName::$g_variant => true,)*
+                    $(FluxName::$v_variant => false,)*
                 }
             }
 
@@ -300,6 +358,7 @@ macro_rules! flux_table {
                 match self {
                     $(FluxName::$s_variant => v.splitting::<$s_type>(),)*
                     $(FluxName::$i_variant => v.interface::<$i_type>(),)*
+                    $(FluxName::$g_variant => v.gas_kinetic::<$g_type>(),)*
                     $(FluxName::$v_variant => v.splitting::<$v_type>(),)*
                 }
             }
@@ -316,6 +375,9 @@ flux_table! {
     interface {
         Godunov => Godunov,
         Hllc => Hllc,
+    }
+    gas_kinetic {
+        Gks => Gks,
     }
     variants {
         SandersPrendergastStable => SandersPrendergastStable,

@@ -24,8 +24,11 @@
 use std::marker::PhantomData;
 
 use super::limiter::Limiter;
+use super::Step;
 use crate::equations::{FaceFlux, FaceState, Tangent};
-use crate::flux::{split_flux, InterfaceFlux, SplitConstants, SplitFlux, Splitting};
+use crate::flux::{
+    split_flux, GasKinetic, InterfaceFlux, Side, SplitConstants, SplitFlux, Splitting,
+};
 use crate::gas::Gas;
 
 /// A cell and its two neighbours along one direction.
@@ -46,8 +49,8 @@ pub trait FaceKernel<T: Tangent>: Sync {
     /// is corrected to first order uses ([`crate::scheme::correction`]).
     fn cell_first_order(&self, s: &Stencil<T>) -> Self::Data;
     /// The flux through the face between `left` and `right`, for a step (or
-    /// stage) of length `dt`.
-    fn face(&self, left: &Self::Data, right: &Self::Data, dt: f64) -> FaceFlux<T>;
+    /// stage) `step` (its length, and its ratio to the cell width across the face).
+    fn face(&self, left: &Self::Data, right: &Self::Data, step: Step) -> FaceFlux<T>;
 }
 
 /// First-order kinetic splitting `S`: `F+` and `F-` of the cell state.
@@ -81,7 +84,7 @@ impl<S: Splitting, T: Tangent> FaceKernel<T> for SplitKernel<S> {
     }
 
     #[inline(always)]
-    fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _dt: f64) -> FaceFlux<T> {
+    fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _step: Step) -> FaceFlux<T> {
         left.plus + right.minus
     }
 }
@@ -111,8 +114,8 @@ impl<F: InterfaceFlux, T: Tangent> FaceKernel<T> for StateKernel<F> {
     }
 
     #[inline(always)]
-    fn face(&self, left: &FaceState<T>, right: &FaceState<T>, dt: f64) -> FaceFlux<T> {
-        self.flux.flux(left, right, dt)
+    fn face(&self, left: &FaceState<T>, right: &FaceState<T>, step: Step) -> FaceFlux<T> {
+        self.flux.flux(left, right, step.dt)
     }
 }
 
@@ -214,7 +217,7 @@ impl<S: Splitting, L: Limiter, T: Tangent> FaceKernel<T> for MusclSplitKernel<S,
     }
 
     #[inline(always)]
-    fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _dt: f64) -> FaceFlux<T> {
+    fn face(&self, left: &SplitFlux<T>, right: &SplitFlux<T>, _step: Step) -> FaceFlux<T> {
         left.plus + right.minus
     }
 }
@@ -253,7 +256,92 @@ impl<F: InterfaceFlux, L: Limiter, T: Tangent> FaceKernel<T> for MusclStateKerne
     }
 
     #[inline(always)]
-    fn face(&self, left: &FaceStates<T>, right: &FaceStates<T>, dt: f64) -> FaceFlux<T> {
-        self.flux.flux(&left.at_right, &right.at_left, dt)
+    fn face(&self, left: &FaceStates<T>, right: &FaceStates<T>, step: Step) -> FaceFlux<T> {
+        self.flux.flux(&left.at_right, &right.at_left, step.dt)
+    }
+}
+
+/// The face values and the centre of a cell for a gas-kinetic flux
+/// ([`GasKineticKernel`]): `slopes` when its face values are reconstructed
+/// (second order, no fallback), `safe` when the first-order correction asks
+/// for the positivity-preserving flux.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CellSides<T> {
+    pub faces: FaceStates<T>,
+    pub centre: FaceState<T>,
+    pub slopes: bool,
+    pub safe: bool,
+}
+
+/// A gas-kinetic flux `G` ([`GasKinetic`]) at first order (`SECOND = false`:
+/// the flux between the cell states) or at second order in one stage (the
+/// MUSCL face values limited by `L` and the centre states, evolved over the
+/// step by [`GasKinetic::flux_second_order`]; the first-order flux at a face
+/// of a cell that fell back). Faces of the first-order correction take the
+/// collisionless limit ([`GasKinetic::flux_collisionless`]).
+pub struct GasKineticKernel<G, L, const SECOND: bool> {
+    flux: G,
+    _limiter: PhantomData<L>,
+}
+
+impl<G: GasKinetic, L: Limiter, const SECOND: bool> GasKineticKernel<G, L, SECOND> {
+    pub fn new(gas: Gas) -> Self {
+        Self {
+            flux: G::new(gas),
+            _limiter: PhantomData,
+        }
+    }
+}
+
+impl<G: GasKinetic, L: Limiter, T: Tangent, const SECOND: bool> FaceKernel<T>
+    for GasKineticKernel<G, L, SECOND>
+{
+    type Data = CellSides<T>;
+
+    #[inline(always)]
+    fn cell(&self, s: &Stencil<T>) -> (CellSides<T>, bool) {
+        let (faces, fell_back) = match SECOND {
+            true => reconstruct::<L, T>(s),
+            false => (self.cell_first_order(s).faces, false),
+        };
+        let sides = CellSides {
+            faces,
+            centre: s.centre,
+            slopes: SECOND & !fell_back,
+            safe: false,
+        };
+        (sides, fell_back)
+    }
+
+    #[inline(always)]
+    fn cell_first_order(&self, s: &Stencil<T>) -> CellSides<T> {
+        CellSides {
+            faces: FaceStates {
+                at_left: s.centre,
+                at_right: s.centre,
+            },
+            centre: s.centre,
+            slopes: false,
+            safe: true,
+        }
+    }
+
+    #[inline(always)]
+    fn face(&self, left: &CellSides<T>, right: &CellSides<T>, step: Step) -> FaceFlux<T> {
+        if left.safe | right.safe {
+            return self.flux.flux_collisionless(&left.centre, &right.centre);
+        }
+        if !(left.slopes & right.slopes) {
+            return self.flux.flux(&left.centre, &right.centre, step.dt);
+        }
+        let side = |c: &CellSides<T>, face: FaceState<T>| Side {
+            centre: c.centre,
+            face,
+        };
+        self.flux.flux_second_order(
+            &side(left, left.faces.at_right),
+            &side(right, right.faces.at_left),
+            step,
+        )
     }
 }

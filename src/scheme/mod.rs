@@ -30,13 +30,14 @@ pub mod limiter;
 use rayon::prelude::*;
 
 pub use kernels::{
-    FaceKernel, FaceStates, MusclSplitKernel, MusclStateKernel, SplitKernel, StateKernel, Stencil,
+    CellSides, FaceKernel, FaceStates, GasKineticKernel, MusclSplitKernel, MusclStateKernel,
+    SplitKernel, StateKernel, Stencil,
 };
 pub use limiter::{LimiterName, Order};
 
 use crate::boundary::{Boundaries, Side};
 use crate::equations::{FaceFlux, FaceState};
-use crate::flux::{FluxName, FluxVisitor, InterfaceFlux, Splitting};
+use crate::flux::{FluxName, FluxVisitor, GasKinetic, InterfaceFlux, Splitting};
 use crate::gas::Gas;
 use crate::grid::{State, GHOSTS};
 use crate::simd::Variant;
@@ -129,9 +130,11 @@ pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V:
         visitor: V,
         _marker: std::marker::PhantomData<M>,
     }
-    /// Marks a splitting `S` or an interface flux `F` for [`Muscl`].
+    /// Marks a splitting `S`, an interface flux `F` or a gas-kinetic flux
+    /// `G` for [`Muscl`].
     struct Split<S>(S);
     struct Interface<F>(F);
+    struct Kinetic<G>(G);
     impl<V: KernelVisitor, S: Splitting> LimiterVisitor for Muscl<V, Split<S>> {
         type Output = V::Output;
         fn limiter<L: Limiter>(self) -> V::Output {
@@ -144,6 +147,13 @@ pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V:
         fn limiter<L: Limiter>(self) -> V::Output {
             self.visitor
                 .kernel(&MusclStateKernel::<F, L>::new(self.gas))
+        }
+    }
+    impl<V: KernelVisitor, G: GasKinetic> LimiterVisitor for Muscl<V, Kinetic<G>> {
+        type Output = V::Output;
+        fn limiter<L: Limiter>(self) -> V::Output {
+            self.visitor
+                .kernel(&GasKineticKernel::<G, L, true>::new(self.gas))
         }
     }
     impl<V: KernelVisitor> FluxVisitor for ByFlux<V> {
@@ -162,6 +172,21 @@ pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V:
             match self.method.order {
                 Order::First => self.visitor.kernel(&StateKernel::<F>::new(self.gas)),
                 Order::Second => self.method.limiter.visit(Muscl::<V, Interface<F>> {
+                    gas: self.gas,
+                    visitor: self.visitor,
+                    _marker: std::marker::PhantomData,
+                }),
+            }
+        }
+        fn gas_kinetic<G: GasKinetic>(self) -> V::Output {
+            match self.method.order {
+                Order::First => {
+                    self.visitor
+                        .kernel(&GasKineticKernel::<G, limiter::Minmod, false>::new(
+                            self.gas,
+                        ))
+                }
+                Order::Second => self.method.limiter.visit(Muscl::<V, Kinetic<G>> {
                     gas: self.gas,
                     visitor: self.visitor,
                     _marker: std::marker::PhantomData,
@@ -354,7 +379,7 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
     step: Step,
     new: NewLane<'_>,
 ) -> StepStats {
-    let Step { dt, dt_dx } = step;
+    let Step { dt_dx, .. } = step;
     let mut prim_rho = [0.0f64; BLOCK + 4];
     let mut prim_u = [0.0f64; BLOCK + 4];
     let mut prim_p = [0.0f64; BLOCK + 4];
@@ -406,7 +431,7 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
         // The two neighbour cells are counted by their own blocks.
         fallbacks += fell_back;
         for i in 0..m + 1 {
-            let f = kernel.face(&data[i], &data[i + 1], dt);
+            let f = kernel.face(&data[i], &data[i + 1], step);
             face_rho[i] = f.mass;
             face_mom[i] = f.mom_n;
             face_e[i] = f.energy;
@@ -590,9 +615,9 @@ impl<K: FaceKernel<()>> LaneStage<'_, K> {
             true => k.face(
                 &k.cell_first_order(&left),
                 &k.cell_first_order(&right),
-                self.step.dt,
+                self.step,
             ),
-            false => k.face(&k.cell(&left).0, &k.cell(&right).0, self.step.dt),
+            false => k.face(&k.cell(&left).0, &k.cell(&right).0, self.step),
         }
     }
 }
@@ -898,7 +923,14 @@ mod tests {
                 };
                 let (l, _) = k.cell(&stencil(1));
                 let (r, _) = k.cell(&stencil(2));
-                k.face(&l, &r, 0.01)
+                k.face(
+                    &l,
+                    &r,
+                    Step {
+                        dt: 0.01,
+                        dt_dx: 1.0,
+                    },
+                )
             }
             let f1 = flux::<(), K>(k, &cells, &[(); 5]);
             let f2_zero = flux::<f64, K>(k, &cells, &[0.0; 5]);

@@ -108,7 +108,9 @@ fn face_path_consistent_with_1d<K: Kernel>(
             fallbacks.0 += a.fallbacks;
             if !a.admissible {
                 let c = scheme1d::correct(k1, &measure, input, base, out, step1, &lane_b);
-                corrected.0 += c.expect("first order is admissible here").corrected_faces;
+                corrected.0 += c
+                    .unwrap_or_else(|| panic!("{what}: first order is admissible here"))
+                    .corrected_faces;
             }
         };
         if second {

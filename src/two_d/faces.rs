@@ -43,7 +43,7 @@ use super::scheme::{max_of, Measure2d};
 use crate::boundary::Side;
 use crate::equations::{FaceFlux, FaceState};
 use crate::scheme::correction::{self, CorrectableStage, Correction};
-use crate::scheme::{FaceKernel, Stencil};
+use crate::scheme::{FaceKernel, Stencil, Step};
 use crate::simd::Variant;
 
 /// The length of a step (or stage) and its ratios to the cell sizes.
@@ -52,6 +52,15 @@ pub struct Step2d {
     pub dt: f64,
     pub dt_dx: f64,
     pub dt_dy: f64,
+}
+
+impl Step2d {
+    /// The step seen by the faces normal to x and by those normal to y.
+    #[inline(always)]
+    pub fn directions(self) -> (Step, Step) {
+        let Self { dt, dt_dx, dt_dy } = self;
+        (Step { dt, dt_dx }, Step { dt, dt_dx: dt_dy })
+    }
 }
 
 /// Rows per parallel task.
@@ -417,11 +426,11 @@ fn y_faces_row<K: FaceKernel<f64>>(
     kernel: &K,
     lower: &[K::Data],
     upper: &[K::Data],
-    dt: f64,
+    step: Step,
     out: &mut [FaceFlux<f64>],
 ) {
     for ((f, l), u) in out.iter_mut().zip(lower).zip(upper) {
-        *f = kernel.face(l, u, dt);
+        *f = kernel.face(l, u, step);
     }
 }
 
@@ -432,7 +441,7 @@ fn x_faces_row<K: FaceKernel<f64>>(
     kernel: &K,
     row: &PrimRow,
     data: &mut [K::Data],
-    dt: f64,
+    step: Step,
     faces: &mut [FaceFlux<f64>],
 ) -> u64 {
     let n = data.len();
@@ -454,7 +463,7 @@ fn x_faces_row<K: FaceKernel<f64>>(
         fell_back += (f & (b >= 1) & (b + 1 < n)) as u64;
     }
     for (f, pair) in faces.iter_mut().zip(data.windows(2)) {
-        *f = kernel.face(&pair[0], &pair[1], dt);
+        *f = kernel.face(&pair[0], &pair[1], step);
     }
     fell_back
 }
@@ -585,7 +594,8 @@ fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
     out: BandOut<'_>,
     scratch: &mut BandScratch<K::Data>,
 ) -> FaceStats {
-    let Step2d { dt, dt_dx, dt_dy } = step;
+    let Step2d { dt_dx, dt_dy, .. } = step;
+    let (x_step, y_step) = step.directions();
     let (nx, stride) = (input.nx, input.stride());
     let rows = out.rho.len() / stride;
     let gamma_minus_1 = measure.gamma_minus_1;
@@ -608,7 +618,7 @@ fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
     let mut fallbacks = y_data_row(kernel, &prims[1], &prims[2], &prims[0], &mut y_data[1]);
     {
         let [lower, upper] = &*y_data;
-        y_faces_row(kernel, lower, upper, dt, &mut y_faces[0]);
+        y_faces_row(kernel, lower, upper, y_step, &mut y_faces[0]);
     }
     // Slots: prims of rows j, j + 1 and a free one; y data of rows j, j + 1;
     // y faces j - 1/2 and j + 1/2.
@@ -632,9 +642,9 @@ fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
         }
         {
             let (lower, upper) = (&y_data[data_here], &y_data[data_up]);
-            y_faces_row(kernel, lower, upper, dt, &mut y_faces[face_hi]);
+            y_faces_row(kernel, lower, upper, y_step, &mut y_faces[face_hi]);
         }
-        fallbacks += x_faces_row(kernel, &prims[here], x_data, dt, x_faces);
+        fallbacks += x_faces_row(kernel, &prims[here], x_data, x_step, x_faces);
         let (g_lo, g_hi) = (&y_faces[face_lo], &y_faces[face_hi]);
         let k0 = js * stride + GHOSTS;
         let o0 = r * stride + GHOSTS;
@@ -737,13 +747,15 @@ impl<K: FaceKernel<f64>> PlaneStage<'_, K> {
         };
         let (left, right) = (stencil(0), stencil(1));
         let k = self.kernel;
+        let (x_step, y_step) = self.step.directions();
+        let step = if along_x { x_step } else { y_step };
         match first_order {
             true => k.face(
                 &k.cell_first_order(&left),
                 &k.cell_first_order(&right),
-                self.step.dt,
+                step,
             ),
-            false => k.face(&k.cell(&left).0, &k.cell(&right).0, self.step.dt),
+            false => k.face(&k.cell(&left).0, &k.cell(&right).0, step),
         }
     }
 }
