@@ -46,3 +46,58 @@ impl Variant {
         v
     }
 }
+
+/// Defines `fn NAME(variant: Variant, ARGS) -> RET`, which runs the
+/// `#[inline(always)]` function `BODY` on `ARGS` as compiled for `variant`:
+/// portable, or with AVX2 (and AVX-512) enabled, the one match over the
+/// variants that every hot kernel uses. The generic parameters are given
+/// twice, declared and as passed on:
+///
+/// ```text
+/// variants! {
+///     fn advance_band[K: FaceKernel<f64>, const BLEND: bool][K, BLEND](kernel: &K, ...) -> FaceStats
+///         = advance_band_body
+/// }
+/// ```
+///
+/// The caller passes a variant that [`Variant::detect`] gave on this CPU (or
+/// one of [`Variant::available`]), which is what makes the calls sound.
+macro_rules! variants {
+    (
+        $(#[$attr:meta])*
+        fn $name:ident[$($declared:tt)*][$($passed:tt)*]($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
+            = $body:ident
+    ) => {
+        $(#[$attr])*
+        #[allow(clippy::too_many_arguments)]
+        fn $name<$($declared)*>(variant: $crate::simd::Variant, $($arg: $ty),*) -> $ret {
+            /// # Safety
+            /// The CPU must support AVX-512F, AVX2 and FMA.
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f,avx2,fma")]
+            #[allow(clippy::too_many_arguments)]
+            unsafe fn avx512<$($declared)*>($($arg: $ty),*) -> $ret {
+                $body::<$($passed)*>($($arg),*)
+            }
+            /// # Safety
+            /// The CPU must support AVX2 and FMA.
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2,fma")]
+            #[allow(clippy::too_many_arguments)]
+            unsafe fn avx2<$($declared)*>($($arg: $ty),*) -> $ret {
+                $body::<$($passed)*>($($arg),*)
+            }
+            match variant {
+                $crate::simd::Variant::Portable => $body::<$($passed)*>($($arg),*),
+                // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
+                #[cfg(target_arch = "x86_64")]
+                $crate::simd::Variant::Avx2 => unsafe { avx2::<$($passed)*>($($arg),*) },
+                // SAFETY: as above.
+                #[cfg(target_arch = "x86_64")]
+                $crate::simd::Variant::Avx512 => unsafe { avx512::<$($passed)*>($($arg),*) },
+            }
+        }
+    };
+}
+
+pub(crate) use variants;

@@ -327,58 +327,21 @@ fn source<Sp: Space>(sp: &Sp, old: &Sp::State, i: i64, j: i64) -> Option<(Sp::Ce
     Some((Sp::cell(old, ii as usize, jj as usize), kind))
 }
 
-/// The band loop compiled for wider vector units (so that `floor` is one
-/// instruction rather than a call), chosen at run time as in the
-/// finite-volume kernels. No `mul_add` is used, so every variant gives bitwise
-/// the results of the portable one (tested).
-macro_rules! emit_band_variant {
-    ($name:ident, $features:literal) => {
-        /// # Safety
-        /// The CPU must support the enabled target features.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name<S: Splitting, Sp: Space>(
-            sp: &Sp,
-            ctx: &Sp::Context<'_>,
-            old: &Sp::State,
-            rows: (i64, i64),
-            layout: Layout,
-            data: &mut [f64],
-            scratch: &mut Sp::Scratch,
-        ) -> EmitInfo {
-            emit_band_body::<S, Sp>(sp, ctx, old, rows, layout, data, scratch)
-        }
-    };
-}
-
-emit_band_variant!(emit_band_avx512, "avx512f,avx2,fma");
-emit_band_variant!(emit_band_avx2, "avx2,fma");
-
-/// Every source cell of one band deposits into the band's buffer.
-#[allow(clippy::too_many_arguments)]
-fn emit_band<S: Splitting, Sp: Space>(
-    variant: Variant,
-    sp: &Sp,
-    ctx: &Sp::Context<'_>,
-    old: &Sp::State,
-    rows: (i64, i64),
-    layout: Layout,
-    data: &mut [f64],
-    scratch: &mut Sp::Scratch,
-) -> EmitInfo {
-    match variant {
-        Variant::Portable => emit_band_body::<S, Sp>(sp, ctx, old, rows, layout, data, scratch),
-        // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
-        #[cfg(target_arch = "x86_64")]
-        Variant::Avx2 => unsafe {
-            emit_band_avx2::<S, Sp>(sp, ctx, old, rows, layout, data, scratch)
-        },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Variant::Avx512 => unsafe {
-            emit_band_avx512::<S, Sp>(sp, ctx, old, rows, layout, data, scratch)
-        },
-    }
+crate::simd::variants! {
+    /// Every source cell of one band deposits into the band's buffer, with
+    /// the band loop compiled for the vector units of `variant` (so that
+    /// `floor` is one instruction rather than a call), chosen at run time as
+    /// in the finite-volume kernels. No `mul_add` is used, so every variant
+    /// gives bitwise the results of the portable one (tested).
+    fn emit_band[S: Splitting, Sp: Space][S, Sp](
+        sp: &Sp,
+        ctx: &Sp::Context<'_>,
+        old: &Sp::State,
+        rows: (i64, i64),
+        layout: Layout,
+        data: &mut [f64],
+        scratch: &mut Sp::Scratch,
+    ) -> EmitInfo = emit_band_body
 }
 
 #[inline(always)]

@@ -515,61 +515,20 @@ fn update_row<const BLEND: bool>(
     max_of(rates)
 }
 
-/// The band loop compiled for wider vector units, chosen at run time as in
-/// the band kernel. No `mul_add` is used, so every variant gives bitwise the
-/// results of the portable one (tested).
-macro_rules! simd_variant {
-    ($name:ident, $features:literal) => {
-        /// # Safety
-        /// The CPU must support the enabled target features.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        #[allow(clippy::too_many_arguments)]
-        unsafe fn $name<K: FaceKernel<f64>, const BLEND: bool>(
-            kernel: &K,
-            measure: &Measure2d,
-            input: &State2d,
-            base: &State2d,
-            j0: usize,
-            step: Step2d,
-            out: BandOut<'_>,
-            scratch: &mut BandScratch<K::Data>,
-        ) -> FaceStats {
-            advance_band_body::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
-        }
-    };
-}
-
-simd_variant!(advance_band_avx512, "avx512f,avx2,fma");
-simd_variant!(advance_band_avx2, "avx2,fma");
-
-#[allow(clippy::too_many_arguments)]
-fn advance_band<K: FaceKernel<f64>, const BLEND: bool>(
-    variant: Variant,
-    kernel: &K,
-    measure: &Measure2d,
-    input: &State2d,
-    base: &State2d,
-    j0: usize,
-    step: Step2d,
-    out: BandOut<'_>,
-    scratch: &mut BandScratch<K::Data>,
-) -> FaceStats {
-    match variant {
-        Variant::Portable => {
-            advance_band_body::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
-        }
-        // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
-        #[cfg(target_arch = "x86_64")]
-        Variant::Avx2 => unsafe {
-            advance_band_avx2::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
-        },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Variant::Avx512 => unsafe {
-            advance_band_avx512::<K, BLEND>(kernel, measure, input, base, j0, step, out, scratch)
-        },
-    }
+crate::simd::variants! {
+    /// The band loop compiled for the vector units of `variant`, chosen at
+    /// run time as in the band kernel. No `mul_add` is used, so every variant
+    /// gives bitwise the results of the portable one (tested).
+    fn advance_band[K: FaceKernel<f64>, const BLEND: bool][K, BLEND](
+        kernel: &K,
+        measure: &Measure2d,
+        input: &State2d,
+        base: &State2d,
+        j0: usize,
+        step: Step2d,
+        out: BandOut<'_>,
+        scratch: &mut BandScratch<K::Data>,
+    ) -> FaceStats = advance_band_body
 }
 
 /// Advance the rows of the band starting at interior row `j0`.

@@ -382,33 +382,21 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Option<Box<Scratch>>> = const { std::cell::RefCell::new(None) };
 }
 
-/// The band kernel compiled for wider vector units, chosen at run time as in
-/// the 1D kernel. No `mul_add` is used, so every variant gives bitwise the
-/// results of the portable one (tested).
-macro_rules! simd_variant {
-    ($name:ident, $features:literal) => {
-        /// # Safety
-        /// The CPU must support the enabled target features.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        #[allow(clippy::too_many_arguments)]
-        unsafe fn $name<S: Splitting>(
-            c: &SplitConstants,
-            measure: &Measure2d,
-            old: &State2d,
-            j0: usize,
-            dt_dx: f64,
-            dt_dy: f64,
-            out: BandOut<'_>,
-            scratch: &mut Scratch,
-        ) -> f64 {
-            advance_band_body::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-        }
-    };
+crate::simd::variants! {
+    /// The band kernel compiled for the vector units of `variant`, chosen at
+    /// run time as in the 1D kernel. No `mul_add` is used, so every variant
+    /// gives bitwise the results of the portable one (tested).
+    fn advance_band_compiled[S: Splitting][S](
+        c: &SplitConstants,
+        measure: &Measure2d,
+        old: &State2d,
+        j0: usize,
+        dt_dx: f64,
+        dt_dy: f64,
+        out: BandOut<'_>,
+        scratch: &mut Scratch,
+    ) -> f64 = advance_band_body
 }
-
-simd_variant!(advance_band_avx512, "avx512f,avx2,fma");
-simd_variant!(advance_band_avx2, "avx2,fma");
 
 #[allow(clippy::too_many_arguments)]
 fn advance_band<S: Splitting>(
@@ -426,21 +414,7 @@ fn advance_band<S: Splitting>(
         // can hold the borrow.
         let mut guard = cell.borrow_mut();
         let scratch: &mut Scratch = guard.get_or_insert_with(Scratch::boxed);
-        match variant {
-            Variant::Portable => {
-                advance_band_body::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-            }
-            // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
-            #[cfg(target_arch = "x86_64")]
-            Variant::Avx2 => unsafe {
-                advance_band_avx2::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-            },
-            // SAFETY: as above.
-            #[cfg(target_arch = "x86_64")]
-            Variant::Avx512 => unsafe {
-                advance_band_avx512::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-            },
-        }
+        advance_band_compiled::<S>(variant, c, measure, old, j0, dt_dx, dt_dy, out, scratch)
     })
 }
 
