@@ -35,11 +35,9 @@
 //! vary in x only give the 1D update bit for bit (zero y increment, `u_t = 0`);
 //! at first order with a kinetic splitting it is the band kernel bit for bit.
 
-use rayon::prelude::*;
-
 use super::boundary::Boundaries2d;
-use super::grid::{State2d, GHOSTS};
-use super::scheme::{max_of, Measure2d};
+use super::grid::{BandOut, State2d, GHOSTS};
+use super::scheme::{max_of, primitive, Measure2d};
 use crate::boundary::Side;
 use crate::equations::{FaceFlux, FaceState};
 use crate::scheme::correction::{self, CorrectableStage, Correction};
@@ -136,28 +134,27 @@ struct RowView<'a> {
 }
 
 impl RowView<'_> {
-    /// Column `i` in the frame of the faces normal to x.
+    /// Column `i` in the frame of the faces normal to x (`along_x`) or y.
     #[inline(always)]
-    fn normal_x(&self, i: usize) -> FaceState<f64> {
-        FaceState {
-            rho: self.rho[i],
-            u_n: self.u[i],
-            u_t: self.v[i],
-            p: self.p[i],
-            temperature: self.t[i],
-        }
+    fn normal(&self, i: usize, along_x: bool) -> FaceState<f64> {
+        in_frame(
+            [self.rho[i], self.u[i], self.v[i], self.p[i], self.t[i]],
+            along_x,
+        )
     }
+}
 
-    /// Column `i` in the frame of the faces normal to y.
-    #[inline(always)]
-    fn normal_y(&self, i: usize) -> FaceState<f64> {
-        FaceState {
-            rho: self.rho[i],
-            u_n: self.v[i],
-            u_t: self.u[i],
-            p: self.p[i],
-            temperature: self.t[i],
-        }
+/// `(rho, u, v, p, T)` in the frame of the faces normal to x (`along_x`: `u`
+/// normal, `v` tangential) or y (`v` normal, `u` tangential).
+#[inline(always)]
+fn in_frame([rho, u, v, p, temperature]: [f64; 5], along_x: bool) -> FaceState<f64> {
+    let (u_n, u_t) = if along_x { (u, v) } else { (v, u) };
+    FaceState {
+        rho,
+        u_n,
+        u_t,
+        p,
+        temperature,
     }
 }
 
@@ -199,14 +196,6 @@ pub struct FaceUpdate<'k, K: FaceKernel<f64>> {
     nx: usize,
     ny: usize,
     bands: Vec<BandScratch<K::Data>>,
-}
-
-/// Output rows of one band (full stored width).
-struct BandOut<'a> {
-    rho: &'a mut [f64],
-    mom_x: &'a mut [f64],
-    mom_y: &'a mut [f64],
-    e_total: &'a mut [f64],
 }
 
 impl<'k, K: FaceKernel<f64>> FaceUpdate<'k, K> {
@@ -273,25 +262,9 @@ impl<'k, K: FaceKernel<f64>> FaceUpdate<'k, K> {
         step: Step2d,
         parallel: bool,
     ) -> FaceStats {
-        let (ny, stride) = (input.ny, input.stride());
-        let interior = GHOSTS * stride..(GHOSTS + ny) * stride;
-        let chunk = BAND * stride;
-        let kernel = self.kernel;
-        let variant = self.variant;
-        let rho = &mut out.rho[interior.clone()];
-        let mom_x = &mut out.mom_x[interior.clone()];
-        let mom_y = &mut out.mom_y[interior.clone()];
-        let e_total = &mut out.e_total[interior];
-        let band = |(b, (scratch, (((rho, mom_x), mom_y), e_total))): (
-            usize,
-            (&mut BandScratch<K::Data>, _),
-        )| {
-            let out = BandOut {
-                rho,
-                mom_x,
-                mom_y,
-                e_total,
-            };
+        let (kernel, variant) = (self.kernel, self.variant);
+        let merge = (FaceStats::EMPTY, FaceStats::merge);
+        out.map_bands(BAND, &mut self.bands, parallel, merge, |b, scratch, out| {
             advance_band::<K, BLEND>(
                 variant,
                 kernel,
@@ -303,48 +276,18 @@ impl<'k, K: FaceKernel<f64>> FaceUpdate<'k, K> {
                 out,
                 scratch,
             )
-        };
-        if parallel {
-            self.bands
-                .par_iter_mut()
-                .zip(
-                    rho.par_chunks_mut(chunk)
-                        .zip(mom_x.par_chunks_mut(chunk))
-                        .zip(mom_y.par_chunks_mut(chunk))
-                        .zip(e_total.par_chunks_mut(chunk)),
-                )
-                .enumerate()
-                .map(band)
-                .reduce(|| FaceStats::EMPTY, FaceStats::merge)
-        } else {
-            self.bands
-                .iter_mut()
-                .zip(
-                    rho.chunks_mut(chunk)
-                        .zip(mom_x.chunks_mut(chunk))
-                        .zip(mom_y.chunks_mut(chunk))
-                        .zip(e_total.chunks_mut(chunk)),
-                )
-                .enumerate()
-                .map(band)
-                .fold(FaceStats::EMPTY, FaceStats::merge)
-        }
+        })
     }
 }
 
 /// Primitive states of stored row `js` (full stored width), as the band
 /// kernel computes them: `p = (gamma-1)(E - (m_x u + m_y v)/2)`, `T = p / rho`
-/// as `p * (1/rho)`.
+/// as `p * (1/rho)` ([`primitive`]).
 #[inline(always)]
 fn load_row(s: &State2d, js: usize, gamma_minus_1: f64, out: &mut PrimRow) {
     let stride = s.stride();
     let k0 = js * stride;
-    let (rho, mom_x, mom_y, e_total) = (
-        &s.rho[k0..k0 + stride],
-        &s.mom_x[k0..k0 + stride],
-        &s.mom_y[k0..k0 + stride],
-        &s.e_total[k0..k0 + stride],
-    );
+    let [rho, mom_x, mom_y, e_total] = s.cells(k0, stride);
     let PrimRow {
         rho: rho_out,
         u: u_out,
@@ -369,18 +312,6 @@ fn load_row(s: &State2d, js: usize, gamma_minus_1: f64, out: &mut PrimRow) {
     }
 }
 
-/// `(rho, u, v, p, T)` of a stored cell: `p = (gamma-1)(E - (m_x u + m_y v)/2)`,
-/// `T = p / rho` as `p * (1/rho)`, the operations of [`load_row`] (shared
-/// with the correction).
-#[inline(always)]
-fn primitive(gamma_minus_1: f64, rho: f64, mom_x: f64, mom_y: f64, e_total: f64) -> [f64; 5] {
-    let inv_rho = 1.0 / rho;
-    let u = mom_x * inv_rho;
-    let v = mom_y * inv_rho;
-    let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
-    [rho, u, v, p, p * inv_rho]
-}
-
 /// Kernel data along y of the interior cells of the row `here`, with the rows
 /// `below` and `above`; returns the number of fallbacks.
 #[inline(always)]
@@ -400,9 +331,9 @@ fn y_data_row<K: FaceKernel<f64>>(
     );
     for (i, d) in out.iter_mut().enumerate() {
         let stencil = Stencil {
-            left: below.normal_y(i),
-            centre: here.normal_y(i),
-            right: above.normal_y(i),
+            left: below.normal(i, false),
+            centre: here.normal(i, false),
+            right: above.normal(i, false),
         };
         let (value, f) = kernel.cell(&stencil);
         *d = value;
@@ -445,9 +376,9 @@ fn x_faces_row<K: FaceKernel<f64>>(
     );
     for (b, d) in data.iter_mut().enumerate() {
         let stencil = Stencil {
-            left: left.normal_x(b),
-            centre: centre.normal_x(b),
-            right: right.normal_x(b),
+            left: left.normal(b, true),
+            centre: centre.normal(b, true),
+            right: right.normal(b, true),
         };
         let (value, f) = kernel.cell(&stencil);
         *d = value;
@@ -457,6 +388,30 @@ fn x_faces_row<K: FaceKernel<f64>>(
         *f = kernel.face(&pair[0], &pair[1], dt);
     }
     fell_back
+}
+
+/// One new cell, `E(U)` of the module docs, from its conservative values
+/// `cell` and its faces, `f` normal to x (x frame) and `g` normal to y (y
+/// frame), lower face first; with `base`, `(base + E(U)) / 2`.
+#[inline(always)]
+fn updated(
+    cell: [f64; 4],
+    (dt_dx, dt_dy): (f64, f64),
+    [f_lo, f_hi]: [&FaceFlux<f64>; 2],
+    [g_lo, g_hi]: [&FaceFlux<f64>; 2],
+    base: Option<[f64; 4]>,
+) -> [f64; 4] {
+    let [rho, mom_x, mom_y, e_total] = cell;
+    let new = [
+        rho - (dt_dx * (f_hi.mass - f_lo.mass) + dt_dy * (g_hi.mass - g_lo.mass)),
+        mom_x - (dt_dx * (f_hi.mom_n - f_lo.mom_n) + dt_dy * (g_hi.mom_t - g_lo.mom_t)),
+        mom_y - (dt_dx * (f_hi.mom_t - f_lo.mom_t) + dt_dy * (g_hi.mom_n - g_lo.mom_n)),
+        e_total - (dt_dx * (f_hi.energy - f_lo.energy) + dt_dy * (g_hi.energy - g_lo.energy)),
+    ];
+    match base {
+        Some(b) => std::array::from_fn(|c| 0.5 * (b[c] + new[c])),
+        None => new,
+    }
 }
 
 /// The new cells of one row, `E(U)` of the module docs (with `BLEND`, `(base +
@@ -490,22 +445,13 @@ fn update_row<const BLEND: bool>(
         &mut e_out[..nx],
     );
     for i in 0..nx {
-        let (f_lo, f_hi) = (&x_faces[i], &x_faces[i + 1]);
-        let (gy_lo, gy_hi) = (&g_lo[i], &g_hi[i]);
-        let mut rho =
-            rho_in[i] - (dt_dx * (f_hi.mass - f_lo.mass) + dt_dy * (gy_hi.mass - gy_lo.mass));
-        let mut mom_x =
-            mom_x_in[i] - (dt_dx * (f_hi.mom_n - f_lo.mom_n) + dt_dy * (gy_hi.mom_t - gy_lo.mom_t));
-        let mut mom_y =
-            mom_y_in[i] - (dt_dx * (f_hi.mom_t - f_lo.mom_t) + dt_dy * (gy_hi.mom_n - gy_lo.mom_n));
-        let mut e =
-            e_in[i] - (dt_dx * (f_hi.energy - f_lo.energy) + dt_dy * (gy_hi.energy - gy_lo.energy));
-        if BLEND {
-            rho = 0.5 * (rho_base[i] + rho);
-            mom_x = 0.5 * (mom_x_base[i] + mom_x);
-            mom_y = 0.5 * (mom_y_base[i] + mom_y);
-            e = 0.5 * (e_base[i] + e);
-        }
+        let [rho, mom_x, mom_y, e] = updated(
+            [rho_in[i], mom_x_in[i], mom_y_in[i], e_in[i]],
+            (dt_dx, dt_dy),
+            [&x_faces[i], &x_faces[i + 1]],
+            [&g_lo[i], &g_hi[i]],
+            BLEND.then(|| [rho_base[i], mom_x_base[i], mom_y_base[i], e_base[i]]),
+        );
         rho_out[i] = rho;
         mom_x_out[i] = mom_x;
         mom_y_out[i] = mom_y;
@@ -597,18 +543,6 @@ fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
         let (g_lo, g_hi) = (&y_faces[face_lo], &y_faces[face_hi]);
         let k0 = js * stride + GHOSTS;
         let o0 = r * stride + GHOSTS;
-        let (rho_in, mom_x_in, mom_y_in, e_in) = (
-            &input.rho[k0..k0 + nx],
-            &input.mom_x[k0..k0 + nx],
-            &input.mom_y[k0..k0 + nx],
-            &input.e_total[k0..k0 + nx],
-        );
-        let (rho_base, mom_x_base, mom_y_base, e_base) = (
-            &base.rho[k0..k0 + nx],
-            &base.mom_x[k0..k0 + nx],
-            &base.mom_y[k0..k0 + nx],
-            &base.e_total[k0..k0 + nx],
-        );
         let rate = update_row::<BLEND>(
             measure,
             dt_dx,
@@ -616,8 +550,8 @@ fn advance_band_body<K: FaceKernel<f64>, const BLEND: bool>(
             &x_faces[..nx + 1],
             &g_lo[..nx],
             &g_hi[..nx],
-            [rho_in, mom_x_in, mom_y_in, e_in],
-            [rho_base, mom_x_base, mom_y_base, e_base],
+            input.cells(k0, nx),
+            base.cells(k0, nx),
             &mut out.rho[o0..o0 + nx],
             &mut out.mom_x[o0..o0 + nx],
             &mut out.mom_y[o0..o0 + nx],
@@ -659,21 +593,14 @@ impl<K: FaceKernel<f64>> PlaneStage<'_, K> {
     fn state(&self, is: usize, js: usize, along_x: bool) -> FaceState<f64> {
         let s = self.input;
         let k = js * s.stride() + is;
-        let [rho, u, v, p, temperature] = primitive(
+        let w = primitive(
             self.measure.gamma_minus_1,
             s.rho[k],
             s.mom_x[k],
             s.mom_y[k],
             s.e_total[k],
         );
-        let (u_n, u_t) = if along_x { (u, v) } else { (v, u) };
-        FaceState {
-            rho,
-            u_n,
-            u_t,
-            p,
-            temperature,
-        }
+        in_frame(w, along_x)
     }
 
     /// The flux through the face between stored cell `(is, js)` and the next
@@ -767,20 +694,14 @@ impl<K: FaceKernel<f64>> CorrectableStage for PlaneStage<'_, K> {
         let g_hi = self.flux((is, js), false, y_face(j + 1));
         let Step2d { dt_dx, dt_dy, .. } = self.step;
         let k = self.input.index(i, j);
-        let s = self.input;
-        let mut new = [
-            s.rho[k] - (dt_dx * (f_hi.mass - f_lo.mass) + dt_dy * (g_hi.mass - g_lo.mass)),
-            s.mom_x[k] - (dt_dx * (f_hi.mom_n - f_lo.mom_n) + dt_dy * (g_hi.mom_t - g_lo.mom_t)),
-            s.mom_y[k] - (dt_dx * (f_hi.mom_t - f_lo.mom_t) + dt_dy * (g_hi.mom_n - g_lo.mom_n)),
-            s.e_total[k]
-                - (dt_dx * (f_hi.energy - f_lo.energy) + dt_dy * (g_hi.energy - g_lo.energy)),
-        ];
-        if let Some(b) = self.base {
-            let base = [b.rho[k], b.mom_x[k], b.mom_y[k], b.e_total[k]];
-            for (n, b) in new.iter_mut().zip(base) {
-                *n = 0.5 * (b + *n);
-            }
-        }
+        let at = |s: &State2d| [s.rho[k], s.mom_x[k], s.mom_y[k], s.e_total[k]];
+        let new = updated(
+            at(self.input),
+            (dt_dx, dt_dy),
+            [&f_lo, &f_hi],
+            [&g_lo, &g_hi],
+            self.base.map(at),
+        );
         let o = &mut *self.out;
         [o.rho[k], o.mom_x[k], o.mom_y[k], o.e_total[k]] = new;
     }

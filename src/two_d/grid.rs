@@ -9,6 +9,8 @@
 //! contiguous, so the x faces of a row are a 1D lane; the y faces of a tile
 //! of a row read three rows at the same columns.
 
+use rayon::prelude::*;
+
 use crate::gas::Gas;
 pub use crate::grid::GHOSTS;
 
@@ -116,6 +118,15 @@ pub struct State2d {
     pub e_total: Vec<f64>,
 }
 
+/// Rows of one band of a [`State2d`] (full stored width), see
+/// [`State2d::map_bands`].
+pub(super) struct BandOut<'a> {
+    pub(super) rho: &'a mut [f64],
+    pub(super) mom_x: &'a mut [f64],
+    pub(super) mom_y: &'a mut [f64],
+    pub(super) e_total: &'a mut [f64],
+}
+
 /// Bytes the state of one cell takes (four `f64`); a run holds two states.
 pub const BYTES_PER_CELL_STATE: usize = 4 * std::mem::size_of::<f64>();
 
@@ -142,6 +153,73 @@ impl State2d {
     #[inline]
     pub fn index(&self, i: usize, j: usize) -> usize {
         (j + GHOSTS) * self.stride() + i + GHOSTS
+    }
+
+    /// The conservative values of `n` consecutive stored cells from `k0`.
+    #[inline(always)]
+    pub(super) fn cells(&self, k0: usize, n: usize) -> [&[f64]; 4] {
+        [
+            &self.rho[k0..k0 + n],
+            &self.mom_x[k0..k0 + n],
+            &self.mom_y[k0..k0 + n],
+            &self.e_total[k0..k0 + n],
+        ]
+    }
+
+    /// `f(b, &mut per_band[b], rows)` for every band `b` of `band` interior
+    /// rows (the last may have fewer), `rows` the band's rows of this state,
+    /// the results reduced by `merge` from `empty`: as rayon tasks in the
+    /// current pool with `parallel`, else in order. `merge` must be exact (a
+    /// max, an integer sum), so that both give the same bits.
+    pub(super) fn map_bands<T: Send, R: Copy + Send + Sync>(
+        &mut self,
+        band: usize,
+        per_band: &mut [T],
+        parallel: bool,
+        (empty, merge): (R, impl Fn(R, R) -> R + Sync + Send),
+        f: impl Fn(usize, &mut T, BandOut<'_>) -> R + Sync + Send,
+    ) -> R {
+        let (ny, stride) = (self.ny, self.stride());
+        let interior = GHOSTS * stride..(GHOSTS + ny) * stride;
+        let chunk = band * stride;
+        let rho = &mut self.rho[interior.clone()];
+        let mom_x = &mut self.mom_x[interior.clone()];
+        let mom_y = &mut self.mom_y[interior.clone()];
+        let e_total = &mut self.e_total[interior];
+        let run = |(b, (t, (((rho, mom_x), mom_y), e_total))): (usize, (&mut T, _))| {
+            let out = BandOut {
+                rho,
+                mom_x,
+                mom_y,
+                e_total,
+            };
+            f(b, t, out)
+        };
+        if parallel {
+            per_band
+                .par_iter_mut()
+                .zip(
+                    rho.par_chunks_mut(chunk)
+                        .zip(mom_x.par_chunks_mut(chunk))
+                        .zip(mom_y.par_chunks_mut(chunk))
+                        .zip(e_total.par_chunks_mut(chunk)),
+                )
+                .enumerate()
+                .map(run)
+                .reduce(|| empty, &merge)
+        } else {
+            per_band
+                .iter_mut()
+                .zip(
+                    rho.chunks_mut(chunk)
+                        .zip(mom_x.chunks_mut(chunk))
+                        .zip(mom_y.chunks_mut(chunk))
+                        .zip(e_total.chunks_mut(chunk)),
+                )
+                .enumerate()
+                .map(run)
+                .fold(empty, &merge)
+        }
     }
 
     /// The state with cell `(i, j)` set to `f(x, y)`.

@@ -37,9 +37,8 @@
 //! for bit (the y increment is exactly zero, and `a + 0 = a`).
 
 use crate::simd::Variant;
-use rayon::prelude::*;
 
-use super::grid::{State2d, GHOSTS};
+use super::grid::{BandOut, State2d, GHOSTS};
 use crate::equations::FaceFlux;
 use crate::flux::{split_flux, SplitConstants, Splitting};
 
@@ -113,11 +112,8 @@ impl Measure2d {
     /// `+inf` if the state is not admissible (not finite, `rho <= 0`, `p <= 0`).
     #[inline(always)]
     pub fn rate(&self, rho: f64, mom_x: f64, mom_y: f64, e_total: f64) -> f64 {
-        let inv_rho = 1.0 / rho;
-        let u = mom_x * inv_rho;
-        let v = mom_y * inv_rho;
-        let p = self.gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
-        let ka = self.speed_coefficient * (p * inv_rho).sqrt();
+        let [_, u, v, p, t] = primitive(self.gamma_minus_1, rho, mom_x, mom_y, e_total);
+        let ka = self.speed_coefficient * t.sqrt();
         let rate = (u.abs() + ka) * self.inv_dx + (v.abs() + ka) * self.inv_dy;
         let ok = (rho > 0.0) & (p > 0.0) & (rate < f64::INFINITY);
         if ok {
@@ -150,35 +146,22 @@ impl Measure2d {
     }
 }
 
-/// Output rows of one band (full stored width).
-struct BandOut<'a> {
-    rho: &'a mut [f64],
-    mom_x: &'a mut [f64],
-    mom_y: &'a mut [f64],
-    e_total: &'a mut [f64],
-}
-
-/// The conservative values of `n` consecutive stored cells from `k0`.
+/// `(rho, u, v, p, T)` of a stored state, `p = (gamma-1)(E - (m_x u + m_y v)/2)`
+/// (the expression of [`super::grid::Conserved2d::primitive`]) and `T = p / rho`
+/// as `p * (1/rho)`: the operations of every 2D kernel and of [`Measure2d::rate`].
 #[inline(always)]
-fn cells(s: &State2d, k0: usize, n: usize) -> [&[f64]; 4] {
-    [
-        &s.rho[k0..k0 + n],
-        &s.mom_x[k0..k0 + n],
-        &s.mom_y[k0..k0 + n],
-        &s.e_total[k0..k0 + n],
-    ]
-}
-
-/// `rho, u, v, T` of a stored state, `T = p / rho` with
-/// `p = (gamma-1)(E - (m_x u + m_y v)/2)` (the expression of
-/// [`super::grid::Conserved2d::primitive`]).
-#[inline(always)]
-fn primitive(gamma_minus_1: f64, rho: f64, mom_x: f64, mom_y: f64, e_total: f64) -> [f64; 4] {
+pub(super) fn primitive(
+    gamma_minus_1: f64,
+    rho: f64,
+    mom_x: f64,
+    mom_y: f64,
+    e_total: f64,
+) -> [f64; 5] {
     let inv_rho = 1.0 / rho;
     let u = mom_x * inv_rho;
     let v = mom_y * inv_rho;
     let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
-    [rho, u, v, p * inv_rho]
+    [rho, u, v, p, p * inv_rho]
 }
 
 /// The x split fluxes of the two neighbour columns of a tile, for every row
@@ -216,7 +199,7 @@ fn neighbour_columns<S: Splitting>(
     let [rho, mom_x, mom_y, e_total] = gathered;
     let (rho, mom_x, mom_y, e_total) = (&rho[..n], &mom_x[..n], &mom_y[..n], &e_total[..n]);
     for q in 0..n {
-        let [rho, u, v, t] = primitive(gamma_minus_1, rho[q], mom_x[q], mom_y[q], e_total[q]);
+        let [rho, u, v, _, t] = primitive(gamma_minus_1, rho[q], mom_x[q], mom_y[q], e_total[q]);
         let x = split_flux::<S, f64>(c, rho, u, v, t);
         plus.set(q, x.plus);
         minus.set(q, x.minus);
@@ -244,7 +227,7 @@ fn read_row<S: Splitting, const X: bool>(
     let (rho, mom_x, mom_y, e_total) = (&rho[..m], &mom_x[..m], &mom_y[..m], &e_total[..m]);
     for i in 0..m {
         let b = i + 1;
-        let [rho, u, v, t] = primitive(gamma_minus_1, rho[i], mom_x[i], mom_y[i], e_total[i]);
+        let [rho, u, v, _, t] = primitive(gamma_minus_1, rho[i], mom_x[i], mom_y[i], e_total[i]);
         // One sqrt(T) for both: the same expression, so the compiler shares it.
         if X {
             let x = split_flux::<S, f64>(c, rho, u, v, t);
@@ -455,7 +438,7 @@ fn advance_band_body<S: Splitting>(
         let m = BLOCK.min(nx - col0);
         // Stored column of buffer index 1 (the tile's first cell).
         let first = col0 + GHOSTS;
-        let row_cells = |r: usize| cells(old, r * stride + first, m);
+        let row_cells = |r: usize| old.cells(r * stride + first, m);
         // The faces below the previous row and below the current one.
         let (mut prev, mut cur) = (&mut *face_a, &mut *face_b);
         neighbour_columns::<S>(
@@ -575,39 +558,11 @@ fn advance_with<S: Splitting>(
     dt_dy: f64,
     parallel: bool,
 ) -> f64 {
-    let (ny, stride) = (old.ny, old.stride());
-    let interior = GHOSTS * stride..(GHOSTS + ny) * stride;
-    let chunk = BAND * stride;
-    let rho = &mut new.rho[interior.clone()];
-    let mom_x = &mut new.mom_x[interior.clone()];
-    let mom_y = &mut new.mom_y[interior.clone()];
-    let e_total = &mut new.e_total[interior];
-    let band = |(b, (((rho, mom_x), mom_y), e_total)): (usize, _)| {
-        let out = BandOut {
-            rho,
-            mom_x,
-            mom_y,
-            e_total,
-        };
+    // No scratch per band (the band tasks keep theirs per thread).
+    let mut none = vec![(); old.ny.div_ceil(BAND)];
+    new.map_bands(BAND, &mut none, parallel, (0.0, f64::max), |b, _, out| {
         advance_band::<S>(variant, c, measure, old, b * BAND, dt_dx, dt_dy, out)
-    };
-    if parallel {
-        rho.par_chunks_mut(chunk)
-            .zip(mom_x.par_chunks_mut(chunk))
-            .zip(mom_y.par_chunks_mut(chunk))
-            .zip(e_total.par_chunks_mut(chunk))
-            .enumerate()
-            .map(band)
-            .reduce(|| 0.0, f64::max)
-    } else {
-        rho.chunks_mut(chunk)
-            .zip(mom_x.chunks_mut(chunk))
-            .zip(mom_y.chunks_mut(chunk))
-            .zip(e_total.chunks_mut(chunk))
-            .enumerate()
-            .map(band)
-            .fold(0.0, f64::max)
-    }
+    })
 }
 
 #[cfg(test)]
