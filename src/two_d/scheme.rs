@@ -369,7 +369,7 @@ crate::simd::variants! {
     /// The band kernel compiled for the vector units of `variant`, chosen at
     /// run time as in the 1D kernel. No `mul_add` is used, so every variant
     /// gives bitwise the results of the portable one (tested).
-    fn advance_band_compiled[S: Splitting][S](
+    fn advance_band[S: Splitting][S](
         c: &SplitConstants,
         measure: &Measure2d,
         old: &State2d,
@@ -379,26 +379,6 @@ crate::simd::variants! {
         out: BandOut<'_>,
         scratch: &mut Scratch,
     ) -> f64 = advance_band_body
-}
-
-#[allow(clippy::too_many_arguments)]
-fn advance_band<S: Splitting>(
-    variant: Variant,
-    c: &SplitConstants,
-    measure: &Measure2d,
-    old: &State2d,
-    j0: usize,
-    dt_dx: f64,
-    dt_dy: f64,
-    out: BandOut<'_>,
-) -> f64 {
-    SCRATCH.with(|cell| {
-        // A band task makes no rayon calls, so nothing else on this thread
-        // can hold the borrow.
-        let mut guard = cell.borrow_mut();
-        let scratch: &mut Scratch = guard.get_or_insert_with(Scratch::boxed);
-        advance_band_compiled::<S>(variant, c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-    })
 }
 
 /// Advance the rows of the band starting at interior row `j0` (as many as
@@ -561,7 +541,14 @@ fn advance_with<S: Splitting>(
     // No scratch per band (the band tasks keep theirs per thread).
     let mut none = vec![(); old.ny.div_ceil(BAND)];
     new.map_bands(BAND, &mut none, parallel, (0.0, f64::max), |b, _, out| {
-        advance_band::<S>(variant, c, measure, old, b * BAND, dt_dx, dt_dy, out)
+        SCRATCH.with(|cell| {
+            // A band task makes no rayon calls, so nothing else on this
+            // thread can hold the borrow.
+            let mut guard = cell.borrow_mut();
+            let scratch: &mut Scratch = guard.get_or_insert_with(Scratch::boxed);
+            let j0 = b * BAND;
+            advance_band::<S>(variant, c, measure, old, j0, dt_dx, dt_dy, out, scratch)
+        })
     })
 }
 
