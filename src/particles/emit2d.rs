@@ -33,7 +33,7 @@ use crate::particles::emit::{
 use crate::particles::sampling::{beam_lattice, cell_key, cell_stream, shifted};
 use crate::particles::step::Target;
 use crate::particles::{Sampling, Shape};
-use crate::two_d::grid::Conserved2d;
+use crate::two_d::grid::{primitive, Conserved2d};
 
 #[inline(always)]
 fn add(bin: &mut [f64; 4], c: f64, xi_x: f64, xi_y: f64) {
@@ -95,12 +95,9 @@ pub fn emit_cell<S: Splitting>(
     }
     let r = ctx.reach;
     let width = 2 * r + 1;
-    let inv_rho = 1.0 / c.rho;
-    let u = c.mom_x * inv_rho;
-    let v = c.mom_y * inv_rho;
+    let [_, u, v, _, t] = primitive(ctx.gamma_minus_1, c.rho, c.mom_x, c.mom_y, c.e_total);
     // Round-off can leave p a hair below zero in a cold cell: no spread then.
-    let t =
-        (ctx.gamma_minus_1 * (c.e_total - 0.5 * (c.mom_x * u + c.mom_y * v)) * inv_rho).max(0.0);
+    let t = t.max(0.0);
     let a = t.sqrt();
     let mut internal = ctx.internal_per_t * t;
     let p = ctx.params;
@@ -249,11 +246,7 @@ pub fn emit_cell<S: Splitting>(
 // would otherwise enlarge (measured: 6% more instructions for kaniel cells).
 #[inline(never)]
 pub fn emit_fv2d<S: Splitting>(ctx: &StepContext<'_, 2>, c: Conserved2d, target: &mut Target<'_>) {
-    let inv_rho = 1.0 / c.rho;
-    let u = c.mom_x * inv_rho;
-    let v = c.mom_y * inv_rho;
-    let p = ctx.gamma_minus_1 * (c.e_total - 0.5 * (c.mom_x * u + c.mom_y * v));
-    let t = p * inv_rho;
+    let [_, u, v, _, t] = primitive(ctx.gamma_minus_1, c.rho, c.mom_x, c.mom_y, c.e_total);
     let f = split_flux::<S, f64>(&ctx.constants, c.rho, u, v, t);
     let g = split_flux::<S, f64>(&ctx.constants, c.rho, v, u, t);
     // [mass, m_x, m_y, E] of the x fluxes (normal x) and the y fluxes (normal y).

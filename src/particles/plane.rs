@@ -93,7 +93,7 @@ use crate::particles::{
 };
 use crate::simd::Variant;
 use crate::time_loop::{Hooks, Mesh, NonPhysical, RunParams};
-use crate::two_d::grid::Conserved2d;
+use crate::two_d::grid::{primitive, Conserved2d};
 use crate::two_d::{Boundaries2d, Grid2d, Primitive2d, State2d};
 
 /// Source rows per band (the parallel task, and the unit of the fixed
@@ -464,10 +464,8 @@ impl Space for Plane<'_> {
                     m.empty += 1;
                     continue;
                 }
-                let inv_rho = 1.0 / c.rho;
-                let u = c.mom_x * inv_rho;
-                let v = c.mom_y * inv_rho;
-                let p = self.gamma_minus_1 * (c.e_total - 0.5 * (c.mom_x * u + c.mom_y * v));
+                let [_, u, v, p, t] =
+                    primitive(self.gamma_minus_1, c.rho, c.mom_x, c.mom_y, c.e_total);
                 let ok = if particle {
                     finite && c.rho > 0.0 && p >= -1e-12 * c.e_total.abs()
                 } else {
@@ -477,7 +475,7 @@ impl Space for Plane<'_> {
                     m.bad_cell.get_or_insert(j * s.nx + i);
                     continue;
                 }
-                let ka = self.k * (p.max(0.0) * inv_rho).sqrt();
+                let ka = self.k * t.max(0.0).sqrt();
                 let rate = (u.abs() + ka) * inv_dx + (v.abs() + ka) * inv_dy;
                 if rate > m.rate {
                     m.rate = rate;

@@ -36,8 +36,8 @@
 //! at first order with a kinetic splitting it is the band kernel bit for bit.
 
 use super::boundary::Boundaries2d;
-use super::grid::{BandOut, State2d, GHOSTS};
-use super::scheme::{max_of, primitive, Measure2d};
+use super::grid::{primitive, BandOut, State2d, GHOSTS};
+use super::scheme::{max_of, Measure2d};
 use crate::boundary::Side;
 use crate::equations::{FaceFlux, FaceState};
 use crate::scheme::correction::{self, CorrectableStage, Correction};

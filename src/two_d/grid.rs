@@ -93,18 +93,31 @@ impl Conserved2d {
         }
     }
 
-    /// `p = (gamma - 1)(E - (m_x u + m_y v)/2)`, written as the kernel does.
+    /// `p = (gamma - 1)(E - (m_x u + m_y v)/2)`, written as the kernel does
+    /// ([`primitive`]).
     pub fn primitive(&self, gas: Gas) -> Primitive2d {
-        let inv_rho = 1.0 / self.rho;
-        let u = self.mom_x * inv_rho;
-        let v = self.mom_y * inv_rho;
-        Primitive2d {
-            rho: self.rho,
-            u,
-            v,
-            p: (gas.gamma - 1.0) * (self.e_total - 0.5 * (self.mom_x * u + self.mom_y * v)),
-        }
+        let c = self;
+        let [rho, u, v, p, _] = primitive(gas.gamma - 1.0, c.rho, c.mom_x, c.mom_y, c.e_total);
+        Primitive2d { rho, u, v, p }
     }
+}
+
+/// `(rho, u, v, p, T)` of a stored state, `p = (gamma-1)(E - (m_x u + m_y v)/2)`
+/// and `T = p / rho` as `p * (1/rho)`: the operations of
+/// [`Conserved2d::primitive`], of every 2D kernel and of the 2D particle step.
+#[inline(always)]
+pub(crate) fn primitive(
+    gamma_minus_1: f64,
+    rho: f64,
+    mom_x: f64,
+    mom_y: f64,
+    e_total: f64,
+) -> [f64; 5] {
+    let inv_rho = 1.0 / rho;
+    let u = mom_x * inv_rho;
+    let v = mom_y * inv_rho;
+    let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
+    [rho, u, v, p, p * inv_rho]
 }
 
 /// Conservative state in structure of arrays, ghost layers included.

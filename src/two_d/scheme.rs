@@ -38,7 +38,7 @@
 
 use crate::simd::Variant;
 
-use super::grid::{BandOut, State2d, GHOSTS};
+use super::grid::{primitive, BandOut, State2d, GHOSTS};
 use crate::equations::FaceFlux;
 use crate::flux::{split_flux, SplitConstants, Splitting};
 
@@ -144,24 +144,6 @@ impl Measure2d {
                 self.rate(s.rho[k], s.mom_x[k], s.mom_y[k], s.e_total[k]) == f64::INFINITY
             })
     }
-}
-
-/// `(rho, u, v, p, T)` of a stored state, `p = (gamma-1)(E - (m_x u + m_y v)/2)`
-/// (the expression of [`super::grid::Conserved2d::primitive`]) and `T = p / rho`
-/// as `p * (1/rho)`: the operations of every 2D kernel and of [`Measure2d::rate`].
-#[inline(always)]
-pub(super) fn primitive(
-    gamma_minus_1: f64,
-    rho: f64,
-    mom_x: f64,
-    mom_y: f64,
-    e_total: f64,
-) -> [f64; 5] {
-    let inv_rho = 1.0 / rho;
-    let u = mom_x * inv_rho;
-    let v = mom_y * inv_rho;
-    let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
-    [rho, u, v, p, p * inv_rho]
 }
 
 /// The x split fluxes of the two neighbour columns of a tile, for every row
