@@ -20,7 +20,7 @@ use crate::gas::Gas;
 use crate::grid::Grid;
 use crate::scheme::{LimiterName, Order};
 use crate::solver;
-use crate::time_loop::RunParams;
+use crate::time_loop::{Mesh, RunParams, RunResult};
 
 #[derive(Debug, Clone, Copy)]
 pub struct BenchParams {
@@ -79,36 +79,51 @@ pub fn run_bench_2d(p: &BenchParams) -> Result<(Vec<f64>, usize, Vec<f64>)> {
             Primitive2d::new(0.125, 0.0, 0.0, 0.1)
         }
     });
-    let params = RunParams {
+    let params = run_params(p, Boundaries2d::all(Side::Transmissive));
+    repeat(p, p.n * p.n, || match &p.particles {
+        None => Ok((run2d(gas, grid, initial.clone(), &params)?, None)),
+        Some(pp) => {
+            let pp2 = ParticleParams2d::from_parts(&params, pp);
+            let run = run_particles2d(gas, grid, initial.clone(), &pp2)?;
+            Ok((run.result, Some(run.stats.particles_moved)))
+        }
+    })
+}
+
+/// The run parameters of every bench: `p`'s flux, order, limiter, threads
+/// and steps, CFL 0.8, no end time.
+fn run_params<B>(p: &BenchParams, boundaries: B) -> RunParams<B> {
+    RunParams {
         order: p.order,
         limiter: p.limiter,
         threads: p.threads,
         max_steps: Some(p.steps),
-        ..RunParams::new(
-            p.flux,
-            0.8,
-            f64::INFINITY,
-            Boundaries2d::all(Side::Transmissive),
-        )
-    };
+        ..RunParams::new(p.flux, 0.8, f64::INFINITY, boundaries)
+    }
+}
+
+/// `p.repeats` runs of `run` on `cells` cells (the result and, in particle
+/// mode, the particles moved): cell-update rates (sorted), steps, and
+/// particle-update rates (sorted; empty for the finite-volume scheme). A
+/// failed run is an error.
+fn repeat<M: Mesh>(
+    p: &BenchParams,
+    cells: usize,
+    run: impl Fn() -> Result<(RunResult<M>, Option<u64>)>,
+) -> Result<(Vec<f64>, usize, Vec<f64>)> {
     let mut rates = Vec::with_capacity(p.repeats);
     let mut particle_rates = Vec::new();
     let mut steps = 0;
     for _ in 0..p.repeats {
-        let r = match &p.particles {
-            None => run2d(gas, grid, initial.clone(), &params)?,
-            Some(pp) => {
-                let pp2 = ParticleParams2d::from_parts(&params, pp);
-                let run = run_particles2d(gas, grid, initial.clone(), &pp2)?;
-                particle_rates.push(run.stats.particles_moved as f64 / run.result.wall_seconds);
-                run.result
-            }
-        };
+        let (r, moved) = run()?;
+        if let Some(moved) = moved {
+            particle_rates.push(moved as f64 / r.wall_seconds);
+        }
         if let Some(f) = r.failure {
             return Err(KfvsError::RunFailed(format!("benchmark run failed: {f}")));
         }
         steps = r.steps;
-        rates.push((p.n * p.n * r.steps) as f64 / r.wall_seconds);
+        rates.push((cells * r.steps) as f64 / r.wall_seconds);
     }
     rates.sort_by(f64::total_cmp);
     particle_rates.sort_by(f64::total_cmp);
@@ -159,41 +174,15 @@ pub fn run_bench(p: &BenchParams) -> Result<(Vec<f64>, usize, Vec<f64>)> {
     let gas = Gas::new(problem.gamma);
     let grid = Grid::new(p.n, problem.domain[0], problem.domain[1]);
     let initial = problem.initial_cells(&grid);
-    let params = RunParams {
-        order: p.order,
-        limiter: p.limiter,
-        threads: p.threads,
-        max_steps: Some(p.steps),
-        ..RunParams::new(
-            p.flux,
-            0.8,
-            f64::INFINITY,
-            Boundaries::both(Side::Transmissive),
-        )
-    };
-    let mut rates = Vec::with_capacity(p.repeats);
-    let mut particle_rates = Vec::new();
-    let mut steps = 0;
-    for _ in 0..p.repeats {
-        let r = match &p.particles {
-            None => solver::run(gas, grid, &initial, &params),
-            Some(pp) => {
-                let kinds = crate::particles::CellKinds::all(p.n, true);
-                let run =
-                    crate::particles::run_particles(gas, grid, &initial, &params, pp, &kinds)?;
-                particle_rates.push(run.stats.particles_moved as f64 / run.result.wall_seconds);
-                run.result
-            }
-        };
-        if let Some(f) = r.failure {
-            return Err(KfvsError::RunFailed(format!("benchmark run failed: {f}")));
+    let params = run_params(p, Boundaries::both(Side::Transmissive));
+    repeat(p, p.n, || match &p.particles {
+        None => Ok((solver::run(gas, grid, &initial, &params), None)),
+        Some(pp) => {
+            let kinds = crate::particles::CellKinds::all(p.n, true);
+            let run = crate::particles::run_particles(gas, grid, &initial, &params, pp, &kinds)?;
+            Ok((run.result, Some(run.stats.particles_moved)))
         }
-        steps = r.steps;
-        rates.push((p.n * r.steps) as f64 / r.wall_seconds);
-    }
-    rates.sort_by(f64::total_cmp);
-    particle_rates.sort_by(f64::total_cmp);
-    Ok((rates, steps, particle_rates))
+    })
 }
 
 fn median_of(sorted: &[f64]) -> f64 {
