@@ -86,61 +86,34 @@ impl FaceStats {
     }
 }
 
-/// Primitive states of one stored row, `T = p / rho` as the band kernel
-/// writes it, one array per variable so that the row loops vectorize.
+/// Primitive states `(rho, u, v, p, T)` of one stored row, `T = p / rho` as
+/// the band kernel writes it, one array per variable so that the row loops
+/// vectorize.
 #[derive(Debug, Clone, Default)]
-struct PrimRow {
-    rho: Vec<f64>,
-    u: Vec<f64>,
-    v: Vec<f64>,
-    p: Vec<f64>,
-    t: Vec<f64>,
-}
+struct PrimRow([Vec<f64>; 5]);
 
 impl PrimRow {
     fn new(stride: usize) -> Self {
-        Self {
-            rho: vec![0.0; stride],
-            u: vec![0.0; stride],
-            v: vec![0.0; stride],
-            p: vec![0.0; stride],
-            t: vec![0.0; stride],
-        }
+        Self(std::array::from_fn(|_| vec![0.0; stride]))
     }
 
     /// Columns `start .. start + n`, as slices of length `n` (so that the
     /// loops over them need no bounds checks).
     #[inline(always)]
     fn view(&self, start: usize, n: usize) -> RowView<'_> {
-        let r = start..start + n;
-        RowView {
-            rho: &self.rho[r.clone()],
-            u: &self.u[r.clone()],
-            v: &self.v[r.clone()],
-            p: &self.p[r.clone()],
-            t: &self.t[r],
-        }
+        RowView(self.0.each_ref().map(|c| &c[start..start + n]))
     }
 }
 
 /// A run of columns of a [`PrimRow`].
 #[derive(Clone, Copy)]
-struct RowView<'a> {
-    rho: &'a [f64],
-    u: &'a [f64],
-    v: &'a [f64],
-    p: &'a [f64],
-    t: &'a [f64],
-}
+struct RowView<'a>([&'a [f64]; 5]);
 
 impl RowView<'_> {
     /// Column `i` in the frame of the faces normal to x (`along_x`) or y.
     #[inline(always)]
     fn normal(&self, i: usize, along_x: bool) -> FaceState<f64> {
-        in_frame(
-            [self.rho[i], self.u[i], self.v[i], self.p[i], self.t[i]],
-            along_x,
-        )
+        in_frame(self.0.map(|c| c[i]), along_x)
     }
 }
 
@@ -288,20 +261,7 @@ fn load_row(s: &State2d, js: usize, gamma_minus_1: f64, out: &mut PrimRow) {
     let stride = s.stride();
     let k0 = js * stride;
     let [rho, mom_x, mom_y, e_total] = s.cells(k0, stride);
-    let PrimRow {
-        rho: rho_out,
-        u: u_out,
-        v: v_out,
-        p: p_out,
-        t: t_out,
-    } = out;
-    let (rho_out, u_out, v_out, p_out, t_out) = (
-        &mut rho_out[..stride],
-        &mut u_out[..stride],
-        &mut v_out[..stride],
-        &mut p_out[..stride],
-        &mut t_out[..stride],
-    );
+    let [rho_out, u_out, v_out, p_out, t_out] = out.0.each_mut().map(|c| &mut c[..stride]);
     for b in 0..stride {
         let [rho, u, v, p, t] = primitive(gamma_minus_1, rho[b], mom_x[b], mom_y[b], e_total[b]);
         rho_out[b] = rho;
