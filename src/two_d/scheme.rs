@@ -205,8 +205,7 @@ fn read_row<S: Splitting, const X: bool>(
     y_plus: &mut Row4,
     y_face_hi: &mut Row4,
 ) {
-    let [rho, mom_x, mom_y, e_total] = cells;
-    let (rho, mom_x, mom_y, e_total) = (&rho[..m], &mom_x[..m], &mom_y[..m], &e_total[..m]);
+    let [rho, mom_x, mom_y, e_total] = cells.map(|c| &c[..m]);
     for i in 0..m {
         let b = i + 1;
         let [rho, u, v, _, t] = primitive(gamma_minus_1, rho[i], mom_x[i], mom_y[i], e_total[i]);
@@ -240,9 +239,7 @@ fn update_row(
     e_out: &mut [f64],
     rates: &mut [f64; BLOCK],
 ) -> f64 {
-    let [rho_old, mom_x_old, mom_y_old, e_old] = cells;
-    let (rho_old, mom_x_old, mom_y_old, e_old) =
-        (&rho_old[..m], &mom_x_old[..m], &mom_y_old[..m], &e_old[..m]);
+    let [rho_old, mom_x_old, mom_y_old, e_old] = cells.map(|c| &c[..m]);
     let (rho_out, mom_x_out, mom_y_out, e_out) = (
         &mut rho_out[..m],
         &mut mom_x_out[..m],
