@@ -208,30 +208,25 @@ impl State2d {
             };
             f(b, t, out)
         };
+        // The same chain with rayon's iterators or the standard ones.
+        macro_rules! bands {
+            ($iter:ident, $chunks:ident) => {
+                per_band
+                    .$iter()
+                    .zip(
+                        rho.$chunks(chunk)
+                            .zip(mom_x.$chunks(chunk))
+                            .zip(mom_y.$chunks(chunk))
+                            .zip(e_total.$chunks(chunk)),
+                    )
+                    .enumerate()
+                    .map(run)
+            };
+        }
         if parallel {
-            per_band
-                .par_iter_mut()
-                .zip(
-                    rho.par_chunks_mut(chunk)
-                        .zip(mom_x.par_chunks_mut(chunk))
-                        .zip(mom_y.par_chunks_mut(chunk))
-                        .zip(e_total.par_chunks_mut(chunk)),
-                )
-                .enumerate()
-                .map(run)
-                .reduce(|| empty, &merge)
+            bands!(par_iter_mut, par_chunks_mut).reduce(|| empty, &merge)
         } else {
-            per_band
-                .iter_mut()
-                .zip(
-                    rho.chunks_mut(chunk)
-                        .zip(mom_x.chunks_mut(chunk))
-                        .zip(mom_y.chunks_mut(chunk))
-                        .zip(e_total.chunks_mut(chunk)),
-                )
-                .enumerate()
-                .map(run)
-                .fold(empty, &merge)
+            bands!(iter_mut, chunks_mut).fold(empty, &merge)
         }
     }
 
