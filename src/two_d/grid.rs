@@ -9,6 +9,8 @@
 //! contiguous, so the x faces of a row are a 1D lane; the y faces of a tile
 //! of a row read three rows at the same columns.
 
+use rayon::prelude::*;
+
 use crate::gas::Gas;
 pub use crate::grid::GHOSTS;
 
@@ -91,18 +93,31 @@ impl Conserved2d {
         }
     }
 
-    /// `p = (gamma - 1)(E - (m_x u + m_y v)/2)`, written as the kernel does.
+    /// `p = (gamma - 1)(E - (m_x u + m_y v)/2)`, written as the kernel does
+    /// ([`primitive`]).
     pub fn primitive(&self, gas: Gas) -> Primitive2d {
-        let inv_rho = 1.0 / self.rho;
-        let u = self.mom_x * inv_rho;
-        let v = self.mom_y * inv_rho;
-        Primitive2d {
-            rho: self.rho,
-            u,
-            v,
-            p: (gas.gamma - 1.0) * (self.e_total - 0.5 * (self.mom_x * u + self.mom_y * v)),
-        }
+        let c = self;
+        let [rho, u, v, p, _] = primitive(gas.gamma - 1.0, c.rho, c.mom_x, c.mom_y, c.e_total);
+        Primitive2d { rho, u, v, p }
     }
+}
+
+/// `(rho, u, v, p, T)` of a stored state, `p = (gamma-1)(E - (m_x u + m_y v)/2)`
+/// and `T = p / rho` as `p * (1/rho)`: the operations of
+/// [`Conserved2d::primitive`], of every 2D kernel and of the 2D particle step.
+#[inline(always)]
+pub(crate) fn primitive(
+    gamma_minus_1: f64,
+    rho: f64,
+    mom_x: f64,
+    mom_y: f64,
+    e_total: f64,
+) -> [f64; 5] {
+    let inv_rho = 1.0 / rho;
+    let u = mom_x * inv_rho;
+    let v = mom_y * inv_rho;
+    let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
+    [rho, u, v, p, p * inv_rho]
 }
 
 /// Conservative state in structure of arrays, ghost layers included.
@@ -114,6 +129,15 @@ pub struct State2d {
     pub mom_x: Vec<f64>,
     pub mom_y: Vec<f64>,
     pub e_total: Vec<f64>,
+}
+
+/// Rows of one band of a [`State2d`] (full stored width), see
+/// [`State2d::map_bands`].
+pub(super) struct BandOut<'a> {
+    pub(super) rho: &'a mut [f64],
+    pub(super) mom_x: &'a mut [f64],
+    pub(super) mom_y: &'a mut [f64],
+    pub(super) e_total: &'a mut [f64],
 }
 
 /// Bytes the state of one cell takes (four `f64`); a run holds two states.
@@ -142,6 +166,68 @@ impl State2d {
     #[inline]
     pub fn index(&self, i: usize, j: usize) -> usize {
         (j + GHOSTS) * self.stride() + i + GHOSTS
+    }
+
+    /// The conservative values of `n` consecutive stored cells from `k0`.
+    #[inline(always)]
+    pub(super) fn cells(&self, k0: usize, n: usize) -> [&[f64]; 4] {
+        [
+            &self.rho[k0..k0 + n],
+            &self.mom_x[k0..k0 + n],
+            &self.mom_y[k0..k0 + n],
+            &self.e_total[k0..k0 + n],
+        ]
+    }
+
+    /// `f(b, &mut per_band[b], rows)` for every band `b` of `band` interior
+    /// rows (the last may have fewer), `rows` the band's rows of this state,
+    /// the results reduced by `merge` from `empty`: as rayon tasks in the
+    /// current pool with `parallel`, else in order. `merge` must be exact (a
+    /// max, an integer sum), so that both give the same bits.
+    pub(super) fn map_bands<T: Send, R: Copy + Send + Sync>(
+        &mut self,
+        band: usize,
+        per_band: &mut [T],
+        parallel: bool,
+        (empty, merge): (R, impl Fn(R, R) -> R + Sync + Send),
+        f: impl Fn(usize, &mut T, BandOut<'_>) -> R + Sync + Send,
+    ) -> R {
+        let (ny, stride) = (self.ny, self.stride());
+        let interior = GHOSTS * stride..(GHOSTS + ny) * stride;
+        let chunk = band * stride;
+        let rho = &mut self.rho[interior.clone()];
+        let mom_x = &mut self.mom_x[interior.clone()];
+        let mom_y = &mut self.mom_y[interior.clone()];
+        let e_total = &mut self.e_total[interior];
+        let run = |(b, (t, (((rho, mom_x), mom_y), e_total))): (usize, (&mut T, _))| {
+            let out = BandOut {
+                rho,
+                mom_x,
+                mom_y,
+                e_total,
+            };
+            f(b, t, out)
+        };
+        // The same chain with rayon's iterators or the standard ones.
+        macro_rules! bands {
+            ($iter:ident, $chunks:ident) => {
+                per_band
+                    .$iter()
+                    .zip(
+                        rho.$chunks(chunk)
+                            .zip(mom_x.$chunks(chunk))
+                            .zip(mom_y.$chunks(chunk))
+                            .zip(e_total.$chunks(chunk)),
+                    )
+                    .enumerate()
+                    .map(run)
+            };
+        }
+        if parallel {
+            bands!(par_iter_mut, par_chunks_mut).reduce(|| empty, &merge)
+        } else {
+            bands!(iter_mut, chunks_mut).fold(empty, &merge)
+        }
     }
 
     /// The state with cell `(i, j)` set to `f(x, y)`.

@@ -37,9 +37,8 @@
 //! for bit (the y increment is exactly zero, and `a + 0 = a`).
 
 use crate::simd::Variant;
-use rayon::prelude::*;
 
-use super::grid::{State2d, GHOSTS};
+use super::grid::{primitive, BandOut, State2d, GHOSTS};
 use crate::equations::FaceFlux;
 use crate::flux::{split_flux, SplitConstants, Splitting};
 
@@ -113,11 +112,8 @@ impl Measure2d {
     /// `+inf` if the state is not admissible (not finite, `rho <= 0`, `p <= 0`).
     #[inline(always)]
     pub fn rate(&self, rho: f64, mom_x: f64, mom_y: f64, e_total: f64) -> f64 {
-        let inv_rho = 1.0 / rho;
-        let u = mom_x * inv_rho;
-        let v = mom_y * inv_rho;
-        let p = self.gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
-        let ka = self.speed_coefficient * (p * inv_rho).sqrt();
+        let [_, u, v, p, t] = primitive(self.gamma_minus_1, rho, mom_x, mom_y, e_total);
+        let ka = self.speed_coefficient * t.sqrt();
         let rate = (u.abs() + ka) * self.inv_dx + (v.abs() + ka) * self.inv_dy;
         let ok = (rho > 0.0) & (p > 0.0) & (rate < f64::INFINITY);
         if ok {
@@ -148,37 +144,6 @@ impl Measure2d {
                 self.rate(s.rho[k], s.mom_x[k], s.mom_y[k], s.e_total[k]) == f64::INFINITY
             })
     }
-}
-
-/// Output rows of one band (full stored width).
-struct BandOut<'a> {
-    rho: &'a mut [f64],
-    mom_x: &'a mut [f64],
-    mom_y: &'a mut [f64],
-    e_total: &'a mut [f64],
-}
-
-/// The conservative values of `n` consecutive stored cells from `k0`.
-#[inline(always)]
-fn cells(s: &State2d, k0: usize, n: usize) -> [&[f64]; 4] {
-    [
-        &s.rho[k0..k0 + n],
-        &s.mom_x[k0..k0 + n],
-        &s.mom_y[k0..k0 + n],
-        &s.e_total[k0..k0 + n],
-    ]
-}
-
-/// `rho, u, v, T` of a stored state, `T = p / rho` with
-/// `p = (gamma-1)(E - (m_x u + m_y v)/2)` (the expression of
-/// [`super::grid::Conserved2d::primitive`]).
-#[inline(always)]
-fn primitive(gamma_minus_1: f64, rho: f64, mom_x: f64, mom_y: f64, e_total: f64) -> [f64; 4] {
-    let inv_rho = 1.0 / rho;
-    let u = mom_x * inv_rho;
-    let v = mom_y * inv_rho;
-    let p = gamma_minus_1 * (e_total - 0.5 * (mom_x * u + mom_y * v));
-    [rho, u, v, p * inv_rho]
 }
 
 /// The x split fluxes of the two neighbour columns of a tile, for every row
@@ -216,7 +181,7 @@ fn neighbour_columns<S: Splitting>(
     let [rho, mom_x, mom_y, e_total] = gathered;
     let (rho, mom_x, mom_y, e_total) = (&rho[..n], &mom_x[..n], &mom_y[..n], &e_total[..n]);
     for q in 0..n {
-        let [rho, u, v, t] = primitive(gamma_minus_1, rho[q], mom_x[q], mom_y[q], e_total[q]);
+        let [rho, u, v, _, t] = primitive(gamma_minus_1, rho[q], mom_x[q], mom_y[q], e_total[q]);
         let x = split_flux::<S, f64>(c, rho, u, v, t);
         plus.set(q, x.plus);
         minus.set(q, x.minus);
@@ -240,11 +205,10 @@ fn read_row<S: Splitting, const X: bool>(
     y_plus: &mut Row4,
     y_face_hi: &mut Row4,
 ) {
-    let [rho, mom_x, mom_y, e_total] = cells;
-    let (rho, mom_x, mom_y, e_total) = (&rho[..m], &mom_x[..m], &mom_y[..m], &e_total[..m]);
+    let [rho, mom_x, mom_y, e_total] = cells.map(|c| &c[..m]);
     for i in 0..m {
         let b = i + 1;
-        let [rho, u, v, t] = primitive(gamma_minus_1, rho[i], mom_x[i], mom_y[i], e_total[i]);
+        let [rho, u, v, _, t] = primitive(gamma_minus_1, rho[i], mom_x[i], mom_y[i], e_total[i]);
         // One sqrt(T) for both: the same expression, so the compiler shares it.
         if X {
             let x = split_flux::<S, f64>(c, rho, u, v, t);
@@ -275,9 +239,7 @@ fn update_row(
     e_out: &mut [f64],
     rates: &mut [f64; BLOCK],
 ) -> f64 {
-    let [rho_old, mom_x_old, mom_y_old, e_old] = cells;
-    let (rho_old, mom_x_old, mom_y_old, e_old) =
-        (&rho_old[..m], &mom_x_old[..m], &mom_y_old[..m], &e_old[..m]);
+    let [rho_old, mom_x_old, mom_y_old, e_old] = cells.map(|c| &c[..m]);
     let (rho_out, mom_x_out, mom_y_out, e_out) = (
         &mut rho_out[..m],
         &mut mom_x_out[..m],
@@ -382,66 +344,20 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Option<Box<Scratch>>> = const { std::cell::RefCell::new(None) };
 }
 
-/// The band kernel compiled for wider vector units, chosen at run time as in
-/// the 1D kernel. No `mul_add` is used, so every variant gives bitwise the
-/// results of the portable one (tested).
-macro_rules! simd_variant {
-    ($name:ident, $features:literal) => {
-        /// # Safety
-        /// The CPU must support the enabled target features.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        #[allow(clippy::too_many_arguments)]
-        unsafe fn $name<S: Splitting>(
-            c: &SplitConstants,
-            measure: &Measure2d,
-            old: &State2d,
-            j0: usize,
-            dt_dx: f64,
-            dt_dy: f64,
-            out: BandOut<'_>,
-            scratch: &mut Scratch,
-        ) -> f64 {
-            advance_band_body::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-        }
-    };
-}
-
-simd_variant!(advance_band_avx512, "avx512f,avx2,fma");
-simd_variant!(advance_band_avx2, "avx2,fma");
-
-#[allow(clippy::too_many_arguments)]
-fn advance_band<S: Splitting>(
-    variant: Variant,
-    c: &SplitConstants,
-    measure: &Measure2d,
-    old: &State2d,
-    j0: usize,
-    dt_dx: f64,
-    dt_dy: f64,
-    out: BandOut<'_>,
-) -> f64 {
-    SCRATCH.with(|cell| {
-        // A band task makes no rayon calls, so nothing else on this thread
-        // can hold the borrow.
-        let mut guard = cell.borrow_mut();
-        let scratch: &mut Scratch = guard.get_or_insert_with(Scratch::boxed);
-        match variant {
-            Variant::Portable => {
-                advance_band_body::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-            }
-            // SAFETY: the variant was detected on this CPU (or forced by a test that checked it).
-            #[cfg(target_arch = "x86_64")]
-            Variant::Avx2 => unsafe {
-                advance_band_avx2::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-            },
-            // SAFETY: as above.
-            #[cfg(target_arch = "x86_64")]
-            Variant::Avx512 => unsafe {
-                advance_band_avx512::<S>(c, measure, old, j0, dt_dx, dt_dy, out, scratch)
-            },
-        }
-    })
+crate::simd::variants! {
+    /// The band kernel compiled for the vector units of `variant`, chosen at
+    /// run time as in the 1D kernel. No `mul_add` is used, so every variant
+    /// gives bitwise the results of the portable one (tested).
+    fn advance_band[S: Splitting][S](
+        c: &SplitConstants,
+        measure: &Measure2d,
+        old: &State2d,
+        j0: usize,
+        dt_dx: f64,
+        dt_dy: f64,
+        out: BandOut<'_>,
+        scratch: &mut Scratch,
+    ) -> f64 = advance_band_body
 }
 
 /// Advance the rows of the band starting at interior row `j0` (as many as
@@ -481,7 +397,7 @@ fn advance_band_body<S: Splitting>(
         let m = BLOCK.min(nx - col0);
         // Stored column of buffer index 1 (the tile's first cell).
         let first = col0 + GHOSTS;
-        let row_cells = |r: usize| cells(old, r * stride + first, m);
+        let row_cells = |r: usize| old.cells(r * stride + first, m);
         // The faces below the previous row and below the current one.
         let (mut prev, mut cur) = (&mut *face_a, &mut *face_b);
         neighbour_columns::<S>(
@@ -601,39 +517,18 @@ fn advance_with<S: Splitting>(
     dt_dy: f64,
     parallel: bool,
 ) -> f64 {
-    let (ny, stride) = (old.ny, old.stride());
-    let interior = GHOSTS * stride..(GHOSTS + ny) * stride;
-    let chunk = BAND * stride;
-    let rho = &mut new.rho[interior.clone()];
-    let mom_x = &mut new.mom_x[interior.clone()];
-    let mom_y = &mut new.mom_y[interior.clone()];
-    let e_total = &mut new.e_total[interior];
-    let band = |(b, (((rho, mom_x), mom_y), e_total)): (usize, _)| {
-        let out = BandOut {
-            rho,
-            mom_x,
-            mom_y,
-            e_total,
-        };
-        advance_band::<S>(variant, c, measure, old, b * BAND, dt_dx, dt_dy, out)
-    };
-    if parallel {
-        rho.par_chunks_mut(chunk)
-            .zip(mom_x.par_chunks_mut(chunk))
-            .zip(mom_y.par_chunks_mut(chunk))
-            .zip(e_total.par_chunks_mut(chunk))
-            .enumerate()
-            .map(band)
-            .reduce(|| 0.0, f64::max)
-    } else {
-        rho.chunks_mut(chunk)
-            .zip(mom_x.chunks_mut(chunk))
-            .zip(mom_y.chunks_mut(chunk))
-            .zip(e_total.chunks_mut(chunk))
-            .enumerate()
-            .map(band)
-            .fold(0.0, f64::max)
-    }
+    // No scratch per band (the band tasks keep theirs per thread).
+    let mut none = vec![(); old.ny.div_ceil(BAND)];
+    new.map_bands(BAND, &mut none, parallel, (0.0, f64::max), |b, _, out| {
+        SCRATCH.with(|cell| {
+            // A band task makes no rayon calls, so nothing else on this
+            // thread can hold the borrow.
+            let mut guard = cell.borrow_mut();
+            let scratch: &mut Scratch = guard.get_or_insert_with(Scratch::boxed);
+            let j0 = b * BAND;
+            advance_band::<S>(variant, c, measure, old, j0, dt_dx, dt_dy, out, scratch)
+        })
+    })
 }
 
 #[cfg(test)]
