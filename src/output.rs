@@ -2,8 +2,8 @@
 //! (one [`RunSummary`] per method, the same record in 1D and 2D), the
 //! effective `config.toml`, CSV files ([`write_csv`]: 1D profiles here, 2D
 //! line cuts in [`crate::two_d::output`]), VTK image data
-//! ([`write_image_data`], with a [`write_pvd`] index for a series; the 2D
-//! arrays in [`crate::two_d::output`]); and the 1D figures.
+//! ([`write_image_data`], with a [`write_pvd`] index for a series; the
+//! arrays of every dimension in [`write_cells_vti`]); and the 1D figures.
 //!
 //! **VTK.** [`write_image_data`] writes the VTK XML ImageData format (VTK
 //! file formats, "XML File Formats": `ImageData`, `CellData`, `FieldData`,
@@ -30,6 +30,7 @@ use crate::gas::{Gas, Primitive};
 use crate::plot::{draw_png, Figure, Series, Style};
 use crate::scheme::{LimiterName, Order};
 use crate::time_loop::{Mesh, RunResult};
+use crate::two_d::{Field, Primitive2d};
 
 pub const CSV_HEADER: [&str; 7] = ["x", "rho", "u", "p", "T", "mom", "e_total"];
 
@@ -273,6 +274,42 @@ fn write_image_data_to(
     }
     write!(w, "\n  </AppendedData>\n</VTKFile>\n")?;
     w.flush()
+}
+
+/// A cell array of the VTK files of a run: name, components (1 or 3) and
+/// its value at a cell of primitive state `w` and total energy `e_total` (a
+/// scalar in the first component).
+pub type VtiArray = (&'static str, usize, fn(Gas, &Primitive2d, f64) -> [f64; 3]);
+
+/// The VTK cell arrays of a state of either dimension, in file order: `rho`,
+/// `velocity` (3 components `(u, v, 0)`; `v = 0` in 1D), `p`, `T`, `mach`,
+/// `e_total`, as [`Field`] names and computes them.
+pub const VTI_ARRAYS: [VtiArray; 6] = [
+    (Field::Rho.name(), 1, |_, w, _| [w.rho, 0.0, 0.0]),
+    ("velocity", 3, |_, w, _| [w.u, w.v, 0.0]),
+    (Field::P.name(), 1, |_, w, _| [w.p, 0.0, 0.0]),
+    (Field::Temperature.name(), 1, |_, w, _| {
+        [w.temperature(), 0.0, 0.0]
+    }),
+    (Field::Mach.name(), 1, |gas, w, _| [w.mach(gas), 0.0, 0.0]),
+    (Field::ETotal.name(), 1, |_, _, e| [e, 0.0, 0.0]),
+];
+
+/// Write the cells `image` at time `t` as VTK image data of [`VTI_ARRAYS`]
+/// (see the module doc), `cell(i, j)` the primitive state and total energy
+/// of a cell: the `.vti` files of every dimension.
+pub fn write_cells_vti(
+    path: &Path,
+    gas: Gas,
+    image: ImageGrid,
+    t: f64,
+    cell: impl Fn(usize, usize) -> (Primitive2d, f64),
+) -> Result<()> {
+    let arrays = VTI_ARRAYS.map(|a| (a.0, a.1));
+    write_image_data(path, image, t, &arrays, |a, i, j| {
+        let (w, e_total) = cell(i, j);
+        VTI_ARRAYS[a].2(gas, &w, e_total)
+    })
 }
 
 /// Write a ParaView collection (`.pvd`) listing the snapshots `(t, file)` of

@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::{boxes, check_numerics, Layer, Layers, Numerics, DEFAULT_CASE, DEFAULT_CFL, DEFAULT_N};
+use super::{
+    boxes, check_numerics, Layer, Layers, Numerics, Outputs, DEFAULT_CASE, DEFAULT_CFL, DEFAULT_N,
+};
 use crate::boundary::{Boundaries, BoundarySpec, Side};
 use crate::cases::{self, RiemannProblem};
 use crate::error::{KfvsError, Result};
@@ -35,6 +37,8 @@ pub struct RunConfig {
     pub boundary: BoundarySpec,
     pub out: PathBuf,
     pub particle_regions: Vec<[f64; 2]>,
+    #[serde(flatten)]
+    pub outputs: Outputs,
     /// Layers applied, lowest precedence first.
     pub sources: Vec<String>,
 }
@@ -180,6 +184,7 @@ pub(super) fn resolve(
             Some(r) => boxes::<2>("particle_regions", r, "")?,
             None => Vec::new(),
         },
+        outputs: Outputs::of(merged),
         sources: layers.sources(format!("case {}", case.name)),
     };
     let origin_of = |key: &str| layers.name_of(key, case.name);

@@ -72,9 +72,7 @@ pub const KEYS_2D: &[&str] = &[
     "nx",
     "ny",
     "images",
-    "vtk",
     "cuts",
-    "every",
 ];
 
 /// A list of fluxes in a file: `"kaniel"`, `"kaniel,maxwell"`, `"all"` or an array.
@@ -269,10 +267,10 @@ layer! {
         nx: usize,
         /// 2D scenes: cells along y.
         ny: usize,
-        /// 2D scenes: snapshot interval in time (VTK and line cuts at every multiple).
+        /// Snapshot interval in time (state files at every multiple, in snapshots/).
         #[arg(allow_hyphen_values = true)]
         every: f64,
-        /// 2D scenes: write VTK image data (.vti) of all fields: true (default) or false.
+        /// Write VTK image data (.vti) of all fields: true (default) or false.
         #[arg(value_name = "true|false")]
         vtk: bool,
         /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
@@ -438,6 +436,25 @@ impl Numerics {
             limiter: self.limiter,
             threads: self.threads,
             ..RunParams::new(flux, self.cfl, t_end, boundaries)
+        }
+    }
+}
+
+/// The output keys of every scene, resolved, with one set of defaults for 1D
+/// and 2D, written flat into `config.toml`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Outputs {
+    /// VTK image data of every state written (default true).
+    pub vtk: bool,
+    /// The snapshot interval in time (none: no snapshots).
+    pub every: Option<f64>,
+}
+
+impl Outputs {
+    fn of(merged: &Layer) -> Self {
+        Outputs {
+            vtk: merged.vtk.unwrap_or(true),
+            every: merged.every,
         }
     }
 }

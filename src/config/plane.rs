@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::{boxes, check_numerics, Layer, Layers, Numerics, DEFAULT_CFL};
+use super::{boxes, check_numerics, Layer, Layers, Numerics, Outputs, DEFAULT_CFL};
 use crate::boundary::{BoundarySpec, Side};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
@@ -40,9 +40,9 @@ pub struct Scene2d {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub particle_regions: Vec<[f64; 4]>,
     pub images: Vec<Field>,
-    pub vtk: bool,
     pub cuts: Vec<String>,
-    pub every: Option<f64>,
+    #[serde(flatten)]
+    pub outputs: Outputs,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub background: Option<StateSpec>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -197,9 +197,8 @@ pub(super) fn resolve(
             .images
             .clone()
             .unwrap_or_else(|| Field::IMAGE_SET.to_vec()),
-        vtk: merged.vtk.unwrap_or(true),
         cuts: merged.cuts.clone().unwrap_or_default(),
-        every: merged.every,
+        outputs: Outputs::of(merged),
         background: merged.background,
         region: merged.region.clone().unwrap_or_default(),
         sources: layers.sources(match case {

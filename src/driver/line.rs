@@ -1,13 +1,14 @@
 //! The 1D part of the driver ([`super::Driven`] for a [`RunConfig`]): the
 //! exact solution (the reference of the L1 errors when no wave reached a
-//! non-transmissive end by `t_end`), the CSV profiles `<method>.csv` and
-//! `exact.csv`, the particle or hybrid twin of each first-order kinetic
+//! non-transmissive end by `t_end`), the state files of each snapshot
+//! ([`super::Watch`]) and of the end (the CSV profile `<method>.csv` and the
+//! VTK image `<method>.vti`), `exact.csv`, the particle or hybrid twin of each first-order kinetic
 //! method, the figures `density.png`, `velocity.png`, `temperature.png`, and
 //! the table of L1 errors.
 
 use std::path::Path;
 
-use super::{Driven, Progress, Runs};
+use super::{Driven, Runs, Watch};
 use crate::analysis::{l1_errors, line_fields, ranges, L1Errors, Oscillation};
 use crate::boundary::Side;
 use crate::checkpoint::Series;
@@ -22,7 +23,8 @@ use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
 use crate::scheme::{Order, FV_CFL_LIMIT};
 use crate::solver::run_observed;
-use crate::time_loop::{Hooks, RunParams};
+use crate::time_loop::RunParams;
+use crate::two_d::Primitive2d;
 
 /// The name of a method in file names, tables and CSV: the flux at first
 /// order, `<flux>-o2` at second order.
@@ -44,6 +46,33 @@ pub struct Line {
     exact_is_reference: bool,
     /// Every profile run so far, with its legend, for the figures.
     drawn: Vec<(String, Vec<Primitive>)>,
+}
+
+impl Line {
+    /// Write the state files of one method at time `t` into `dir`: the
+    /// profile `<stem>.csv` of `cells` and, with `vtk`, `<stem>.vti`, an image
+    /// of `n x 1` cells from `(x_min, 0)`, spacing `dx` both ways.
+    fn write_state(
+        &self,
+        vtk: bool,
+        dir: &Path,
+        stem: &str,
+        t: f64,
+        cells: &[Primitive],
+    ) -> Result<()> {
+        output::write_profile(&dir.join(format!("{stem}.csv")), self.gas, &self.x, cells)?;
+        if !vtk {
+            return Ok(());
+        }
+        let g = &self.grid;
+        let image = ([g.n, 1], [g.x_min, 0.0], [g.dx, g.dx]);
+        let path = dir.join(format!("{stem}.vti"));
+        output::write_cells_vti(&path, self.gas, image, t, |i, _| {
+            let w = cells[i];
+            let e_total = self.gas.conserved(&w).e_total;
+            (Primitive2d::new(w.rho, w.u, 0.0, w.p), e_total)
+        })
+    }
 }
 
 impl Driven for RunConfig {
@@ -129,26 +158,38 @@ impl Driven for RunConfig {
             let fields = line_fields(&primitives_with_vacuum(s, gas));
             o.check(steps, t, &fields, &shape);
         };
+        let watch = |method| Watch {
+            method,
+            t_end: self.t_end,
+            cells: grid.n,
+            out: &self.out,
+            outputs: self.outputs,
+        };
+        let write = |dir: &Path, stem: &str, t, s: &State| {
+            l.write_state(
+                self.outputs.vtk,
+                dir,
+                stem,
+                t,
+                &primitives_with_vacuum(s, gas),
+            )
+        };
         let mut variants = Vec::new();
         if !runs.kept(&method) {
             let (resume, mut oscillation) = runs.resume(&method, &start)?;
-            let watch = |steps, t, s: &State| check(&mut oscillation, steps, t, s);
-            let result = Progress::around(&method, self.t_end, grid.n, watch, |o| {
-                let hooks = Hooks {
-                    every: None,
-                    observer: Some(o),
-                    resume,
-                };
-                run_observed(gas, grid, initial, &params, hooks)
-            })?;
+            let checked = |steps, t, s: &State| check(&mut oscillation, steps, t, s);
+            let (result, snapshots) =
+                watch(method.clone()).run(resume, checked, write, |hooks| {
+                    run_observed(gas, grid, initial, &params, hooks)
+                })?;
             let cells = result.primitives();
-            output::write_profile(&self.out.join(format!("{method}.csv")), gas, &l.x, &cells)?;
+            l.write_state(self.outputs.vtk, &self.out, &method, result.t, &cells)?;
             let legend = match order {
                 Order::First => flux.to_string(),
                 Order::Second => format!("{flux} (2nd order, {})", n.limiter),
             };
             let run = (method, legend, result, cells, None, companion_cfl);
-            variants.push((run, oscillation));
+            variants.push((run, oscillation, snapshots));
         }
         // The particle form is the first-order kinetic scheme's twin: particle
         // cells only when the scene asks for them.
@@ -162,29 +203,24 @@ impl Driven for RunConfig {
             Mode::Fv => "hybrid",
         };
         let method = format!("{flux}-{label}");
-        let stopped = variants.iter().any(|(v, _)| v.2.interrupted.is_some());
+        let stopped = variants.iter().any(|(v, ..)| v.2.interrupted.is_some());
         if twin && kinds.count() > 0 && !stopped && !runs.kept(&method) {
             let (resume, mut oscillation) = runs.resume(&method, &start)?;
-            let watch = |steps, t, s: &State| check(&mut oscillation, steps, t, s);
-            let p = Progress::around(&method, self.t_end, grid.n, watch, |o| {
+            let checked = |steps, t, s: &State| check(&mut oscillation, steps, t, s);
+            let (p, snapshots) = watch(method.clone()).run(resume, checked, write, |hooks| {
                 let (pp, params) = (&n.particles, &particle_params);
-                let hooks = Hooks {
-                    every: None,
-                    observer: Some(o),
-                    resume,
-                };
                 particles::run_particles_observed(gas, grid, initial, params, pp, &kinds, hooks)
             })?;
             let cells = p.primitives();
-            output::write_profile(&self.out.join(format!("{method}.csv")), gas, &l.x, &cells)?;
+            l.write_state(self.outputs.vtk, &self.out, &method, p.result.t, &cells)?;
             let legend = format!("{flux} ({label})");
             let run = (method, legend, p.result, cells, Some(p.stats), None);
-            variants.push((run, oscillation));
+            variants.push((run, oscillation, snapshots));
         }
         let exact_ranges = l
             .exact_is_reference
             .then(|| ranges(&line_fields(&l.exact_cells)));
-        for ((method, label, result, cells, particle_stats, cfl), watched) in variants {
+        for ((method, label, result, cells, particle_stats, cfl), watched, snapshots) in variants {
             // The indicators of the last state; a stopped run's checkpoint
             // keeps them as they were before it.
             let mut oscillation = watched.clone();
@@ -217,6 +253,7 @@ impl Driven for RunConfig {
             summary.set_oscillation(oscillation, particle_stats.is_none());
             summary.particles = particle_stats;
             summary.cfl = cfl;
+            summary.snapshots = snapshots;
             runs.record(summary, &result, watched);
             let label = match result.failure {
                 None => label,

@@ -27,11 +27,14 @@ use serde::Serialize;
 
 use crate::analysis::Oscillation;
 use crate::checkpoint::{self, Cells, Checkpoint, Restart, Series};
+use crate::config::Outputs;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
-use crate::output::{prepare_dir, write_summary, write_text, RunSummary, Summary, INTERRUPTED};
+use crate::output::{
+    prepare_dir, write_pvd, write_summary, write_text, RunSummary, Summary, INTERRUPTED,
+};
 use crate::scheme::Order;
-use crate::time_loop::{Event, Mesh, Observer, Resume, RunResult};
+use crate::time_loop::{Event, Hooks, Mesh, Resume, RunResult};
 
 pub use line::method_label;
 
@@ -216,6 +219,73 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
     Ok(report)
 }
 
+/// One method's run as the driver watches it, in every dimension: its
+/// progress line, the check of its states, and its snapshots, at each
+/// multiple of `every` its state files `<method>-<index>` in `snapshots/`
+/// and, with VTK, the ParaView series `snapshots/<method>.pvd` of their
+/// `.vti` files, rewritten at each (so that ParaView can play a run that was
+/// stopped).
+struct Watch<'a> {
+    method: String,
+    t_end: f64,
+    cells: usize,
+    out: &'a Path,
+    outputs: Outputs,
+}
+
+impl Watch<'_> {
+    /// `run` given the hooks that continue `resume`, show the progress line
+    /// (cleared after), hand the states to `check` and write each snapshot
+    /// with `write(folder, stem, t, state)`. Returns what `run` does and the
+    /// snapshot times, those of the run `resume` continues included.
+    fn run<S, R>(
+        &self,
+        resume: Option<Resume<S>>,
+        mut check: impl FnMut(usize, f64, &S) + Send,
+        mut write: impl FnMut(&Path, &str, f64, &S) -> Result<()> + Send,
+        run: impl FnOnce(Hooks<S>) -> Result<R>,
+    ) -> Result<(R, Vec<f64>)> {
+        let (dir, every) = (self.out.join("snapshots"), self.outputs.every);
+        if every.is_some() {
+            // Inside the run's folder, whose manifest lists the snapshots
+            // (prepare_dir cleared the earlier run's at the start).
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| KfvsError::io("create output folder", &dir, e))?;
+        }
+        // A continued run's snapshots so far: one at each multiple of `every`.
+        let stem = |index: usize| format!("{}-{index:04}", self.method);
+        let written = resume.as_ref().map_or(1, |r| r.at.next_snapshot);
+        let times = (1..written).map(|k| (k, k as f64 * every.unwrap_or(0.0)));
+        let mut snapshots: Vec<f64> = times.clone().map(|(_, t)| t).collect();
+        let mut vti_files: Vec<(f64, String)> = times
+            .map(|(k, t)| (t, format!("{}.vti", stem(k))))
+            .collect();
+        let mut progress = Progress::new(&self.method, self.t_end, self.cells);
+        let mut on_event = |e: Event<'_, S>| -> Result<()> {
+            progress.observe(&e);
+            if let Event::Check { steps, t, state } = e {
+                check(steps, t, state);
+            }
+            if let Event::Snapshot { index, t, state } = e {
+                write(&dir, &stem(index), t, state)?;
+                snapshots.push(t);
+                if self.outputs.vtk {
+                    vti_files.push((t, format!("{}.vti", stem(index))));
+                    write_pvd(&dir.join(format!("{}.pvd", self.method)), &vti_files)?;
+                }
+            }
+            Ok(())
+        };
+        let result = run(Hooks {
+            every,
+            observer: Some(&mut on_event),
+            resume,
+        });
+        progress.finish();
+        Ok((result?, snapshots))
+    }
+}
+
 /// A method's progress line on stderr: a bar on a terminal, else a line at
 /// every tenth of `t_end`.
 struct Progress {
@@ -245,7 +315,7 @@ impl Progress {
         }
     }
 
-    /// Show a progress event; snapshots are the caller's.
+    /// Show a progress event; snapshots are [`Watch`]'s.
     fn observe<S>(&mut self, event: &Event<'_, S>) {
         let &Event::Progress {
             steps,
@@ -274,27 +344,6 @@ impl Progress {
                 }
             }
         }
-    }
-
-    /// `run` with an observer that shows its progress and hands the states
-    /// to `check` (a run without snapshots), the line cleared after it.
-    fn around<S, R>(
-        method: &str,
-        t_end: f64,
-        cells: usize,
-        mut check: impl FnMut(usize, f64, &S) + Send,
-        run: impl FnOnce(Observer<S>) -> R,
-    ) -> R {
-        let mut progress = Progress::new(method, t_end, cells);
-        let result = run(&mut |e| {
-            progress.observe(&e);
-            if let Event::Check { steps, t, state } = e {
-                check(steps, t, state);
-            }
-            Ok(())
-        });
-        progress.finish();
-        result
     }
 
     fn finish(&self) {

@@ -1,22 +1,20 @@
 //! The 2D part of the driver ([`super::Driven`] for a [`Scene2d`]): per
-//! method, snapshots every `every` in time (VTK and cuts in `snapshots/`, with
-//! a ParaView series `snapshots/<method>.pvd` rewritten at each), and at the
-//! end the VTK file, the line cuts and the PNG images; the table of
+//! method, the state files (VTK and line cuts) of each snapshot
+//! ([`super::Watch`]) and of the end, and the PNG images; the table of
 //! throughput, minima and mass change.
 
 use std::path::Path;
 use std::time::Instant;
 
-use super::{method_label, Driven, Progress, Runs};
+use super::{method_label, Driven, Runs, Watch};
 use crate::config::Scene2d;
-use crate::error::{KfvsError, Result};
+use crate::error::Result;
 use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::output::{RunSummary, TotalsChange};
 use crate::particles::{CellKinds, Mode};
 use crate::scheme::Order;
-use crate::time_loop::{Event, Hooks};
-use crate::two_d::output::{write_line_cut, write_pvd, write_vti, Cut};
+use crate::two_d::output::{write_line_cut, write_vti, Cut};
 use crate::two_d::{image, run2d_observed, run_particles2d_observed};
 use crate::two_d::{Field, Grid2d, ParticleParams2d, State2d};
 
@@ -82,49 +80,21 @@ impl Driven for Scene2d {
             return Ok(());
         }
         let totals0 = initial.totals(grid.dx, grid.dy);
-        let snapshot_dir = self.out.join("snapshots");
-        if self.every.is_some() {
-            // Inside the run's folder, whose manifest lists the snapshots
-            // (prepare_dir cleared the earlier run's at the start).
-            std::fs::create_dir_all(&snapshot_dir)
-                .map_err(|e| KfvsError::io("create output folder", &snapshot_dir, e))?;
-        }
         let (resume, mut oscillation) = runs.resume(&method, &initial)?;
-        // A continued run's snapshots so far: one at each multiple of `every`.
-        let stem = |index: usize| format!("{method}-{index:04}");
-        let written = resume.as_ref().map_or(1, |r| r.at.next_snapshot);
-        let times = (1..written).map(|k| (k, k as f64 * self.every.unwrap_or(0.0)));
-        let mut snapshots: Vec<f64> = times.clone().map(|(_, t)| t).collect();
-        let mut vti_files: Vec<(f64, String)> = times
-            .map(|(k, t)| (t, format!("{}.vti", stem(k))))
-            .collect();
-        let mut progress = Progress::new(&method, self.t_end, grid.nx * grid.ny);
         let params = n.params(flux, order, self.t_end, self.boundaries);
         let shape = [grid.nx, grid.ny];
         let fields =
             |state: &State2d| [Field::Rho, Field::P].map(|f| (f.name(), f.values(gas, state)));
-        let mut on_event = |e: Event<'_, State2d>| -> Result<()> {
-            progress.observe(&e);
-            if let Event::Check { steps, t, state } = e {
-                oscillation.check(steps, t, &fields(state), &shape);
-            }
-            if let Event::Snapshot { index, t, state } = e {
-                let stem = stem(index);
-                write_state(self, &snapshot_dir, &stem, gas, &grid, state, t)?;
-                snapshots.push(t);
-                if self.vtk {
-                    // The series so far, so that ParaView can play a run that
-                    // was stopped.
-                    vti_files.push((t, format!("{stem}.vti")));
-                    write_pvd(&snapshot_dir.join(format!("{method}.pvd")), &vti_files)?;
-                }
-            }
-            Ok(())
+        let watch = Watch {
+            method: method.clone(),
+            t_end: self.t_end,
+            cells: grid.nx * grid.ny,
+            out: &self.out,
+            outputs: self.outputs,
         };
-        let hooks = Hooks {
-            every: self.every,
-            observer: Some(&mut on_event),
-            resume,
+        let check = |steps, t, state: &State2d| oscillation.check(steps, t, &fields(state), &shape);
+        let write = |dir: &Path, stem: &str, t, state: &State2d| {
+            write_state(self, dir, stem, gas, &grid, state, t)
         };
         let start = Instant::now();
         let kinds = match n.mode {
@@ -132,21 +102,15 @@ impl Driven for Scene2d {
             Mode::Particles => CellKinds::all(grid.nx * grid.ny, true),
         };
         // Without a particle cell the run is the finite-volume solver itself.
-        let (result, particle_stats) = if kinds.count() == 0 {
-            let r = run2d_observed(gas, grid, initial, &params, hooks)?;
-            (r, None)
-        } else {
-            let p = run_particles2d_observed(
-                gas,
-                grid,
-                initial,
-                &ParticleParams2d::from_parts(&params, &n.particles),
-                &kinds,
-                hooks,
-            )?;
-            (p.result, Some(p.stats))
-        };
-        progress.finish();
+        let ((result, particle_stats), snapshots) = watch.run(resume, check, write, |hooks| {
+            if kinds.count() == 0 {
+                Ok((run2d_observed(gas, grid, initial, &params, hooks)?, None))
+            } else {
+                let pp = ParticleParams2d::from_parts(&params, &n.particles);
+                let p = run_particles2d_observed(gas, grid, initial, &pp, &kinds, hooks)?;
+                Ok((p.result, Some(p.stats)))
+            }
+        })?;
         let wall = start.elapsed().as_secs_f64();
         let state = &result.state;
         write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
@@ -227,7 +191,7 @@ fn write_state(
     state: &State2d,
     t: f64,
 ) -> Result<()> {
-    if scene.vtk {
+    if scene.outputs.vtk {
         write_vti(&dir.join(format!("{stem}.vti")), gas, grid, state, t)?;
     }
     for spec in &scene.cuts {

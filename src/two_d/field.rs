@@ -14,7 +14,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::grid::{Conserved2d, Grid2d, State2d};
+use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
 use crate::error::KfvsError;
 use crate::gas::{Gas, Primitive};
 
@@ -145,15 +145,28 @@ impl FromStr for Field {
 /// `T = p / rho` with the 1D rule (0 for exact vacuum).
 #[inline]
 pub fn temperature(gas: Gas, c: &Conserved2d) -> f64 {
-    let w = c.primitive(gas);
-    Primitive::new(w.rho, w.u, w.p).temperature()
+    c.primitive(gas).temperature()
 }
 
 /// Mach number `sqrt(u^2 + v^2) / sqrt(gamma p / rho)`.
 #[inline]
 pub fn mach(gas: Gas, c: &Conserved2d) -> f64 {
-    let w = c.primitive(gas);
-    (w.u * w.u + w.v * w.v).sqrt() / gas.sound_speed(&Primitive::new(w.rho, w.u, w.p))
+    c.primitive(gas).mach(gas)
+}
+
+impl Primitive2d {
+    /// `T = p / rho` with the 1D rule (0 for exact vacuum).
+    #[inline]
+    pub fn temperature(&self) -> f64 {
+        Primitive::new(self.rho, self.u, self.p).temperature()
+    }
+
+    /// Mach number `sqrt(u^2 + v^2) / sqrt(gamma p / rho)`.
+    #[inline]
+    pub fn mach(&self, gas: Gas) -> f64 {
+        let w = Primitive::new(self.rho, self.u, self.p);
+        (self.u * self.u + self.v * self.v).sqrt() / gas.sound_speed(&w)
+    }
 }
 
 /// The error for a state whose size is not the grid's.

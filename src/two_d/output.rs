@@ -2,10 +2,9 @@
 //! index for a series) and CSV line cuts.
 //!
 //! **VTK.** [`write_vti`] writes a state as VTK XML ImageData with
-//! [`crate::output::write_image_data`] (the format is described there): the
+//! [`crate::output::write_cells_vti`] (the format is described there): the
 //! image's cells are the grid's cells, origin `(x_min, y_min, 0)`, spacing
-//! `(dx, dy, 1)`. Cell data ([`VTI_ARRAYS`]): `rho`, `velocity` (3
-//! components `(u, v, 0)`), `p`, `T`, `mach`, `e_total`, all `Float64`, x
+//! `(dx, dy, 1)`, the cell data [`VTI_ARRAYS`] (those of 1D runs too), x
 //! fastest then y (VTK's order, the same as the state's rows). Checked by
 //! reading a 1000 x 1000 file back with VTK 9.7's `vtkXMLImageDataReader`
 //! (dimensions, origin, spacing, `TimeValue` and every array); a 1000 x 1000
@@ -29,10 +28,10 @@ use std::path::Path;
 use std::str::FromStr;
 
 use super::field::{check_shape, mach, temperature, Field};
-use super::grid::{Conserved2d, Grid2d, State2d};
+use super::grid::{Grid2d, State2d};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
-pub use crate::output::write_pvd;
+pub use crate::output::{write_cells_vti, write_pvd, VTI_ARRAYS};
 
 /// CSV columns of a line cut; the quantities are spelled as [`Field::name`]
 /// (so as the 1D CSV's `rho`, `u`, `p`, `T`).
@@ -232,39 +231,18 @@ pub fn write_line_cut(
     crate::output::write_csv(path, &CUT_HEADER, rows)
 }
 
-/// A cell array of a VTK file: name, components (1 or 3) and the value at a
-/// cell (a scalar in the first component).
-pub type VtiArray = (&'static str, usize, fn(Gas, &Conserved2d) -> [f64; 3]);
-
-/// The VTK cell arrays of a 2D state, in file order.
-pub const VTI_ARRAYS: [VtiArray; 6] = [
-    (Field::Rho.name(), 1, |_, c| [c.rho, 0.0, 0.0]),
-    ("velocity", 3, |gas, c| {
-        let w = c.primitive(gas);
-        [w.u, w.v, 0.0]
-    }),
-    (Field::P.name(), 1, |gas, c| [c.primitive(gas).p, 0.0, 0.0]),
-    (Field::Temperature.name(), 1, |gas, c| {
-        [temperature(gas, c), 0.0, 0.0]
-    }),
-    (Field::Mach.name(), 1, |gas, c| [mach(gas, c), 0.0, 0.0]),
-    (Field::ETotal.name(), 1, |_, c| [c.e_total, 0.0, 0.0]),
-];
-
 /// Write `state` at time `t` as a VTK XML ImageData file (see the module doc).
 pub fn write_vti(path: &Path, gas: Gas, grid: &Grid2d, state: &State2d, t: f64) -> Result<()> {
     check_shape(grid, state)?;
-    crate::output::write_image_data(
-        path,
-        (
-            [grid.nx, grid.ny],
-            [grid.x_min, grid.y_min],
-            [grid.dx, grid.dy],
-        ),
-        t,
-        &VTI_ARRAYS.map(|a| (a.0, a.1)),
-        |a, i, j| VTI_ARRAYS[a].2(gas, &state.get(i, j)),
-    )
+    let image = (
+        [grid.nx, grid.ny],
+        [grid.x_min, grid.y_min],
+        [grid.dx, grid.dy],
+    );
+    write_cells_vti(path, gas, image, t, |i, j| {
+        let c = state.get(i, j);
+        (c.primitive(gas), c.e_total)
+    })
 }
 
 #[cfg(test)]
