@@ -92,6 +92,8 @@ fn bad_input_exits_2_naming_the_value() {
     std::fs::write(&broken, "n = [oops\n").unwrap();
     let unknown = dir.path().join("unknown.toml");
     std::fs::write(&unknown, "n = 10\nwibble = 3\n").unwrap();
+    let every = dir.path().join("every.toml");
+    std::fs::write(&every, "case = \"sod\"\nevery = nan\n").unwrap();
     let blocked = dir.path().join("file");
     std::fs::write(&blocked, "").unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
@@ -118,6 +120,12 @@ fn bad_input_exits_2_naming_the_value() {
         (vec!["riemann", "--cfl", "-0.5", "--out", out], "cfl = -0.5"),
         (vec!["riemann", "--t-end", "0", "--out", out], "t-end = 0"),
         (vec!["riemann", "--x0", "1.5", "--out", out], "x0 = 1.5"),
+        (vec!["riemann", "--every", "0", "--out", out], "every = 0"),
+        (vec!["riemann", "--every", "-1", "--out", out], "every = -1"),
+        (
+            vec!["run", every.to_str().unwrap()],
+            "every.toml:2: every = NaN",
+        ),
         (
             vec!["riemann", "--domain", "1,0", "--out", out],
             "domain = 1,0",

@@ -1,14 +1,19 @@
 //! What a run leaves on disk: every file complete under its name (written
 //! under a temporary name and renamed), the files of an earlier run into the
-//! same folder removed (and only those), and nothing touched by a run that is
-//! refused.
+//! same folder removed (and only those), nothing touched by a run that is
+//! refused, the VTK image data of 1D and 2D states, and 1D snapshots.
 
 mod common;
 
 use std::path::Path;
 use std::time::Duration;
 
+use common::vti::{attr, read_vti};
 use common::{complete, kfvs, spawn_kfvs, walk};
+use kfvs::gas::Gas;
+use kfvs::output::VTI_ARRAYS;
+use kfvs::two_d::output::write_vti;
+use kfvs::two_d::{Field, Grid2d, Primitive2d, State2d};
 
 fn files(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = walk(dir)
@@ -192,4 +197,156 @@ fn runs_that_would_not_end_are_refused_with_their_step_count() {
         "--out",
         o,
     ]);
+}
+
+/// A 2D state's `.vti` read back: the image of the grid's cells, the time,
+/// and every array bit for bit in cell order (x fastest).
+#[test]
+fn vti_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("snap.vti");
+    let grid = Grid2d::new(5, 3, [-0.5, 2.0], [0.25, 1.0]);
+    let g = Gas::new(1.4);
+    // rho = 1 + x + 2y, u = x, v = -y, p = 1 + y.
+    let state = State2d::from_fn(g, &grid, |x, y| {
+        Primitive2d::new(1.0 + x + 2.0 * y, x, -y, 1.0 + y)
+    });
+    write_vti(&path, g, &grid, &state, 0.125).unwrap();
+    let vti = read_vti(&path);
+    let file = vti.tag("VTKFile ");
+    assert_eq!(attr(file, "type"), "ImageData");
+    assert_eq!(attr(file, "byte_order"), "LittleEndian");
+    assert_eq!(attr(file, "header_type"), "UInt64");
+    let image = vti.tag("ImageData ");
+    assert_eq!(attr(image, "WholeExtent"), "0 5 0 3 0 0");
+    assert_eq!(attr(image, "Origin"), "-0.5 0.25 0");
+    let spacing: Vec<f64> = attr(image, "Spacing")
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(spacing, vec![grid.dx, grid.dy, 1.0]);
+    assert_eq!(attr(vti.tag("Piece "), "Extent"), "0 5 0 3 0 0");
+    let time = vti.tag("DataArray type=\"Float64\" Name=\"TimeValue\"");
+    assert!(time.ends_with(">0.125"), "{time}");
+    let names: Vec<&str> = vti.arrays.iter().map(|a| a.0.as_str()).collect();
+    assert_eq!(names, VTI_ARRAYS.map(|a| a.0));
+    for (name, comps, values) in &vti.arrays {
+        assert_eq!(values.len(), 15 * comps, "{name}");
+        for j in 0..3 {
+            for i in 0..5 {
+                let c = state.get(i, j);
+                let k = (j * 5 + i) * comps;
+                let want: Vec<f64> = match name.as_str() {
+                    "velocity" => {
+                        let w = c.primitive(g);
+                        vec![w.u, w.v, 0.0]
+                    }
+                    other => vec![other.parse::<Field>().unwrap().of(g, &c)],
+                };
+                let got = &values[k..k + comps];
+                assert!(
+                    got.iter()
+                        .zip(&want)
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{name} ({i}, {j}): {got:?} {want:?}"
+                );
+            }
+        }
+    }
+}
+
+/// The `.vti` of every kind of 1D run (finite volume at both orders,
+/// particles, the hybrid): an image of n x 1 cells from (x_min, 0) with
+/// spacing dx, the arrays of 2D, and cell by cell the values of the run's
+/// `<method>.csv` as the CSV prints them (velocity `(u, 0, 0)`).
+#[test]
+fn a_1d_run_writes_the_values_of_its_csv_as_vtk() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs = [
+        (
+            &["--order", "1,2", "--mode", "particles", "--ppc", "20"][..],
+            &["kaniel", "kaniel-o2", "kaniel-particles"][..],
+        ),
+        (&["--particle-regions", "0.2,0.4"], &["kaniel-hybrid"]),
+    ];
+    for (k, (flags, methods)) in runs.into_iter().enumerate() {
+        let out = dir.path().join(k.to_string());
+        let o = out.to_str().unwrap();
+        let sod = ["riemann", "--case", "sod", "--flux", "kaniel", "--n", "40"];
+        run_ok(&[&sod[..], flags, &["--out", o]].concat());
+        for m in methods {
+            let vti = read_vti(&out.join(format!("{m}.vti")));
+            let image = vti.tag("ImageData ");
+            assert_eq!(attr(image, "WholeExtent"), "0 40 0 1 0 0", "{m}");
+            assert_eq!(attr(image, "Origin"), "0.0 0.0 0", "{m}");
+            assert_eq!(attr(image, "Spacing"), "0.025 0.025 1", "{m}");
+            let names: Vec<&str> = vti.arrays.iter().map(|a| a.0.as_str()).collect();
+            assert_eq!(names, VTI_ARRAYS.map(|a| a.0));
+            let mut csv = csv::Reader::from_path(out.join(format!("{m}.csv"))).unwrap();
+            let header = csv.headers().unwrap().clone();
+            let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+            assert_eq!(rows.len(), 40, "{m}");
+            let velocity = vti.array("velocity");
+            for (i, row) in rows.iter().enumerate() {
+                assert_eq!(velocity[3 * i + 1..3 * i + 3], [0.0, 0.0], "{m} {i}");
+                let column = |name: &str| &row[header.iter().position(|h| h == name).unwrap()];
+                for (name, value) in [
+                    ("rho", vti.array("rho")[i]),
+                    ("u", velocity[3 * i]),
+                    ("p", vti.array("p")[i]),
+                    ("T", vti.array("T")[i]),
+                    ("e_total", vti.array("e_total")[i]),
+                ] {
+                    assert_eq!(format!("{value:.15e}"), column(name), "{m} cell {i} {name}");
+                }
+            }
+        }
+    }
+}
+
+/// `--every` in 1D as in 2D: the state files at t = every, 2 every, ... <
+/// t_end in `snapshots/`, the `.pvd` series of them and their times in
+/// `summary.json`; the snapshot at t = every is the run ended there, bit for
+/// bit. `--vtk false` writes no VTK file, at the end or in the snapshots.
+#[test]
+fn a_1d_run_takes_snapshots_every_dt() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, flags: &[&str]| {
+        let out = dir.path().join(name);
+        let sod = ["riemann", "--case", "sod", "--flux", "kaniel", "--n", "40"];
+        run_ok(&[&sod[..], flags, &["--out", out.to_str().unwrap()]].concat());
+        out
+    };
+    let snapshots = run("every", &["--every", "0.05"]);
+    // Sod ends at t = 0.2: 4 x 0.05 is the end, not a snapshot.
+    let times: Vec<f64> = (1..=3).map(|k| k as f64 * 0.05).collect();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(snapshots.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"][0]["snapshots"], serde_json::json!(times));
+    let pvd = std::fs::read_to_string(snapshots.join("snapshots/kaniel.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 3, "{pvd}");
+    for (k, t) in times.iter().enumerate() {
+        let entry = format!(
+            "timestep=\"{t:?}\" group=\"\" part=\"0\" file=\"kaniel-{:04}.vti\"",
+            k + 1
+        );
+        assert!(pvd.contains(&entry), "{pvd}");
+    }
+    let ended = run("ended", &["--t-end", "0.05"]);
+    for ext in ["csv", "vti"] {
+        let snapshot = std::fs::read(snapshots.join(format!("snapshots/kaniel-0001.{ext}")));
+        let end = std::fs::read(ended.join(format!("kaniel.{ext}")));
+        assert_eq!(snapshot.unwrap(), end.unwrap(), "{ext}");
+    }
+    let plain = run("no-vtk", &["--every", "0.05", "--vtk", "false"]);
+    let now = files(&plain);
+    assert!(
+        now.iter()
+            .all(|f| !f.ends_with(".vti") && !f.ends_with(".pvd")),
+        "{now:?}"
+    );
+    assert!(
+        now.contains(&"snapshots/kaniel-0003.csv".to_string()),
+        "{now:?}"
+    );
 }

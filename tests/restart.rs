@@ -175,8 +175,9 @@ fn a_2d_run_with_snapshots_stopped_and_restarted_is_the_uninterrupted_run() {
 }
 
 /// Particle mode past the one-cell limit (the finite-volume companion at its
-/// own CFL) and the hybrid: stopped in the companion and in the particle
-/// runs, whose step key, counters and bin reach the checkpoint carries.
+/// own CFL) and the hybrid (1D with snapshots): stopped in the companion and
+/// in the particle runs, whose step key, counters and bin reach the
+/// checkpoint carries.
 #[test]
 fn particle_and_hybrid_runs_stopped_and_restarted_are_the_uninterrupted_runs() {
     let particles = [
@@ -195,7 +196,16 @@ fn particle_and_hybrid_runs_stopped_and_restarted_are_the_uninterrupted_runs() {
     stop_and_restart(&particles, |s| {
         vec![s[0] / 2, s[0] + s[1] / 2, s[0] + s[1] + s[2] + 3]
     });
-    let hybrid = ["run", "runs/seed-hybrid.toml", "--n", "100", "--ppc", "40"];
+    let hybrid = [
+        "run",
+        "runs/seed-hybrid.toml",
+        "--n",
+        "100",
+        "--ppc",
+        "40",
+        "--every",
+        "0.05",
+    ];
     stop_and_restart(&hybrid, |s| vec![s[0] + s[1] / 2]);
     let plane = [
         "run",

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod golden;
+pub mod vti;
 
 use std::path::{Path, PathBuf};
 
