@@ -1,11 +1,11 @@
 //! One driver for every scene (`kfvs riemann`, `kfvs run`): [`execute`]
 //! prepares the output folder, writes `config.toml`, runs every method (flux x
-//! order) with a progress line on stderr, records each method's
-//! [`RunSummary`], rewrites `summary.json` after each method, and hands back a
-//! [`Report`]. What depends on the dimension is a [`Driven`] scene's:
-//! [`line`] for a 1D [`crate::config::RunConfig`] (exact solution, L1 errors, profiles,
-//! figures, particle twins), [`plane`] for a 2D [`crate::config::Scene2d`] (snapshots, VTK,
-//! line cuts, images).
+//! order) with a progress line on stderr and its snapshots ([`Watch`]),
+//! records each method's [`RunSummary`], rewrites `summary.json` after each
+//! method, and hands back a [`Report`]. What depends on the dimension is a
+//! [`Driven`] scene's: [`line`] for a 1D [`crate::config::RunConfig`] (exact
+//! solution, L1 errors, profiles and VTK, figures, particle twins), [`plane`]
+//! for a 2D [`crate::config::Scene2d`] (VTK, line cuts, images).
 //!
 //! A run that reaches a non-physical state stops with its step, time and
 //! cell; what it had written stays, its last good state is written like a
