@@ -93,8 +93,8 @@ impl Field {
             Field::U => c.primitive(gas).u,
             Field::V => c.primitive(gas).v,
             Field::P => c.primitive(gas).p,
-            Field::Temperature => temperature(gas, c),
-            Field::Mach => mach(gas, c),
+            Field::Temperature => c.primitive(gas).temperature(),
+            Field::Mach => c.primitive(gas).mach(gas),
             Field::ETotal => c.e_total,
         }
     }
@@ -114,8 +114,8 @@ impl Field {
             Field::U => collect(state, |c| c.primitive(gas).u),
             Field::V => collect(state, |c| c.primitive(gas).v),
             Field::P => collect(state, |c| c.primitive(gas).p),
-            Field::Temperature => collect(state, |c| temperature(gas, c)),
-            Field::Mach => collect(state, |c| mach(gas, c)),
+            Field::Temperature => collect(state, |c| c.primitive(gas).temperature()),
+            Field::Mach => collect(state, |c| c.primitive(gas).mach(gas)),
             Field::ETotal => collect(state, |c| c.e_total),
         }
     }
@@ -140,18 +140,6 @@ impl FromStr for Field {
                 KfvsError::invalid("field", s, format!("one of {}", names.join(", ")))
             })
     }
-}
-
-/// `T = p / rho` with the 1D rule (0 for exact vacuum).
-#[inline]
-pub fn temperature(gas: Gas, c: &Conserved2d) -> f64 {
-    c.primitive(gas).temperature()
-}
-
-/// Mach number `sqrt(u^2 + v^2) / sqrt(gamma p / rho)`.
-#[inline]
-pub fn mach(gas: Gas, c: &Conserved2d) -> f64 {
-    c.primitive(gas).mach(gas)
 }
 
 impl Primitive2d {

@@ -27,7 +27,7 @@ use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
 
-use super::field::{check_shape, mach, temperature, Field};
+use super::field::{check_shape, Field};
 use super::grid::{Grid2d, State2d};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
@@ -224,8 +224,8 @@ pub fn write_line_cut(
             p.u,
             p.v,
             p.p,
-            temperature(gas, &c),
-            mach(gas, &c),
+            p.temperature(),
+            p.mach(gas),
         ]
     });
     crate::output::write_csv(path, &CUT_HEADER, rows)
