@@ -2,8 +2,8 @@
 //! exact solution (the reference of the L1 errors when no wave reached a
 //! non-transmissive end by `t_end`), the state files of each snapshot
 //! ([`super::Watch`]) and of the end (the CSV profile `<method>.csv` and the
-//! VTK image `<method>.vti`), `exact.csv`, the particle or hybrid twin of each first-order kinetic
-//! method, the figures `density.png`, `velocity.png`, `temperature.png`, and
+//! VTK image `<method>.vti`), `exact.csv`, the particle or hybrid twin of
+//! each first-order kinetic method, the figures `density.png`, `velocity.png`, `temperature.png`, and
 //! the table of L1 errors.
 
 use std::path::Path;
@@ -46,22 +46,17 @@ pub struct Line {
     exact_is_reference: bool,
     /// Every profile run so far, with its legend, for the figures.
     drawn: Vec<(String, Vec<Primitive>)>,
+    /// Whether the states are written as VTK too.
+    vtk: bool,
 }
 
 impl Line {
     /// Write the state files of one method at time `t` into `dir`: the
-    /// profile `<stem>.csv` of `cells` and, with `vtk`, `<stem>.vti`, an image
+    /// profile `<stem>.csv` of `cells` and, with VTK, `<stem>.vti`, an image
     /// of `n x 1` cells from `(x_min, 0)`, spacing `dx` both ways.
-    fn write_state(
-        &self,
-        vtk: bool,
-        dir: &Path,
-        stem: &str,
-        t: f64,
-        cells: &[Primitive],
-    ) -> Result<()> {
+    fn write_state(&self, dir: &Path, stem: &str, t: f64, cells: &[Primitive]) -> Result<()> {
         output::write_profile(&dir.join(format!("{stem}.csv")), self.gas, &self.x, cells)?;
-        if !vtk {
+        if !self.vtk {
             return Ok(());
         }
         let g = &self.grid;
@@ -117,6 +112,7 @@ impl Driven for RunConfig {
             exact_cells,
             exact_is_reference: inside || transmissive,
             drawn: Vec::new(),
+            vtk: self.outputs.vtk,
         })
     }
 
@@ -166,13 +162,7 @@ impl Driven for RunConfig {
             outputs: self.outputs,
         };
         let write = |dir: &Path, stem: &str, t, s: &State| {
-            l.write_state(
-                self.outputs.vtk,
-                dir,
-                stem,
-                t,
-                &primitives_with_vacuum(s, gas),
-            )
+            l.write_state(dir, stem, t, &primitives_with_vacuum(s, gas))
         };
         let mut variants = Vec::new();
         if !runs.kept(&method) {
@@ -183,7 +173,7 @@ impl Driven for RunConfig {
                     run_observed(gas, grid, initial, &params, hooks)
                 })?;
             let cells = result.primitives();
-            l.write_state(self.outputs.vtk, &self.out, &method, result.t, &cells)?;
+            l.write_state(&self.out, &method, result.t, &cells)?;
             let legend = match order {
                 Order::First => flux.to_string(),
                 Order::Second => format!("{flux} (2nd order, {})", n.limiter),
@@ -212,7 +202,7 @@ impl Driven for RunConfig {
                 particles::run_particles_observed(gas, grid, initial, params, pp, &kinds, hooks)
             })?;
             let cells = p.primitives();
-            l.write_state(self.outputs.vtk, &self.out, &method, p.result.t, &cells)?;
+            l.write_state(&self.out, &method, p.result.t, &cells)?;
             let legend = format!("{flux} ({label})");
             let run = (method, legend, p.result, cells, Some(p.stats), None);
             variants.push((run, oscillation, snapshots));
