@@ -14,7 +14,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::grid::{Conserved2d, Grid2d, State2d};
+use super::grid::{Conserved2d, Grid2d, Primitive2d, State2d};
 use crate::error::KfvsError;
 use crate::gas::{Gas, Primitive};
 
@@ -93,8 +93,8 @@ impl Field {
             Field::U => c.primitive(gas).u,
             Field::V => c.primitive(gas).v,
             Field::P => c.primitive(gas).p,
-            Field::Temperature => temperature(gas, c),
-            Field::Mach => mach(gas, c),
+            Field::Temperature => c.primitive(gas).temperature(),
+            Field::Mach => c.primitive(gas).mach(gas),
             Field::ETotal => c.e_total,
         }
     }
@@ -114,8 +114,8 @@ impl Field {
             Field::U => collect(state, |c| c.primitive(gas).u),
             Field::V => collect(state, |c| c.primitive(gas).v),
             Field::P => collect(state, |c| c.primitive(gas).p),
-            Field::Temperature => collect(state, |c| temperature(gas, c)),
-            Field::Mach => collect(state, |c| mach(gas, c)),
+            Field::Temperature => collect(state, |c| c.primitive(gas).temperature()),
+            Field::Mach => collect(state, |c| c.primitive(gas).mach(gas)),
             Field::ETotal => collect(state, |c| c.e_total),
         }
     }
@@ -142,18 +142,19 @@ impl FromStr for Field {
     }
 }
 
-/// `T = p / rho` with the 1D rule (0 for exact vacuum).
-#[inline]
-pub fn temperature(gas: Gas, c: &Conserved2d) -> f64 {
-    let w = c.primitive(gas);
-    Primitive::new(w.rho, w.u, w.p).temperature()
-}
+impl Primitive2d {
+    /// `T = p / rho` with the 1D rule (0 for exact vacuum).
+    #[inline]
+    pub fn temperature(&self) -> f64 {
+        Primitive::new(self.rho, self.u, self.p).temperature()
+    }
 
-/// Mach number `sqrt(u^2 + v^2) / sqrt(gamma p / rho)`.
-#[inline]
-pub fn mach(gas: Gas, c: &Conserved2d) -> f64 {
-    let w = c.primitive(gas);
-    (w.u * w.u + w.v * w.v).sqrt() / gas.sound_speed(&Primitive::new(w.rho, w.u, w.p))
+    /// Mach number `sqrt(u^2 + v^2) / sqrt(gamma p / rho)`.
+    #[inline]
+    pub fn mach(&self, gas: Gas) -> f64 {
+        let w = Primitive::new(self.rho, self.u, self.p);
+        (self.u * self.u + self.v * self.v).sqrt() / gas.sound_speed(&w)
+    }
 }
 
 /// The error for a state whose size is not the grid's.

@@ -2,10 +2,9 @@
 //! index for a series) and CSV line cuts.
 //!
 //! **VTK.** [`write_vti`] writes a state as VTK XML ImageData with
-//! [`crate::output::write_image_data`] (the format is described there): the
+//! [`crate::output::write_cells_vti`] (the format is described there): the
 //! image's cells are the grid's cells, origin `(x_min, y_min, 0)`, spacing
-//! `(dx, dy, 1)`. Cell data ([`VTI_ARRAYS`]): `rho`, `velocity` (3
-//! components `(u, v, 0)`), `p`, `T`, `mach`, `e_total`, all `Float64`, x
+//! `(dx, dy, 1)`, the cell data [`VTI_ARRAYS`] (those of 1D runs too), x
 //! fastest then y (VTK's order, the same as the state's rows). Checked by
 //! reading a 1000 x 1000 file back with VTK 9.7's `vtkXMLImageDataReader`
 //! (dimensions, origin, spacing, `TimeValue` and every array); a 1000 x 1000
@@ -28,11 +27,11 @@ use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
 
-use super::field::{check_shape, mach, temperature, Field};
-use super::grid::{Conserved2d, Grid2d, State2d};
+use super::field::{check_shape, Field};
+use super::grid::{Grid2d, State2d};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
-pub use crate::output::write_pvd;
+pub use crate::output::{write_cells_vti, write_pvd, VTI_ARRAYS};
 
 /// CSV columns of a line cut; the quantities are spelled as [`Field::name`]
 /// (so as the 1D CSV's `rho`, `u`, `p`, `T`).
@@ -225,46 +224,25 @@ pub fn write_line_cut(
             p.u,
             p.v,
             p.p,
-            temperature(gas, &c),
-            mach(gas, &c),
+            p.temperature(),
+            p.mach(gas),
         ]
     });
     crate::output::write_csv(path, &CUT_HEADER, rows)
 }
 
-/// A cell array of a VTK file: name, components (1 or 3) and the value at a
-/// cell (a scalar in the first component).
-pub type VtiArray = (&'static str, usize, fn(Gas, &Conserved2d) -> [f64; 3]);
-
-/// The VTK cell arrays of a 2D state, in file order.
-pub const VTI_ARRAYS: [VtiArray; 6] = [
-    (Field::Rho.name(), 1, |_, c| [c.rho, 0.0, 0.0]),
-    ("velocity", 3, |gas, c| {
-        let w = c.primitive(gas);
-        [w.u, w.v, 0.0]
-    }),
-    (Field::P.name(), 1, |gas, c| [c.primitive(gas).p, 0.0, 0.0]),
-    (Field::Temperature.name(), 1, |gas, c| {
-        [temperature(gas, c), 0.0, 0.0]
-    }),
-    (Field::Mach.name(), 1, |gas, c| [mach(gas, c), 0.0, 0.0]),
-    (Field::ETotal.name(), 1, |_, c| [c.e_total, 0.0, 0.0]),
-];
-
 /// Write `state` at time `t` as a VTK XML ImageData file (see the module doc).
 pub fn write_vti(path: &Path, gas: Gas, grid: &Grid2d, state: &State2d, t: f64) -> Result<()> {
     check_shape(grid, state)?;
-    crate::output::write_image_data(
-        path,
-        (
-            [grid.nx, grid.ny],
-            [grid.x_min, grid.y_min],
-            [grid.dx, grid.dy],
-        ),
-        t,
-        &VTI_ARRAYS.map(|a| (a.0, a.1)),
-        |a, i, j| VTI_ARRAYS[a].2(gas, &state.get(i, j)),
-    )
+    let image = (
+        [grid.nx, grid.ny],
+        [grid.x_min, grid.y_min],
+        [grid.dx, grid.dy],
+    );
+    write_cells_vti(path, gas, image, t, |i, j| {
+        let c = state.get(i, j);
+        (c.primitive(gas), c.e_total)
+    })
 }
 
 #[cfg(test)]
@@ -441,117 +419,6 @@ mod tests {
             Cut::AlongY { x: 7.0 },
         );
         assert!(e.unwrap_err().to_string().contains("0 <= x <= 1"));
-    }
-
-    /// What a `.vti` file holds, read back by a minimal parser of the layout
-    /// [`write_vti`] writes (attributes by name, raw UInt64-headed blocks).
-    struct Vti {
-        header: String,
-        arrays: Vec<(String, usize, Vec<f64>)>,
-    }
-
-    fn attr<'a>(tag: &'a str, name: &str) -> &'a str {
-        let key = format!(" {name}=\"");
-        let start = tag.find(&key).unwrap_or_else(|| panic!("{name} in {tag}")) + key.len();
-        let len = tag[start..].find('"').unwrap();
-        &tag[start..start + len]
-    }
-
-    fn read_vti(path: &Path) -> Vti {
-        let bytes = std::fs::read(path).unwrap();
-        let marker = b"<AppendedData encoding=\"raw\">";
-        let at = bytes
-            .windows(marker.len())
-            .position(|w| w == marker)
-            .unwrap();
-        let underscore = at + bytes[at..].iter().position(|&b| b == b'_').unwrap();
-        let header = String::from_utf8(bytes[..at].to_vec()).unwrap();
-        let data = &bytes[underscore + 1..];
-        let mut arrays = Vec::new();
-        for tag in header
-            .split('<')
-            .filter(|t| t.contains("format=\"appended\""))
-        {
-            let offset: usize = attr(tag, "offset").parse().unwrap();
-            let comps = if tag.contains("NumberOfComponents") {
-                attr(tag, "NumberOfComponents").parse().unwrap()
-            } else {
-                1
-            };
-            let len = u64::from_le_bytes(data[offset..offset + 8].try_into().unwrap()) as usize;
-            let values: Vec<f64> = data[offset + 8..offset + 8 + len]
-                .chunks_exact(8)
-                .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-                .collect();
-            arrays.push((attr(tag, "Name").to_string(), comps, values));
-        }
-        // The file ends right after the last block.
-        let (_, c, last) = arrays.last().unwrap();
-        let end: usize = header
-            .split('<')
-            .filter(|t| t.contains("format=\"appended\""))
-            .map(|t| attr(t, "offset").parse::<usize>().unwrap())
-            .max()
-            .unwrap()
-            + 8
-            + 8 * last.len();
-        assert_eq!(last.len() % c, 0);
-        assert_eq!(&data[end..], b"\n  </AppendedData>\n</VTKFile>\n");
-        Vti { header, arrays }
-    }
-
-    #[test]
-    fn vti_round_trip() {
-        let dir = temp_dir();
-        let path = dir.path().join("snap.vti");
-        let grid = Grid2d::new(5, 3, [-0.5, 2.0], [0.25, 1.0]);
-        let state = linear_state(&grid);
-        write_vti(&path, gas(), &grid, &state, 0.125).unwrap();
-        let vti = read_vti(&path);
-        let h = &vti.header;
-        let tag = |name: &str| h.split('<').find(|t| t.starts_with(name)).unwrap();
-        let file = tag("VTKFile ");
-        assert_eq!(attr(file, "type"), "ImageData");
-        assert_eq!(attr(file, "byte_order"), "LittleEndian");
-        assert_eq!(attr(file, "header_type"), "UInt64");
-        let image = tag("ImageData ");
-        assert_eq!(attr(image, "WholeExtent"), "0 5 0 3 0 0");
-        assert_eq!(attr(image, "Origin"), "-0.5 0.25 0");
-        let spacing: Vec<f64> = attr(image, "Spacing")
-            .split(' ')
-            .map(|v| v.parse().unwrap())
-            .collect();
-        assert_eq!(spacing, vec![grid.dx, grid.dy, 1.0]);
-        assert_eq!(attr(tag("Piece "), "Extent"), "0 5 0 3 0 0");
-        let time = tag("DataArray type=\"Float64\" Name=\"TimeValue\"");
-        assert!(time.ends_with(">0.125"), "{time}");
-        // Every array, bit for bit, in cell order (x fastest).
-        let names: Vec<&str> = vti.arrays.iter().map(|a| a.0.as_str()).collect();
-        assert_eq!(names, VTI_ARRAYS.map(|a| a.0));
-        let g = gas();
-        for (name, comps, values) in &vti.arrays {
-            assert_eq!(values.len(), 15 * comps, "{name}");
-            for j in 0..3 {
-                for i in 0..5 {
-                    let c = state.get(i, j);
-                    let k = (j * 5 + i) * comps;
-                    let want: Vec<f64> = match name.as_str() {
-                        "velocity" => {
-                            let w = c.primitive(g);
-                            vec![w.u, w.v, 0.0]
-                        }
-                        other => vec![other.parse::<Field>().unwrap().of(g, &c)],
-                    };
-                    let got = &values[k..k + comps];
-                    assert!(
-                        got.iter()
-                            .zip(&want)
-                            .all(|(a, b)| a.to_bits() == b.to_bits()),
-                        "{name} ({i}, {j}): {got:?} {want:?}"
-                    );
-                }
-            }
-        }
     }
 
     #[test]
