@@ -154,7 +154,7 @@ fn the_gamma_1_1_threshold_runs_to_the_end_and_converges_to_the_vacuum_solution(
                 .unwrap();
         assert_eq!(summary["exact_is_reference"], true);
         let runs = summary["runs"].as_array().unwrap();
-        assert_eq!(runs.len(), 5, "every flux");
+        assert_eq!(runs.len(), kfvs::flux::FluxName::ALL.len(), "every flux");
         l1.push(
             runs.iter()
                 .map(|run| {

@@ -25,7 +25,7 @@
 //! gives KFVS back; `tau << dt` the flux of the equilibrium `W0`.
 //!
 //! **Collision time.** `tau = C1 dt + C2 dt |p_L - p_R| / (p_L + p_R)` (Xu 2001,
-//! eq. 4.6, the numerical collision time of an inviscid run): [`C1`] keeps a
+//! sec. 4, the numerical collision time of an inviscid run): [`C1`] keeps a
 //! little free streaming everywhere, [`C2`] adds it where the pressure jumps (a
 //! shock inside the face's cells, where the Euler solution is not resolved and
 //! the kinetic dissipation must act). At first order `tau / dt` does not depend
@@ -41,14 +41,21 @@
 //! no distribution has these moments, and the formulas are continued
 //! algebraically (the flux stays consistent: equal states give the Euler flux).
 
-use super::{split_flux, GasKinetic, InterfaceFlux, Maxwell, Side, SplitConstants, Splitting};
+use super::{
+    half_flux, split_flux, GasKinetic, InterfaceFlux, Maxwell, Side, SplitConstants, Splitting,
+};
 use crate::equations::{FaceFlux, FaceState, Tangent};
 use crate::gas::Gas;
 use crate::scheme::Step;
 
 /// `C1` of the collision time `tau = C1 dt + C2 dt |p_L - p_R|/(p_L + p_R)`.
-pub const C1: f64 = 0.05;
-/// `C2` of the collision time (see [`C1`]).
+/// Where the flow is smooth `tau = C1 dt` is a heat conduction and viscosity
+/// `~ C1 dt p`, an error of first order in `dt`: small enough here that second
+/// order shows on the grids of the order study (the README's GKS section has
+/// the values measured for larger `C1`).
+pub const C1: f64 = 0.001;
+/// `C2` of the collision time (see [`C1`]): the free streaming that a
+/// pressure jump inside the face's cells (a shock) gets, Xu's value.
 pub const C2: f64 = 1.0;
 
 /// The gas-kinetic BGK flux, first order.
@@ -59,25 +66,34 @@ pub struct Gks {
 }
 
 impl Gks {
-    /// `int_{u>0} psi g` (`plus`) or `int_{u<0} psi g` of the Maxwellian of
-    /// `w`: the half-range densities of mass, momentum and energy (the moments
-    /// `<1>`, `<u>`, `<u^2>` of the half Maxwellian, KINETIC.md "half-range
-    /// moments", one power of `u` below [`split_flux`]'s).
+    /// The half-range density `int_{u>0} psi g` (`plus`) or `int_{u<0} psi g`
+    /// of the Maxwellian of `w`, and the flux `int u psi g` over the same half
+    /// (the moments `<1>`, `<u>`, `<u^2>` and `<u>` ... `<u^3>` of the half
+    /// Maxwellian, KINETIC.md "half-range moments"; the flux is [`split_flux`]'s
+    /// half), from one evaluation of Maxwell's half-range moments.
     #[inline(always)]
-    fn half_density<T: Tangent>(&self, w: &FaceState<T>, plus: bool) -> FaceFlux<T> {
-        let t = w.temperature;
+    fn half<T: Tangent>(&self, w: &FaceState<T>, plus: bool) -> (FaceFlux<T>, FaceFlux<T>) {
+        let t = w.p / w.rho;
         let a = t.sqrt();
         let moments = Maxwell::half_moments(w.u_n / a);
         let m = if plus { moments.plus } else { moments.minus };
         let mass = w.rho * m.m0;
         let internal = w.u_t.plus_half_square(self.constants.internal_per_t * t);
-        FaceFlux {
+        let density = FaceFlux {
             mass,
             mom_n: w.rho * (w.u_n * m.m0 + a * m.m1),
             mom_t: w.u_t.scaled(mass),
             energy: 0.5 * w.rho * (w.u_n * w.u_n * m.m0 + 2.0 * w.u_n * a * m.m1 + t * m.m2)
                 + internal * mass,
-        }
+        };
+        let [mass, mom_n, energy] = half_flux(w.rho, w.u_n, a, t, internal, &m);
+        let flux = FaceFlux {
+            mass,
+            mom_n,
+            mom_t: w.u_t.scaled(mass),
+            energy,
+        };
+        (density, flux)
     }
 
     /// The primitive state of conserved face-frame variables.
@@ -116,16 +132,10 @@ impl InterfaceFlux for Gks {
 
     #[inline(always)]
     fn flux<T: Tangent>(&self, left: &FaceState<T>, right: &FaceState<T>, _dt: f64) -> FaceFlux<T> {
-        // The temperatures anew: face values of a reconstruction leave them 0.
-        let with_temperature = |w: &FaceState<T>| FaceState::new(w.rho, w.u_n, w.u_t, w.p);
-        let (left, right) = (&with_temperature(left), &with_temperature(right));
-        let split = |w: &FaceState<T>| {
-            split_flux::<Maxwell, T>(&self.constants, w.rho, w.u_n, w.u_t, w.temperature)
-        };
-        let free = split(left).plus + split(right).minus;
-        let collided =
-            self.state(&(self.half_density(left, true) + self.half_density(right, false)));
-        let equilibrium = collided.euler_flux(self.gas);
+        let ((density_l, flux_l), (density_r, flux_r)) =
+            (self.half(left, true), self.half(right, false));
+        let free = flux_l + flux_r;
+        let equilibrium = self.state(&(density_l + density_r)).euler_flux(self.gas);
         let r = C1 + C2 * (left.p - right.p).abs() / (left.p + right.p);
         let eta = free_weight(r);
         equilibrium.zip(free, |e, f| e + eta * (f - e))
@@ -411,7 +421,7 @@ mod tests {
         // The mass flux of the collided state is the free-streaming mass flux
         // (its momentum is the sum of the half-range momenta): the blend
         // leaves it unchanged.
-        let free = f.half_density(&l, true) + f.half_density(&r, false);
+        let free = f.half(&l, true).0 + f.half(&r, false).0;
         assert!(
             (g.mass - free.mom_n).abs() <= 1e-15,
             "{} vs {}",
@@ -428,5 +438,113 @@ mod tests {
         let g2 = f.flux(&flat(&l), &flat(&r), 0.1);
         let g1 = flux_1d(&f, &one(&l), &one(&r));
         assert_eq!((g1.rho, g1.mom, g1.e_total), (g2.mass, g2.mom_n, g2.energy));
+    }
+
+    /// The slope solver inverts the moments (`<a psi> = b`, 1D and 2D with a
+    /// tangential velocity), the time slope satisfies the compatibility
+    /// condition `<(a u + A) psi> = 0`, and the half-range moments add up to
+    /// the full ones.
+    #[test]
+    fn slopes_invert_their_moments_and_halves_add_up() {
+        fn check<T: Tangent>(w: FaceState<T>, b: FaceFlux<T>, n: f64) {
+            let g = Maxwellian::new(&w, n);
+            let close = |x: FaceFlux<T>, y: FaceFlux<T>| {
+                let d = x.zip(y, |a, b| (a - b).abs() / (1.0 + b.abs()));
+                let worst = d.mom_t.fold(d.mass.max(d.mom_n).max(d.energy), f64::max);
+                assert!(worst < 1e-12, "{x:?} vs {y:?}");
+            };
+            let a = g.slope(&b);
+            close(g.moment(&g.full(), &a, 0), b);
+            let big_a = g.slope(&g.moment(&g.full(), &a, 1).scaled(-1.0));
+            close(
+                g.moment(&g.full(), &big_a, 0) + g.moment(&g.full(), &a, 1),
+                FaceFlux::default(),
+            );
+            for k in 0..3 {
+                let one = unit::<T>();
+                let halves = g.moment(&g.half(true), &a, k) + g.moment(&g.half(false), &a, k);
+                close(halves, g.moment(&g.full(), &a, k));
+                close(
+                    g.moment(&g.full(), &one, 0),
+                    FaceState::new(1.0, w.u_n, w.u_t, w.p / w.rho)
+                        .conserved(Gas::new(1.0 + 2.0 / (n + 1.0))),
+                );
+            }
+        }
+        let b1 = FaceFlux {
+            mass: 0.3,
+            mom_n: -0.2,
+            mom_t: (),
+            energy: 0.7,
+        };
+        check(FaceState::new(1.3, 0.4, (), 0.9), b1, 0.0);
+        check(FaceState::new(0.7, -1.1, (), 2.0), b1, 5.0);
+        let b2 = FaceFlux {
+            mass: 0.3,
+            mom_n: -0.2,
+            mom_t: 0.45,
+            energy: 0.7,
+        };
+        check(FaceState::new(1.3, 0.4, -0.8, 0.9), b2, 1.5);
+    }
+
+    /// Second order: a uniform state gives the Euler flux (no slopes, `W0`
+    /// the state itself); sides swapped and velocities flipped give the
+    /// mirror-image flux to round-off; with the face values at the centres and
+    /// equal cells on both sides it is the first-order flux.
+    #[test]
+    fn second_order_is_consistent_and_mirror_symmetric() {
+        let gas = Gas::new(1.4);
+        let f = Gks::new(gas);
+        let close = |x: FaceFlux<f64>, y: FaceFlux<f64>, tol: f64| {
+            for (a, b) in [
+                (x.mass, y.mass),
+                (x.mom_n, y.mom_n),
+                (x.mom_t, y.mom_t),
+                (x.energy, y.energy),
+            ] {
+                assert!((a - b).abs() <= tol * (1.0 + b.abs()), "{x:?} vs {y:?}");
+            }
+        };
+        let w = FaceState::new(0.8, 0.4, -0.7, 0.6);
+        let uniform = Side { centre: w, face: w };
+        close(
+            f.second_order(&uniform, &uniform, 0.3),
+            w.euler_flux(gas),
+            1e-13,
+        );
+        let (l, r) = (
+            Side {
+                centre: FaceState::new(1.0, 0.3, 0.5, 1.0),
+                face: FaceState::new(0.9, 0.35, 0.4, 0.85),
+            },
+            Side {
+                centre: FaceState::new(0.6, -0.2, -1.0, 0.5),
+                face: FaceState::new(0.7, -0.1, -0.8, 0.6),
+            },
+        );
+        let g = f.second_order(&l, &r, 0.3);
+        let mirror = |s: &Side<f64>| {
+            let flip = |c: FaceState<f64>| FaceState { u_n: -c.u_n, ..c };
+            Side {
+                centre: flip(s.centre),
+                face: flip(s.face),
+            }
+        };
+        let m = f.second_order(&mirror(&r), &mirror(&l), 0.3);
+        close(
+            FaceFlux {
+                mass: -m.mass,
+                mom_n: m.mom_n,
+                mom_t: -m.mom_t,
+                energy: -m.energy,
+            },
+            g,
+            1e-13,
+        );
+        assert!(
+            g != f.flux(&l.face, &r.face, 0.3),
+            "the slopes and the time evolution count"
+        );
     }
 }

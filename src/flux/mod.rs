@@ -135,7 +135,7 @@ impl SplitConstants {
 /// One half of the kinetic flux from its moments (KINETIC.md, "half-range
 /// moments"): mass, normal momentum, energy.
 #[inline(always)]
-fn half_flux(rho: f64, u: f64, a: f64, t: f64, internal: f64, m: &Moments) -> [f64; 3] {
+pub(crate) fn half_flux(rho: f64, u: f64, a: f64, t: f64, internal: f64, m: &Moments) -> [f64; 3] {
     let mass = rho * (u * m.m0 + a * m.m1);
     let u2 = u * u;
     let mom = rho * (u2 * m.m0 + 2.0 * u * a * m.m1 + t * m.m2);
