@@ -15,7 +15,9 @@
 //!   coefficient, see [`crate::flux::FluxName::speed_coefficient`]);
 //! - the step before a snapshot time and the last step are cut so that the run
 //!   lands exactly on them ([`Schedule`]);
-//! - second order is SSP-RK2 (Shu and Osher 1988; Gottlieb, Shu and Tadmor,
+//! - second order is one forward-Euler stage for a gas-kinetic flux (its face
+//!   flux evolves the slopes over the step, [`crate::flux::GasKinetic`]), and
+//!   otherwise SSP-RK2 (Shu and Osher 1988; Gottlieb, Shu and Tadmor,
 //!   SIAM Rev. 43, 2001, eq. 3.1): `U1 = E(U^n)`, `U^{n+1} = (U^n + E(U1))/2`,
 //!   the ghosts of `U1` filled at `t + dt`; its SSP coefficient is 1, so it
 //!   takes the forward-Euler time step; but its second stage starts from
@@ -77,7 +79,8 @@ pub trait Mesh: Copy + std::fmt::Debug + PartialEq + Send + Sync {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunParams<B> {
     pub flux: FluxName,
-    /// First order, or second order (MUSCL + SSP-RK2).
+    /// First order, or second order (MUSCL + SSP-RK2; one stage for a
+    /// gas-kinetic flux).
     pub order: Order,
     /// Slope limiter of the second-order reconstruction.
     pub limiter: LimiterName,

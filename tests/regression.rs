@@ -46,6 +46,27 @@ fn hllc_on_the_seed_case_is_within_reach_of_athena() {
     );
 }
 
+/// The gas-kinetic flux against Athena++ on the seed case (CFL 0.8, the
+/// figures of issue 11, measured outside this repository): at n = 100, 400,
+/// 3200 its HLLC at first order gives L1(rho) = 0.0179, 0.0077, 0.0020, its
+/// PLM + VL2 at second order 0.0080, 0.0026, 0.00042. One-sided: gks at each
+/// order and n at most Athena++'s value (an improvement must not fail).
+/// Measured: 0.01422, 0.00584, 0.00140 and 0.00626, 0.00209, 0.000323.
+#[test]
+fn gks_on_the_seed_case_is_below_athena_at_every_grid() {
+    let p = problem("seed");
+    let athena = [
+        (kfvs::scheme::Order::First, [0.0179, 0.0077, 0.0020]),
+        (kfvs::scheme::Order::Second, [0.0080, 0.0026, 0.00042]),
+    ];
+    for (order, bounds) in athena {
+        for (n, bound) in [100, 400, 3200].into_iter().zip(bounds) {
+            let (_, l1) = solve_order(&p, Gks, order, n, 0.8);
+            assert!(l1.rho <= bound, "{order:?} n = {n}: L1(rho) {} vs Athena++ {bound}", l1.rho);
+        }
+    }
+}
+
 #[test]
 fn l1_density_bounds_and_convergence_ratios() {
     let cfl = kfvs::config::DEFAULT_CFL;

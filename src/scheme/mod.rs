@@ -1,5 +1,6 @@
 //! The conservative update of a lane of cells: the three-point scheme at
-//! first order, MUSCL + SSP-RK2 at second order.
+//! first order, MUSCL + SSP-RK2 at second order (a gas-kinetic flux: MUSCL
+//! face values and one stage, [`kernels::GasKineticKernel`]).
 //!
 //! `U_j^{n+1} = U_j^n - dt/dx (G_{j+1/2} - G_{j-1/2})` with the interface flux `G`
 //! of a [`FaceKernel`] (`kernels.rs`). Second order applies this forward-Euler
