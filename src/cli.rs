@@ -439,7 +439,14 @@ fn solve(
             let warning = format!(
                 "cfl = {cfl} is above 1, the bound of the unsplit 2D update (see README): expect blow-up"
             );
-            let warnings = (cfl > 1.0).then_some(warning).into_iter().collect();
+            let mut warnings: Vec<String> = (cfl > 1.0).then_some(warning).into_iter().collect();
+            let numerics = &scene.numerics;
+            if numerics.order.contains(&2) && numerics.flux.iter().any(|f| f.one_stage()) {
+                warnings.push(
+                    "gks at order 2 in 2D converges at first order (rate 1.1 on the isentropic vortex): its one-stage flux does not yet take the derivatives along the face (README, \"The gas-kinetic flux\")"
+                        .to_string(),
+                );
+            }
             (driver::execute_from(scene, restart), &scene.out, warnings)
         }
     };

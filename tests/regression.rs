@@ -62,7 +62,11 @@ fn gks_on_the_seed_case_is_below_athena_at_every_grid() {
     for (order, bounds) in athena {
         for (n, bound) in [100, 400, 3200].into_iter().zip(bounds) {
             let (_, l1) = solve_order(&p, Gks, order, n, 0.8);
-            assert!(l1.rho <= bound, "{order:?} n = {n}: L1(rho) {} vs Athena++ {bound}", l1.rho);
+            assert!(
+                l1.rho <= bound,
+                "{order:?} n = {n}: L1(rho) {} vs Athena++ {bound}",
+                l1.rho
+            );
         }
     }
 }

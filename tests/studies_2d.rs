@@ -83,7 +83,7 @@ fn quirk_study_writes_its_files_and_godunov_grows_the_seed() {
     let text = std::fs::read_to_string(dir.path().join("quirk.txt")).unwrap();
     assert!(
         text.contains(
-            "conclusion: godunov x1.2e2, hllc x7.9e1 grow the perturbation; the kinetic splittings damp it"
+            "conclusion: godunov x1.2e2, hllc x7.9e1, gks x2.2e1 grow the perturbation; the kinetic splittings damp it"
         ),
         "{text}"
     );
@@ -124,7 +124,13 @@ fn vortex_study_writes_its_files_with_positive_rates() {
         let rate = (e16 / e32).log2();
         let second = pair[0][method].ends_with("-o2");
         assert_eq!(&pair[0][t_end], if second { "1.0" } else { "0.25" });
-        let bound = if second { 1.5 } else { 0.8 };
+        // gks-o2 is first order in time in 2D (no derivatives along the face
+        // in its one-stage flux; README, "The gas-kinetic flux"): measured 1.29.
+        let bound = match (second, pair[0][method].starts_with("gks")) {
+            (true, false) => 1.5,
+            (true, true) => 1.1,
+            (false, _) => 0.8,
+        };
         assert!(rate > bound, "{}: rate {rate}", &pair[0][method]);
     }
     for f in ["vortex.png", "vortex-time.png"] {

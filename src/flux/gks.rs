@@ -166,7 +166,7 @@ impl GasKinetic for Gks {
         right: &FaceState<T>,
     ) -> FaceFlux<T> {
         let split = |w: &FaceState<T>| {
-            split_flux::<Maxwell, T>(&self.constants, w.rho, w.u_n, w.u_t, w.p / w.rho)
+            split_flux::<Maxwell, T>(&self.constants, w.rho, w.u_n, w.u_t, w.temperature)
         };
         split(left).plus + split(right).minus
     }

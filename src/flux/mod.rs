@@ -217,7 +217,8 @@ pub trait GasKinetic: InterfaceFlux {
         right: &Side<T>,
         step: Step,
     ) -> FaceFlux<T>;
-    /// The collisionless limit (`tau -> infinity`) between two cell states.
+    /// The collisionless limit (`tau -> infinity`) between two cell states
+    /// (with their temperatures, as the cells' stencils carry them).
     fn flux_collisionless<T: Tangent>(
         &self,
         left: &FaceState<T>,

@@ -817,8 +817,8 @@ mod tests {
 
     /// The correction's recomputation is the stage's arithmetic: with no face
     /// corrected it gives every cell of the stage bit for bit, with every face
-    /// corrected the first-order stage of the same flux bit for bit (both
-    /// stages of SSP-RK2).
+    /// corrected the first-order stage of the same flux (of Maxwell KFVS for
+    /// a gas-kinetic flux) bit for bit (both stages of SSP-RK2).
     struct CorrectionIsTheStage(Gas, FluxName);
     impl KernelVisitor for CorrectionIsTheStage {
         type Output = ();
@@ -833,9 +833,16 @@ mod tests {
             for base in [None, Some(&other)] {
                 let mut stage = old.clone();
                 advance(kernel, &measure, &old, base, &mut stage, STEP, 1);
+                // A gas-kinetic flux corrects to its collisionless limit,
+                // Maxwell KFVS.
+                let safe = if flux.one_stage() {
+                    FluxName::Maxwell
+                } else {
+                    flux
+                };
                 let first = with_kernel(
                     gas,
-                    Method::first(flux),
+                    Method::first(safe),
                     FirstOrderStage(&old, base, measure),
                 );
                 for (corrected, want) in [(false, &stage), (true, &first)] {

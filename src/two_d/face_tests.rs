@@ -432,9 +432,15 @@ impl KernelVisitor for CorrectionIsTheStage {
         for base in [None, Some(&other)] {
             let mut stage = old.clone();
             update.advance(&measure, &old, base, &mut stage, step, true);
+            // A gas-kinetic flux corrects to its collisionless limit, Maxwell KFVS.
+            let safe = if flux.one_stage() {
+                FluxName::Maxwell
+            } else {
+                flux
+            };
             let first = with_kernel(
                 gas,
-                Method::first(flux),
+                Method::first(safe),
                 FirstOrderStage(&old, base, measure, step),
             );
             for (corrected, want) in [(false, &stage), (true, &first)] {
