@@ -608,3 +608,32 @@ fn shared_flags_act_on_a_2d_scene_as_its_keys() {
         &["sobol", "random", "halton", "optimal"],
     );
 }
+
+/// A 2D run with gks at second order warns that it converges at first order
+/// there (README, "The gas-kinetic flux"); at first order it does not.
+#[test]
+fn gks_at_second_order_in_2d_warns_of_its_first_order_in_time() {
+    let dir = tempfile::tempdir().unwrap();
+    for (order, warns) in [("2", true), ("1", false)] {
+        let out = dir.path().join(order);
+        let o = kfvs(&[
+            "run",
+            "runs/explosion.toml",
+            "--flux",
+            "gks",
+            "--order",
+            order,
+            "--nx",
+            "16",
+            "--ny",
+            "16",
+            "--vtk",
+            "false",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let said = stderr(&o).contains("gks at order 2 in 2D converges at first order");
+        assert_eq!(said, warns, "order {order}: {}", stderr(&o));
+    }
+}
