@@ -391,33 +391,15 @@ mod tests {
     use crate::gas::Primitive;
 
     /// Consistency (equal states: the Euler flux, as the collided state is the
-    /// state itself), the mirror identity bit for bit, and the two limits of
-    /// the blend.
+    /// state itself; also at gamma = 5, where the degrees of freedom `N` are
+    /// negative and the formulas continued), the mirror identity bit for bit,
+    /// and the two limits of the blend.
     #[test]
     fn gks_is_consistent_mirror_symmetric_and_blends_free_and_collided() {
         let gas = Gas::new(1.4);
         let f = Gks::new(gas);
-        let w = FaceState::new(0.8, 0.4, -0.7, 0.6);
-        let (a, b) = (f.flux(&w, &w, 0.1), w.euler_flux(gas));
-        for (x, y) in [
-            (a.mass, b.mass),
-            (a.mom_n, b.mom_n),
-            (a.mom_t, b.mom_t),
-            (a.energy, b.energy),
-        ] {
-            assert!((x - y).abs() <= 1e-14 * (1.0 + y.abs()), "{x} vs {y}");
-        }
-        let (l, r) = (
-            FaceState::new(1.0, 0.3, 0.5, 1.0),
-            FaceState::new(0.125, -0.2, -2.0, 0.1),
-        );
-        let g = f.flux(&l, &r, 0.1);
-        let mirror = |c: &FaceState<f64>| FaceState { u_n: -c.u_n, ..*c };
-        let m = f.flux(&mirror(&r), &mirror(&l), 0.1);
-        assert_eq!(
-            (m.mass, m.mom_n, m.mom_t, m.energy),
-            (-g.mass, g.mom_n, -g.mom_t, -g.energy)
-        );
+        let (l, r, g) = crate::flux::tests::consistent_and_mirror_symmetric::<Gks>(gas);
+        crate::flux::tests::consistent_and_mirror_symmetric::<Gks>(Gas::new(5.0));
         // The mass flux of the collided state is the free-streaming mass flux
         // (its momentum is the sum of the half-range momenta): the blend
         // leaves it unchanged.

@@ -102,27 +102,7 @@ mod tests {
     fn hllc_is_consistent_mirror_symmetric_and_exact_at_contacts() {
         let gas = Gas::new(1.4);
         let f = Hllc::new(gas);
-        let w = FaceState::new(0.8, 0.4, -0.7, 0.6);
-        let (a, b) = (f.flux(&w, &w, 0.0), w.euler_flux(gas));
-        for (x, y) in [
-            (a.mass, b.mass),
-            (a.mom_n, b.mom_n),
-            (a.mom_t, b.mom_t),
-            (a.energy, b.energy),
-        ] {
-            assert!((x - y).abs() <= 1e-14 * (1.0 + y.abs()), "{x} vs {y}");
-        }
-        let (l, r) = (
-            FaceState::new(1.0, 0.3, 0.5, 1.0),
-            FaceState::new(0.125, -0.2, -2.0, 0.1),
-        );
-        let g = f.flux(&l, &r, 0.0);
-        let mirror = |c: &FaceState<f64>| FaceState { u_n: -c.u_n, ..*c };
-        let m = f.flux(&mirror(&r), &mirror(&l), 0.0);
-        assert_eq!(
-            (m.mass, m.mom_n, m.mom_t, m.energy),
-            (-g.mass, g.mom_n, -g.mom_t, -g.energy)
-        );
+        let (_, _, g) = crate::flux::tests::consistent_and_mirror_symmetric::<Hllc>(gas);
         // Sod-like: S* > 0, the face carries the left tangential velocity.
         assert_eq!(g.mom_t, g.mass * 0.5);
         // A standing contact: no mass flux, pressure flux exactly p.

@@ -3,6 +3,43 @@
 use super::*;
 use crate::gas::Conserved;
 
+/// An interface flux is consistent (equal states give the Euler flux to
+/// 1e-14) and keeps the mirror identity `F(R W_R, R W_L) = -R F(W_L, W_R)` bit
+/// for bit on a Sod-like pair with tangential velocities; returns that pair's
+/// flux for the flux's own checks.
+pub(super) fn consistent_and_mirror_symmetric<F: InterfaceFlux>(
+    gas: Gas,
+) -> (FaceState<f64>, FaceState<f64>, FaceFlux<f64>) {
+    let f = F::new(gas);
+    let w = FaceState::new(0.8, 0.4, -0.7, 0.6);
+    let (a, b) = (f.flux(&w, &w, 0.1), w.euler_flux(gas));
+    for (x, y) in [
+        (a.mass, b.mass),
+        (a.mom_n, b.mom_n),
+        (a.mom_t, b.mom_t),
+        (a.energy, b.energy),
+    ] {
+        assert!(
+            (x - y).abs() <= 1e-14 * (1.0 + y.abs()),
+            "{} at gamma {}: {x} vs {y}",
+            F::NAME,
+            gas.gamma
+        );
+    }
+    let (l, r) = (
+        FaceState::new(1.0, 0.3, 0.5, 1.0),
+        FaceState::new(0.125, -0.2, -2.0, 0.1),
+    );
+    let g = f.flux(&l, &r, 0.1);
+    let mirror = |c: &FaceState<f64>| FaceState { u_n: -c.u_n, ..*c };
+    let m = f.flux(&mirror(&r), &mirror(&l), 0.1);
+    assert_eq!(
+        (m.mass, m.mom_n, m.mom_t, m.energy),
+        (-g.mass, g.mom_n, -g.mom_t, -g.energy)
+    );
+    (l, r, g)
+}
+
 /// The split fluxes of a 1D state, as conserved triples.
 struct SplitFlux1d {
     plus: Conserved,
