@@ -51,6 +51,9 @@ pub enum Command {
     },
     /// Time fixed steps of the seed case and print cells_per_s (cell updates per second).
     Bench(BenchArgs),
+    /// Space-homogeneous Boltzmann relaxation by particles (two Maxwellians or
+    /// BKW): ||phi||, the fourth moment and their exact values.
+    Relax(crate::boltzmann::relaxation::RelaxArgs),
     /// Studies: convergence orders, work-precision chart, stability map.
     Study {
         #[command(subcommand)]
@@ -364,6 +367,7 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             let scene = config::read(Some(&scene), args, Some(&default_out));
             solve(scene.map_err(no_output)?, None)
         }
+        Command::Relax(args) => printed(args.run()),
         Command::Study { study } => printed(run_study(study, &progress_reporter())),
         Command::Bench(args) => {
             printed(args.params().and_then(|p| bench::run(&p)).map(|l| l + "\n"))

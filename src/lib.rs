@@ -18,10 +18,13 @@
 //! - [`study`]: convergence orders, work-precision, stability maps;
 //! - [`two_d`]: 2D Cartesian grids (kinetic splittings and Godunov, first and
 //!   second order), the same face flux code normal to each family of faces;
+//! - [`boltzmann`]: Boltzmann particles (three velocity components) and their
+//!   collisions, the distance from equilibrium `||phi||`, `kfvs relax`;
 //! - [`cli`], [`bench`](mod@bench): the command line.
 
 pub mod analysis;
 pub mod bench;
+pub mod boltzmann;
 pub mod boundary;
 pub mod cases;
 pub mod checkpoint;

@@ -1,0 +1,317 @@
+//! Boltzmann particles in a homogeneous gas (`kfvs relax`): conservation in
+//! every collision step, the distance from equilibrium of known ensembles,
+//! the exact relaxation of Maxwell molecules (BKW, stress decay), BGK's
+//! rate, and the hard-sphere collision rate.
+//!
+//! Statistical checks use a fixed seed, so each is deterministic; each bound
+//! is a number of standard errors (or a relative noise level) stated at the
+//! check, and where it matters the check also shows that a wrong rate would
+//! fail it.
+
+mod common;
+
+use common::kfvs;
+use kfvs::boltzmann::collide::collide;
+use kfvs::boltzmann::relaxation::{Initial, RelaxArgs, RelaxRun, Relaxation};
+use kfvs::boltzmann::{Collisions, Ensemble, Law, Molecules};
+use kfvs::particles::sampling::cell_stream;
+
+fn args(initial: Initial, collisions: Collisions, molecules: Molecules, n: usize) -> RelaxArgs {
+    RelaxArgs {
+        initial,
+        collisions,
+        molecules,
+        particles: n,
+        shift: 1.5,
+        temperature: 1.0,
+        bkw_k0: 0.6,
+        mean_free_path: 1.0,
+        dt: None,
+        t_end: None,
+        seed: 7,
+        out: "unused".into(),
+    }
+}
+
+/// Run `a` to `t_end` collision times (`nu t_end`).
+fn run(mut a: RelaxArgs, collision_times: f64) -> (Relaxation, RelaxRun) {
+    let nu = a.validate().unwrap().collision_frequency;
+    a.t_end = Some(collision_times / nu);
+    let r = a.validate().unwrap();
+    let run = r.run();
+    (r, run)
+}
+
+/// The row nearest to `nu t = collision_times`.
+fn at(r: &Relaxation, collision_times: f64) -> usize {
+    let t = collision_times / r.collision_frequency;
+    (t / r.dt).round() as usize
+}
+
+const ALL: [(Collisions, Molecules); 6] = [
+    (Collisions::NanbuBabovsky, Molecules::Maxwell),
+    (Collisions::NanbuBabovsky, Molecules::HardSpheres),
+    (Collisions::Bird, Molecules::Maxwell),
+    (Collisions::Bird, Molecules::HardSpheres),
+    (Collisions::Bgk, Molecules::Maxwell),
+    (Collisions::Bgk, Molecules::HardSpheres),
+];
+
+#[test]
+fn every_collision_step_keeps_momentum_and_energy_to_round_off() {
+    for (collisions, molecules) in ALL {
+        let r = args(Initial::TwoMaxwellians, collisions, molecules, 1001)
+            .validate()
+            .unwrap();
+        let mut e = r.initial_ensemble();
+        // A drift, so that momentum is not zero by symmetry.
+        for v in &mut e.velocities {
+            v[1] += 3.0;
+        }
+        let law = r.law();
+        let mut order = vec![];
+        let (m0, e0) = e.totals();
+        let mut collided = 0;
+        // nu dt = 0.5: many collisions per step.
+        for step in 0..20 {
+            let mut rng = cell_stream(1, step, 0);
+            let dt = 0.5 / r.collision_frequency;
+            collided += collide(collisions, &mut e, &law, dt, &mut rng, &mut order).collisions;
+            let (m, en) = e.totals();
+            for k in 0..3 {
+                // Sums of 1001 terms of size ~5: round-off ~1e-13 of |m| + 1.
+                assert!(
+                    (m[k] - m0[k]).abs() < 1e-12,
+                    "{collisions:?} {molecules:?} step {step}"
+                );
+            }
+            assert!(
+                ((en - e0) / e0).abs() < 1e-13,
+                "{collisions:?} {molecules:?} step {step}"
+            );
+        }
+        assert!(
+            collided > 1000,
+            "{collisions:?} {molecules:?}: {collided} collisions"
+        );
+    }
+}
+
+#[test]
+fn phi_of_known_ensembles() {
+    // Two particles at +-a along x: T = a^2 / 3, tau = w a^2 diag(4, -2, -2) / 3,
+    // q = 0, so ||phi|| = ||tau|| / (sqrt(2) rho T) = sqrt(3) (eq. 5.5.22).
+    let e = Ensemble {
+        velocities: vec![[2.0, 0.0, 0.0], [-2.0, 0.0, 0.0]],
+        weight: 0.25,
+        volume: 1.0,
+    };
+    let m = e.moments();
+    assert!((m.temperature - 4.0 / 3.0).abs() < 1e-15);
+    assert!((m.phi() - 3f64.sqrt()).abs() < 1e-14, "{}", m.phi());
+    // Three particles on a line at 0, 0, 3 (mean 1): c = -1, -1, 2, so per
+    // unit weight P_xx = 6, T = 2/3 (rho = 3), q_x = (-1 - 1 + 8) / 2 = 3,
+    // ||tau||^2 = 16 + 4 + 4 = 24: ||phi||^2 = 2*9/(5*9*8/27) + 24/(2*9*4/9).
+    let e = Ensemble {
+        velocities: vec![[0.0; 3], [0.0; 3], [3.0, 0.0, 0.0]],
+        weight: 1.0,
+        volume: 1.0,
+    };
+    let m = e.moments();
+    let expected = (18.0 / (5.0 * 9.0 * 8.0 / 27.0) + 24.0 / 8.0f64).sqrt();
+    assert!((m.heat_flux[0] - 3.0).abs() < 1e-14);
+    assert!((m.phi() - expected).abs() < 1e-13, "{} {expected}", m.phi());
+    // A Maxwellian sample: ||phi|| falls as N^(-1/2) (the noise floor of Fig. 5.2).
+    let floor = |n| {
+        let a = RelaxArgs {
+            shift: 0.0,
+            ..args(
+                Initial::TwoMaxwellians,
+                Collisions::Bgk,
+                Molecules::Maxwell,
+                n,
+            )
+        };
+        a.validate().unwrap().initial_ensemble().moments().phi()
+    };
+    let (small, large) = (floor(1_000), floor(100_000));
+    assert!(small > 0.02 && small < 0.3, "{small}");
+    assert!(large < small / 4.0, "{large} {small}");
+}
+
+#[test]
+fn bkw_fourth_moment_within_three_standard_errors_at_1e5_particles() {
+    for collisions in [Collisions::NanbuBabovsky, Collisions::Bird] {
+        let a = args(Initial::Bkw, collisions, Molecules::Maxwell, 100_000);
+        let (r, run) = run(a, 8.0);
+        let k_at = |rate: f64, t: f64| 1.0 - 0.4 * (-rate * r.collision_frequency * t).exp();
+        for times in [0.0, 1.0, 2.0, 4.0, 8.0] {
+            let row = &run.rows[at(&r, times)];
+            let exact = r.exact_fourth(row.t).unwrap();
+            let k = k_at(1.0 / 6.0, row.t);
+            assert!((exact - 15.0 * k * (2.0 - k)).abs() < 1e-12);
+            let z = (row.moments.fourth - exact) / row.fourth_error;
+            println!("{collisions:?} BKW nu t = {times}: z = {z:.2}");
+            assert!(z.abs() < 3.0, "{collisions:?} nu t = {times}: z = {z}");
+            // A rate twice or half BKW's would be seen at nu t = 2 and 4.
+            if times == 2.0 || times == 4.0 {
+                for wrong in [1.0 / 3.0, 1.0 / 12.0] {
+                    let k = k_at(wrong, row.t);
+                    let z = (row.moments.fourth - 15.0 * k * (2.0 - k)) / row.fourth_error;
+                    assert!(
+                        z.abs() > 3.0,
+                        "{collisions:?} nu t = {times}: wrong-rate z = {z}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn two_maxwellians_relax_at_the_exact_rates() {
+    // Maxwell molecules: ||phi|| ~ exp(-nu t / 2) (stress), BGK: exp(-nu t).
+    // At N = 10^5 the noise of ||phi|| is about 0.005 (the Maxwellian floor
+    // measured in phi_of_known_ensembles); the bound is 3 times that plus
+    // 2% for the first-order time step.
+    for (collisions, rate) in [
+        (Collisions::NanbuBabovsky, 0.5),
+        (Collisions::Bird, 0.5),
+        (Collisions::Bgk, 1.0),
+    ] {
+        let a = args(
+            Initial::TwoMaxwellians,
+            collisions,
+            Molecules::Maxwell,
+            100_000,
+        );
+        let (r, run) = run(a, 3.0);
+        for times in [0.5, 1.0, 2.0, 3.0] {
+            let row = &run.rows[at(&r, times)];
+            let exact = r.exact_phi(row.t).unwrap();
+            let phi = row.moments.phi();
+            assert!(
+                (phi - exact).abs() < 0.015 + 0.02 * exact,
+                "{collisions:?} nu t = {times}: {phi} against {exact}"
+            );
+            let wrong = exact * (-(rate * 0.5) * r.collision_frequency * row.t).exp();
+            if times >= 2.0 {
+                assert!(
+                    (phi - wrong).abs() > 0.015 + 0.02 * exact,
+                    "{collisions:?}: {wrong}"
+                );
+            }
+            if collisions != Collisions::Bgk {
+                let f = r.exact_fourth(row.t).unwrap();
+                let z = (row.moments.fourth - f) / row.fourth_error;
+                assert!(
+                    z.abs() < 3.0,
+                    "{collisions:?} nu t = {times}: fourth z = {z}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn hard_spheres_collide_at_rho_sigma_mean_relative_speed() {
+    // A Maxwellian (no shift): the measured collisions per particle per unit
+    // time against rho sigma <g> = law.frequency. 2 x 10^5 collisions give a
+    // Poisson error of 0.25%; bound 1% (Bird: (N - 1)/N is 1e-5 off).
+    for collisions in [Collisions::NanbuBabovsky, Collisions::Bird] {
+        let a = RelaxArgs {
+            shift: 0.0,
+            ..args(
+                Initial::TwoMaxwellians,
+                collisions,
+                Molecules::HardSpheres,
+                100_000,
+            )
+        };
+        let (r, run) = run(a, 2.0);
+        let law = Law::with_mean_free_path(Molecules::HardSpheres, 1.0, 1.0, 1.0).unwrap();
+        assert!((law.frequency(1.0, 1.0) - r.collision_frequency).abs() < 1e-12);
+        let measured = 2.0 * run.stats.collisions as f64 / (r.particles as f64 * r.t_end);
+        let ratio = measured / r.collision_frequency;
+        println!("{collisions:?}: collision rate / (rho sigma <g>) = {ratio:.4}");
+        assert!((ratio - 1.0).abs() < 0.01, "{collisions:?}: {ratio}");
+        assert_eq!(run.stats.clipped, 0);
+    }
+}
+
+#[test]
+fn hard_sphere_relaxation_is_the_same_by_both_schemes() {
+    // No closed form for hard spheres: Nanbu–Babovsky and Bird solve the same
+    // equation by different random rules, so their ||phi|| curves agree
+    // within the noise (0.015 at N = 10^5, as above) and both relax.
+    let curve = |collisions| {
+        let a = args(
+            Initial::TwoMaxwellians,
+            collisions,
+            Molecules::HardSpheres,
+            100_000,
+        );
+        let (r, run) = run(a, 3.0);
+        [0.5, 1.0, 2.0, 3.0].map(|t| run.rows[at(&r, t)].moments.phi())
+    };
+    let (nanbu, bird) = (curve(Collisions::NanbuBabovsky), curve(Collisions::Bird));
+    for (a, b) in nanbu.iter().zip(&bird) {
+        assert!((a - b).abs() < 0.015 + 0.02 * a, "{nanbu:?} {bird:?}");
+    }
+    assert!(nanbu[3] < nanbu[0] / 3.0, "{nanbu:?}");
+}
+
+#[test]
+fn relax_command_writes_its_files_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("relax");
+    let o = kfvs(&["relax", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("collisions_per_s"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["momentum_change"].as_f64().unwrap() < 1e-13);
+    assert!(summary["energy_change"].as_f64().unwrap() < 1e-13);
+    let (first, last) = (
+        summary["phi_initial"].as_f64().unwrap(),
+        summary["phi_final"].as_f64().unwrap(),
+    );
+    assert!(last < first / 3.0, "{first} {last}");
+    let mut csv = csv::Reader::from_path(out.join("relax.csv")).unwrap();
+    assert_eq!(&csv.headers().unwrap()[1], "phi");
+    let rows = csv.records().count();
+    let steps = (summary["relaxation"]["t_end"].as_f64().unwrap()
+        / summary["relaxation"]["dt"].as_f64().unwrap())
+    .ceil() as usize;
+    assert_eq!(rows, steps + 1);
+    for png in ["phi.png", "fourth.png"] {
+        assert!(image_size(&out.join(png)) == (1000, 700), "{png}");
+    }
+    for (flag, value, named) in [
+        ("--mean-free-path", "0", "mean_free_path"),
+        ("--particles", "1", "particles"),
+        ("--bkw-k0", "0.5", "bkw_k0"),
+        ("--temperature", "-1", "temperature"),
+        ("--dt", "0", "dt"),
+    ] {
+        let bad = dir.path().join(format!("bad{flag}"));
+        let o = kfvs(&[
+            "relax",
+            &format!("{flag}={value}"),
+            "--out",
+            bad.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {stderr}");
+        assert!(stderr.contains(named) && stderr.contains(value), "{stderr}");
+        assert!(!bad.exists(), "{flag}: nothing is written");
+    }
+}
+
+/// Width and height from a PNG's header.
+fn image_size(path: &std::path::Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (word(16), word(20))
+}
