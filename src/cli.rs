@@ -54,6 +54,9 @@ pub enum Command {
     /// Space-homogeneous Boltzmann relaxation by particles (two Maxwellians or
     /// BKW): ||phi||, the fourth moment and their exact values.
     Relax(crate::boltzmann::relaxation::RelaxArgs),
+    /// A shock tube in a rarefied gas by Boltzmann particles, beside the Euler
+    /// and free-flight exact solutions.
+    RarefiedTube(crate::boltzmann::tube::TubeArgs),
     /// Studies: convergence orders, work-precision chart, stability map.
     Study {
         #[command(subcommand)]
@@ -368,6 +371,7 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             solve(scene.map_err(no_output)?, None)
         }
         Command::Relax(args) => printed(args.run()),
+        Command::RarefiedTube(args) => printed(args.run()),
         Command::Study { study } => printed(run_study(study, &progress_reporter())),
         Command::Bench(args) => {
             printed(args.params().and_then(|p| bench::run(&p)).map(|l| l + "\n"))

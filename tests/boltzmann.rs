@@ -76,7 +76,17 @@ fn every_collision_step_keeps_momentum_and_energy_to_round_off() {
         for step in 0..20 {
             let mut rng = cell_stream(1, step, 0);
             let dt = 0.5 / r.collision_frequency;
-            collided += collide(collisions, &mut e, &law, dt, &mut rng, &mut order).collisions;
+            let rho = e.rho();
+            collided += collide(
+                collisions,
+                &mut e.velocities,
+                rho,
+                &law,
+                dt,
+                &mut rng,
+                &mut order,
+            )
+            .collisions;
             let (m, en) = e.totals();
             for k in 0..3 {
                 // Sums of 1001 terms of size ~5: round-off ~1e-13 of |m| + 1.
@@ -314,4 +324,68 @@ fn image_size(path: &std::path::Path) -> (u32, u32) {
     let bytes = std::fs::read(path).unwrap();
     let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
     (word(16), word(20))
+}
+
+fn tube(knudsen: f64, ppc: usize) -> (f64, f64, f64) {
+    use kfvs::boltzmann::tube::TubeArgs;
+    let a = TubeArgs {
+        left: vec![1.0, 0.0, 1.0],
+        right: vec![0.125, 0.0, 0.1],
+        knudsen,
+        collisions: Collisions::Bird,
+        molecules: Molecules::HardSpheres,
+        n: 100,
+        ppc,
+        t_end: 0.15,
+        seed: 3,
+        out: "unused".into(),
+    };
+    let t = a.validate().unwrap();
+    let run = t.run();
+    let (to_euler, to_free) = t.distances(&run);
+    let noise = t.noise(&t.free_molecular_density());
+    println!("Kn = {knudsen}: L1(rho) to Euler {to_euler:.4}, to free flight {to_free:.4}, noise {noise:.4}");
+    (to_euler, to_free, noise)
+}
+
+#[test]
+fn a_rarefied_tube_goes_from_free_flight_to_euler_as_the_knudsen_number_falls() {
+    // Sod's tube (gamma = 5/3), n = 100, 2000 particles in a left cell. At
+    // Kn = 10 the density is free flight's to within the sampling noise (the
+    // noise estimate, 25% slack) and far from Euler's; as Kn falls the
+    // distance to Euler falls and the distance to free flight grows. At fixed
+    // cells the Kn -> 0 limit is not Euler: cells of 10 mean free paths
+    // (Kn = 1e-3 here) carry a cell-size viscosity, so the distance to Euler
+    // stays above the noise (README: "Rarefied tube").
+    let (euler_10, free_10, noise) = tube(10.0, 2000);
+    assert!(free_10 < 1.25 * noise, "{free_10} {noise}");
+    assert!(euler_10 > 3.0 * noise, "{euler_10} {noise}");
+    let (euler_01, free_01, _) = tube(0.01, 2000);
+    let (euler_0001, free_0001, _) = tube(0.001, 2000);
+    assert!(euler_0001 < euler_01 && euler_01 < euler_10);
+    assert!(free_0001 > free_01 && free_01 > free_10);
+}
+
+#[test]
+fn rarefied_tube_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    for (flag, value, named) in [
+        ("--knudsen", "0", "knudsen"),
+        ("--knudsen", "1e-9", "knudsen"),
+        ("--left", "1,0,-1", "left"),
+        ("--ppc", "0", "ppc"),
+        ("--n", "2", "n"),
+    ] {
+        let bad = dir.path().join("bad");
+        let o = kfvs(&[
+            "rarefied-tube",
+            &format!("{flag}={value}"),
+            "--out",
+            bad.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {stderr}");
+        assert!(stderr.contains(named), "{stderr}");
+        assert!(!bad.exists(), "{flag}: nothing is written");
+    }
 }

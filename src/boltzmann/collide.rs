@@ -10,7 +10,7 @@
 //! hard-sphere law, and pseudo-Maxwell molecules). So each collision keeps
 //! momentum and energy to round-off, and so does every scheme here.
 
-use super::{dot, Collisions, Ensemble, Law};
+use super::{dot, mean_velocity, moments_of, Collisions, Law};
 use crate::particles::sampling::CellRng;
 use crate::special::inverse_normal::inverse_normal_cdf;
 
@@ -67,20 +67,22 @@ fn relative_speed(v: &[[f64; 3]], a: usize, b: usize) -> f64 {
     dot(&rel, &rel).sqrt()
 }
 
-/// One collision step of scheme `scheme` with law `law`; `order` is scratch
-/// (no allocation once it has the ensemble's length).
+/// One collision step of scheme `scheme` with law `law` on the equal-weight
+/// particles `v` of one cell, of density `rho`; `order` is scratch (no
+/// allocation once it has the cell's length).
 pub fn collide(
     scheme: Collisions,
-    e: &mut Ensemble,
+    v: &mut [[f64; 3]],
+    rho: f64,
     law: &Law,
     dt: f64,
     rng: &mut CellRng,
     order: &mut Vec<usize>,
 ) -> CollisionStats {
     match scheme {
-        Collisions::NanbuBabovsky => nanbu_babovsky(e, law, dt, rng, order),
-        Collisions::Bird => bird(e, law, dt, rng),
-        Collisions::Bgk => bgk(e, law, dt, rng, order),
+        Collisions::NanbuBabovsky => nanbu_babovsky(v, rho, law, dt, rng, order),
+        Collisions::Bird => bird(v, rho, law, dt, rng),
+        Collisions::Bgk => bgk(v, rho, law, dt, rng, order),
     }
 }
 
@@ -91,24 +93,24 @@ pub fn collide(
 /// Each particle collides at the rate `rho k`, first order in `dt`; pairing
 /// without repetition keeps momentum and energy in every step.
 pub fn nanbu_babovsky(
-    e: &mut Ensemble,
+    v: &mut [[f64; 3]],
+    rho: f64,
     law: &Law,
     dt: f64,
     rng: &mut CellRng,
     order: &mut Vec<usize>,
 ) -> CollisionStats {
-    let n = e.velocities.len();
-    let rho = n as f64 * e.weight / e.volume;
+    let n = v.len();
     shuffle(order, n, rng);
     let mut stats = CollisionStats::default();
     for pair in order.chunks_exact(2) {
         let (a, b) = (pair[0], pair[1]);
-        let p = dt * rho * law.pair_rate(relative_speed(&e.velocities, a, b));
+        let p = dt * rho * law.pair_rate(relative_speed(v, a, b));
         stats.candidates += 1;
         stats.clipped += u64::from(p > 1.0);
         if rng.unit() < p {
             let omega = direction(rng);
-            collide_pair(&mut e.velocities, a, b, omega);
+            collide_pair(v, a, b, omega);
             stats.collisions += 1;
         }
     }
@@ -122,15 +124,13 @@ pub fn nanbu_babovsky(
 /// bound from `g <= 2 max |v - u|`, so no pair is under-counted (Bird updates
 /// a running estimate instead); each particle collides at the rate
 /// `(N - 1) / N rho k`.
-pub fn bird(e: &mut Ensemble, law: &Law, dt: f64, rng: &mut CellRng) -> CollisionStats {
-    let n = e.velocities.len();
+pub fn bird(v: &mut [[f64; 3]], rho: f64, law: &Law, dt: f64, rng: &mut CellRng) -> CollisionStats {
+    let n = v.len();
     if n < 2 {
         return CollisionStats::default();
     }
-    let rho = n as f64 * e.weight / e.volume;
-    let u = e.mean_velocity();
-    let max_c = e
-        .velocities
+    let u = mean_velocity(v);
+    let max_c = v
         .iter()
         .map(|v| {
             let c = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
@@ -152,9 +152,9 @@ pub fn bird(e: &mut Ensemble, law: &Law, dt: f64, rng: &mut CellRng) -> Collisio
         let a = (rng.unit() * n as f64) as usize;
         let mut b = (rng.unit() * (n - 1) as f64) as usize;
         b += usize::from(b >= a);
-        if rng.unit() * k_max < law.pair_rate(relative_speed(&e.velocities, a, b)) {
+        if rng.unit() * k_max < law.pair_rate(relative_speed(v, a, b)) {
             let omega = direction(rng);
-            collide_pair(&mut e.velocities, a, b, omega);
+            collide_pair(v, a, b, omega);
             stats.collisions += 1;
         }
     }
@@ -169,16 +169,20 @@ pub fn bird(e: &mut Ensemble, law: &Law, dt: f64, rng: &mut CellRng) -> Collisio
 /// `s = sqrt(E_old / E_new)` (central energies), so the step keeps momentum
 /// and energy to round-off; a set of fewer than two is left as it was.
 pub fn bgk(
-    e: &mut Ensemble,
+    v: &mut [[f64; 3]],
+    rho: f64,
     law: &Law,
     dt: f64,
     rng: &mut CellRng,
     order: &mut Vec<usize>,
 ) -> CollisionStats {
-    let m = e.moments();
+    let n = v.len();
+    if n < 2 {
+        return CollisionStats::default();
+    }
+    let m = moments_of(v, rho);
     let p = 1.0 - (-law.frequency(m.rho, m.temperature) * dt).exp();
     order.clear();
-    let n = e.velocities.len();
     order.extend((0..n).filter(|_| rng.unit() < p));
     if order.len() < 2 {
         return CollisionStats {
@@ -186,18 +190,17 @@ pub fn bgk(
             ..CollisionStats::default()
         };
     }
-    let (old_mean, old_energy) = central(&e.velocities, order);
+    let (old_mean, old_energy) = central(v, order);
     let sd = m.temperature.sqrt();
     for &i in order.iter() {
-        e.velocities[i] =
-            std::array::from_fn(|k| m.velocity[k] + sd * inverse_normal_cdf(rng.quantile()));
+        v[i] = std::array::from_fn(|k| m.velocity[k] + sd * inverse_normal_cdf(rng.quantile()));
     }
-    let (new_mean, new_energy) = central(&e.velocities, order);
+    let (new_mean, new_energy) = central(v, order);
     let s = (old_energy / new_energy).sqrt();
     for &i in order.iter() {
-        let v = &mut e.velocities[i];
+        let w = &mut v[i];
         for k in 0..3 {
-            v[k] = old_mean[k] + s * (v[k] - new_mean[k]);
+            w[k] = old_mean[k] + s * (w[k] - new_mean[k]);
         }
     }
     CollisionStats {

@@ -18,6 +18,7 @@
 
 pub mod collide;
 pub mod relaxation;
+pub mod tube;
 
 use crate::error::{KfvsError, Result};
 
@@ -193,53 +194,64 @@ impl Ensemble {
         (m, e)
     }
 
-    /// The moments, in two passes (the mean first, then central moments, so
-    /// a large mean velocity costs no accuracy in `T`).
-    pub fn moments(&self) -> Moments {
-        let n = self.velocities.len() as f64;
-        let u = self.mean_velocity();
-        let mut p = [[0.0; 3]; 3];
-        let mut q = [0.0; 3];
-        let (mut fourth, mut eighth) = (0.0, 0.0);
-        for v in &self.velocities {
-            let c = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
-            let c2 = dot(&c, &c);
-            for i in 0..3 {
-                for j in 0..3 {
-                    p[i][j] += c[i] * c[j];
-                }
-                q[i] += 0.5 * c[i] * c2;
-            }
-            fourth += c2 * c2;
-            eighth += (c2 * c2) * (c2 * c2);
-        }
-        let rho = n * self.weight / self.volume;
-        let per_volume = self.weight / self.volume;
-        let pressure = (p[0][0] + p[1][1] + p[2][2]) / 3.0 * per_volume;
-        let mut stress = p.map(|row| row.map(|x| x * per_volume));
-        for (i, row) in stress.iter_mut().enumerate() {
-            row[i] -= pressure;
-        }
-        Moments {
-            rho,
-            velocity: u,
-            temperature: pressure / rho,
-            stress,
-            heat_flux: q.map(|x| x * per_volume),
-            fourth: fourth / n,
-            eighth: eighth / n,
-        }
+    /// The density `N weight / volume`.
+    pub fn rho(&self) -> f64 {
+        self.velocities.len() as f64 * self.weight / self.volume
     }
 
-    /// The mean velocity `sum v / N`.
-    pub fn mean_velocity(&self) -> [f64; 3] {
-        let mut u = [0.0; 3];
-        for v in &self.velocities {
-            for k in 0..3 {
-                u[k] += v[k];
-            }
+    /// The moments ([`moments_of`]).
+    pub fn moments(&self) -> Moments {
+        moments_of(&self.velocities, self.rho())
+    }
+}
+
+/// The mean velocity `sum v / N` of equal-weight particles.
+pub fn mean_velocity(velocities: &[[f64; 3]]) -> [f64; 3] {
+    let mut u = [0.0; 3];
+    for v in velocities {
+        for k in 0..3 {
+            u[k] += v[k];
         }
-        u.map(|s| s / self.velocities.len() as f64)
+    }
+    u.map(|s| s / velocities.len() as f64)
+}
+
+/// The moments of equal-weight particles of density `rho`, in two passes
+/// (the mean first, then central moments, so a large mean velocity costs no
+/// accuracy in `T`).
+pub fn moments_of(velocities: &[[f64; 3]], rho: f64) -> Moments {
+    let n = velocities.len() as f64;
+    let u = mean_velocity(velocities);
+    let mut p = [[0.0; 3]; 3];
+    let mut q = [0.0; 3];
+    let (mut fourth, mut eighth) = (0.0, 0.0);
+    for v in velocities {
+        let c = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
+        let c2 = dot(&c, &c);
+        for i in 0..3 {
+            for j in 0..3 {
+                p[i][j] += c[i] * c[j];
+            }
+            q[i] += 0.5 * c[i] * c2;
+        }
+        fourth += c2 * c2;
+        eighth += (c2 * c2) * (c2 * c2);
+    }
+    // Per unit volume: each particle carries mass rho / N.
+    let per_volume = rho / n;
+    let pressure = (p[0][0] + p[1][1] + p[2][2]) / 3.0 * per_volume;
+    let mut stress = p.map(|row| row.map(|x| x * per_volume));
+    for (i, row) in stress.iter_mut().enumerate() {
+        row[i] -= pressure;
+    }
+    Moments {
+        rho,
+        velocity: u,
+        temperature: pressure / rho,
+        stress,
+        heat_flux: q.map(|x| x * per_volume),
+        fourth: fourth / n,
+        eighth: eighth / n,
     }
 }
 

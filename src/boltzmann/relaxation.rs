@@ -312,7 +312,16 @@ impl Relaxation {
             let t = (step as f64 * self.dt).min(self.t_end);
             let dt = t - (step - 1) as f64 * self.dt;
             let mut rng = cell_stream(self.seed, step, 0);
-            let s = collide(self.collisions, &mut e, &law, dt, &mut rng, &mut order);
+            let rho = e.rho();
+            let s = collide(
+                self.collisions,
+                &mut e.velocities,
+                rho,
+                &law,
+                dt,
+                &mut rng,
+                &mut order,
+            );
             stats = stats.merge(s);
             let (m, en) = e.totals();
             for k in 0..3 {
