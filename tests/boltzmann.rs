@@ -327,6 +327,12 @@ fn image_size(path: &std::path::Path) -> (u32, u32) {
 }
 
 fn tube(knudsen: f64, ppc: usize) -> (f64, f64, f64) {
+    tube_switched(knudsen, ppc, None).0
+}
+
+/// The distances of a tube run (to Euler, to free flight, noise) and its
+/// fraction of Boltzmann cell steps; `switch` = (threshold, return).
+fn tube_switched(knudsen: f64, ppc: usize, switch: Option<(f64, f64)>) -> ((f64, f64, f64), f64) {
     use kfvs::boltzmann::tube::TubeArgs;
     let a = TubeArgs {
         left: vec![1.0, 0.0, 1.0],
@@ -338,14 +344,39 @@ fn tube(knudsen: f64, ppc: usize) -> (f64, f64, f64) {
         ppc,
         t_end: 0.15,
         seed: 3,
+        switch: switch.is_some(),
+        phi_threshold: switch.map_or(0.4, |s| s.0),
+        phi_return: switch.map_or(0.3, |s| s.1),
         out: "unused".into(),
     };
     let t = a.validate().unwrap();
     let run = t.run();
     let (to_euler, to_free) = t.distances(&run);
     let noise = t.noise(&t.free_molecular_density());
-    println!("Kn = {knudsen}: L1(rho) to Euler {to_euler:.4}, to free flight {to_free:.4}, noise {noise:.4}");
-    (to_euler, to_free, noise)
+    println!(
+        "Kn = {knudsen}, switch {switch:?}: L1(rho) to Euler {to_euler:.4}, to free flight \
+         {to_free:.4}, noise {noise:.4}, Boltzmann cells {:.3}",
+        run.boltzmann_fraction
+    );
+    ((to_euler, to_free, noise), run.boltzmann_fraction)
+}
+
+#[test]
+fn the_switch_projects_euler_cells_and_collides_boltzmann_cells() {
+    // A threshold no cell reaches: every cell is projected onto its
+    // Maxwellian every step (no collision), the particles' Euler limit,
+    // closer to Euler than the full Boltzmann run at Kn = 0.01 (0.0259
+    // against 0.0345, seed 3; the runs share their initial particles). A threshold
+    // every cell reaches: every cell collides.
+    let ((euler_projected, _, _), none) = tube_switched(0.01, 2000, Some((1e9, 1e9)));
+    assert_eq!(none, 0.0);
+    let ((euler_full, _, _), _) = tube_switched(0.01, 2000, None);
+    assert!(
+        euler_projected < euler_full,
+        "{euler_projected} {euler_full}"
+    );
+    let (_, all) = tube_switched(0.01, 200, Some((1e-12, 1e-12)));
+    assert_eq!(all, 1.0);
 }
 
 #[test]
@@ -375,6 +406,7 @@ fn rarefied_tube_refuses_bad_input() {
         ("--left", "1,0,-1", "left"),
         ("--ppc", "0", "ppc"),
         ("--n", "2", "n"),
+        ("--right", "1,0", "right"),
     ] {
         let bad = dir.path().join("bad");
         let o = kfvs(&[
@@ -388,4 +420,51 @@ fn rarefied_tube_refuses_bad_input() {
         assert!(stderr.contains(named), "{stderr}");
         assert!(!bad.exists(), "{flag}: nothing is written");
     }
+}
+
+#[test]
+fn rarefied_tube_command_writes_the_profile_the_map_and_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tube");
+    let o = kfvs(&[
+        "rarefied-tube",
+        "--n",
+        "40",
+        "--ppc",
+        "50",
+        "--knudsen",
+        "0.1",
+        "--switch",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut csv = csv::Reader::from_path(out.join("tube.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(str::to_string).collect();
+    assert_eq!(
+        header,
+        [
+            "x",
+            "rho",
+            "u",
+            "temperature",
+            "phi",
+            "boltzmann",
+            "rho_euler",
+            "u_euler",
+            "temperature_euler",
+            "rho_free_molecular"
+        ]
+    );
+    let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 40);
+    for r in &rows {
+        let kind: f64 = r[5].parse().unwrap();
+        assert!(kind == 0.0 || kind == 1.0);
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let fraction = summary["boltzmann_fraction"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&fraction), "{fraction}");
+    assert!(image_size(&out.join("density.png")) == (1000, 700));
 }

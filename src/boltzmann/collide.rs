@@ -190,23 +190,45 @@ pub fn bgk(
             ..CollisionStats::default()
         };
     }
-    let (old_mean, old_energy) = central(v, order);
-    let sd = m.temperature.sqrt();
-    for &i in order.iter() {
-        v[i] = std::array::from_fn(|k| m.velocity[k] + sd * inverse_normal_cdf(rng.quantile()));
-    }
-    let (new_mean, new_energy) = central(v, order);
-    let s = (old_energy / new_energy).sqrt();
-    for &i in order.iter() {
-        let w = &mut v[i];
-        for k in 0..3 {
-            w[k] = old_mean[k] + s * (w[k] - new_mean[k]);
-        }
-    }
+    redraw(v, order, &m, rng);
     CollisionStats {
         collisions: order.len() as u64,
         candidates: n as u64,
         clipped: 0,
+    }
+}
+
+/// The projection of a cell onto its equilibrium (course sec. 5.4, the
+/// Maxwellian class): every particle redrawn from the Maxwellian of the
+/// cell's moments, then shifted and scaled back to the cell's momentum and
+/// energy as in [`bgk`], so that the cell keeps both to round-off. This is
+/// the step of an Euler cell in the particle-mode switch.
+pub fn project(v: &mut [[f64; 3]], rho: f64, rng: &mut CellRng, order: &mut Vec<usize>) {
+    if v.len() < 2 {
+        return;
+    }
+    let m = moments_of(v, rho);
+    order.clear();
+    order.extend(0..v.len());
+    redraw(v, order, &m, rng);
+}
+
+/// Redraw the particles `set` from the Maxwellian of `m`, then map them by
+/// `v -> m_old + s (v - m_new)`, `s = sqrt(E_old / E_new)` (central energies
+/// of the set before and after), so the set keeps its momentum and energy.
+fn redraw(v: &mut [[f64; 3]], set: &[usize], m: &super::Moments, rng: &mut CellRng) {
+    let (old_mean, old_energy) = central(v, set);
+    let sd = m.temperature.sqrt();
+    for &i in set {
+        v[i] = std::array::from_fn(|k| m.velocity[k] + sd * inverse_normal_cdf(rng.quantile()));
+    }
+    let (new_mean, new_energy) = central(v, set);
+    let s = (old_energy / new_energy).sqrt();
+    for &i in set {
+        let w = &mut v[i];
+        for k in 0..3 {
+            w[k] = old_mean[k] + s * (w[k] - new_mean[k]);
+        }
     }
 }
 

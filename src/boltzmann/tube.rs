@@ -21,11 +21,18 @@
 //! Time step: `dt = min(dx / (2 (|u| + 3 sqrt(T))), 0.2 / nu)` over the two
 //! initial states, `nu` the collision frequency, so a particle crosses at
 //! most about half a cell and collides about once in five steps at most.
+//! With the switch (`--switch`) the step is the flight limit alone, as in the
+//! course's coupled scheme (sec. 5.3): Euler cells are projected once per
+//! step, Boltzmann cells collide over the whole step (Bird's scheme has no
+//! bound on `nu dt`; Nanbu–Babovsky clips pairs above probability 1 and
+//! counts them), and `||phi||` after one flight measures what a step of
+//! flight does to the equilibrium. (With steps much shorter than a cell
+//! crossing, `||phi||` after one flight stays near the sampling noise.)
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::collide::{collide, CollisionStats};
+use super::collide::{collide, project, CollisionStats};
 use super::{moments_of, Collisions, Law, Molecules, Moments};
 use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
@@ -40,10 +47,10 @@ use crate::special::normal_density;
 #[derive(Debug, Clone, clap::Args)]
 pub struct TubeArgs {
     /// Left state rho,u,p (Sod's by default).
-    #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [1.0, 0.0, 1.0], allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1, default_values_t = [1.0, 0.0, 1.0], allow_hyphen_values = true)]
     pub left: Vec<f64>,
     /// Right state rho,u,p.
-    #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [0.125, 0.0, 0.1], allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1, default_values_t = [0.125, 0.0, 0.1], allow_hyphen_values = true)]
     pub right: Vec<f64>,
     /// Knudsen number: the left state's mean free path over the tube length 1.
     #[arg(long, default_value_t = 0.01)]
@@ -62,6 +69,15 @@ pub struct TubeArgs {
     pub t_end: f64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The particle-mode switch: each step a cell whose ||phi|| (after the
+    /// flight) reaches --phi-threshold becomes a Boltzmann cell (collisions),
+    /// one below --phi-return an Euler cell (projected onto its Maxwellian).
+    #[arg(long)]
+    pub switch: bool,
+    #[arg(long, default_value_t = 0.4)]
+    pub phi_threshold: f64,
+    #[arg(long, default_value_t = 0.3)]
+    pub phi_return: f64,
     #[arg(long, default_value = "out/rarefied-tube")]
     pub out: PathBuf,
 }
@@ -79,6 +95,8 @@ pub struct Tube {
     pub t_end: f64,
     pub dt: f64,
     pub seed: u64,
+    /// The switch's thresholds (enter Boltzmann, return to Euler), if on.
+    pub switch: Option<(f64, f64)>,
     /// The mass of one particle, `rho_L dx / ppc`.
     pub weight: f64,
 }
@@ -90,6 +108,10 @@ pub struct TubeRun {
     pub cells: Vec<Option<Moments>>,
     pub particles: usize,
     pub steps: u64,
+    /// The last step's map: true for a Boltzmann cell.
+    pub boltzmann: Vec<bool>,
+    /// The fraction of cell steps that were Boltzmann cells.
+    pub boltzmann_fraction: f64,
     pub stats: CollisionStats,
     pub seconds: f64,
 }
@@ -141,6 +163,25 @@ impl TubeArgs {
                 "a finite number > 0",
             ));
         }
+        let switch = match self.switch {
+            false => None,
+            true if 0.0 < self.phi_return
+                && self.phi_return <= self.phi_threshold
+                && self.phi_threshold.is_finite() =>
+            {
+                Some((self.phi_threshold, self.phi_return))
+            }
+            true => {
+                return Err(KfvsError::invalid(
+                    "phi_return",
+                    format!(
+                        "{} with phi_threshold {}",
+                        self.phi_return, self.phi_threshold
+                    ),
+                    "0 < phi_return <= phi_threshold (finite)",
+                ))
+            }
+        };
         let dx = 1.0 / self.n as f64;
         let law =
             Law::with_mean_free_path(self.molecules, self.knudsen, left[0], left[2] / left[0])?;
@@ -148,7 +189,11 @@ impl TubeArgs {
             .iter()
             .map(|&[rho, u, p]| {
                 let t = p / rho;
-                (dx / (2.0 * (u.abs() + 3.0 * t.sqrt()))).min(0.2 / law.frequency(rho, t))
+                let flight = dx / (2.0 * (u.abs() + 3.0 * t.sqrt()));
+                match switch {
+                    None => flight.min(0.2 / law.frequency(rho, t)),
+                    Some(_) => flight,
+                }
             })
             .fold(f64::INFINITY, f64::min);
         if self.t_end / dt > 1e7 {
@@ -172,6 +217,7 @@ impl TubeArgs {
             t_end: self.t_end,
             dt,
             seed: self.seed,
+            switch,
             weight: left[0] * dx / self.ppc as f64,
         })
     }
@@ -254,6 +300,8 @@ impl Tube {
         let mut order = vec![];
         let mut stats = CollisionStats::default();
         let steps = (self.t_end / self.dt).ceil() as u64;
+        let mut boltzmann = vec![self.switch.is_none(); n];
+        let mut boltzmann_steps = 0u64;
         let start = Instant::now();
         for step in 1..=steps {
             let dt = self.t_end.min(step as f64 * self.dt) - (step - 1) as f64 * self.dt;
@@ -292,7 +340,8 @@ impl Tube {
                 next[c] += 1;
             }
             std::mem::swap(&mut particles, &mut sorted);
-            // Collisions cell by cell.
+            // Collisions cell by cell (or, with the switch, projection in
+            // the Euler cells).
             for c in 0..n {
                 let cell = &mut particles[starts[c]..starts[c + 1]];
                 if cell.len() < 2 {
@@ -302,16 +351,29 @@ impl Tube {
                 velocities.extend(cell.iter().map(|p| p.1));
                 let rho = cell.len() as f64 * self.weight / dx;
                 let mut rng = cell_stream(self.seed, step, c as i64);
-                let s = collide(
-                    self.collisions,
-                    &mut velocities,
-                    rho,
-                    &law,
-                    dt,
-                    &mut rng,
-                    &mut order,
-                );
-                stats = stats.merge(s);
+                if let Some((enter, leave)) = self.switch {
+                    let phi = moments_of(&velocities, rho).phi();
+                    boltzmann[c] = if boltzmann[c] {
+                        phi >= leave
+                    } else {
+                        phi >= enter
+                    };
+                }
+                if boltzmann[c] {
+                    let s = collide(
+                        self.collisions,
+                        &mut velocities,
+                        rho,
+                        &law,
+                        dt,
+                        &mut rng,
+                        &mut order,
+                    );
+                    stats = stats.merge(s);
+                    boltzmann_steps += 1;
+                } else {
+                    project(&mut velocities, rho, &mut rng, &mut order);
+                }
                 for (p, v) in cell.iter_mut().zip(&velocities) {
                     p.1 = *v;
                 }
@@ -331,6 +393,8 @@ impl Tube {
             cells,
             particles: particles.len(),
             steps,
+            boltzmann,
+            boltzmann_fraction: boltzmann_steps as f64 / (steps as f64 * n as f64),
             stats,
             seconds,
         }
@@ -399,6 +463,7 @@ impl Tube {
             "u",
             "temperature",
             "phi",
+            "boltzmann",
             "rho_euler",
             "u_euler",
             "temperature_euler",
@@ -413,6 +478,7 @@ impl Tube {
                 m.map_or(nan, |m| m.velocity[0]),
                 m.map_or(nan, |m| m.temperature),
                 m.map_or(nan, |m| m.phi()),
+                f64::from(u8::from(run.boltzmann[c])),
                 w.rho,
                 w.u,
                 w.p / w.rho,
@@ -428,6 +494,7 @@ impl Tube {
             "l1_rho_of_noise": self.noise(&free),
             "particles": run.particles,
             "steps": run.steps,
+            "boltzmann_fraction": run.boltzmann_fraction,
             "collisions": run.stats.collisions,
             "seconds": run.seconds,
             "particle_steps_per_s": run.particles as f64 * run.steps as f64 / run.seconds.max(1e-9),
@@ -477,7 +544,7 @@ impl Tube {
         Ok(format!(
             "rarefied tube: Kn = {}, {} {}, n = {}, ppc = {}, dt = {:.4e}, {} steps, {} particles\n\
              L1(rho) to Euler {:.4e}, to free flight {:.4e} (sampling noise alone: {:.1e})\n\
-             collisions {}, particle_steps_per_s {:.4e} ({:.3} s)\n",
+             Boltzmann cells {:.1}% of cell steps, collisions {}, particle_steps_per_s {:.4e} ({:.3} s)\n",
             self.knudsen,
             self.collisions.as_str(),
             self.molecules.as_str(),
@@ -489,6 +556,7 @@ impl Tube {
             to_euler,
             to_free,
             self.noise(&free),
+            100.0 * run.boltzmann_fraction,
             run.stats.collisions,
             run.particles as f64 * run.steps as f64 / run.seconds.max(1e-9),
             run.seconds
