@@ -535,12 +535,8 @@ fn run_study(
         ),
         StudyCommand::Vortex(a) => command::vortex_study(
             &a.common.common("vortex")?,
-            &command::VortexArgs {
-                ladder: a.ladder,
-                t_end: a.t_end,
-                cfl: a.cfl,
-                repeats: a.repeats,
-            },
+            &a.ladder,
+            (a.t_end, a.cfl, a.repeats),
             progress,
         ),
         StudyCommand::Stability(a) => {

@@ -11,7 +11,7 @@ pub use super::quirk::quirk_study;
 pub use super::robustness::robustness_study;
 use super::scenario::{self, Scenario};
 pub use super::stability::stability_study;
-pub use super::vortex2d::{vortex_study, VortexArgs};
+pub use super::vortex2d::vortex_study;
 use super::{methods, Method};
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
@@ -49,6 +49,16 @@ pub(super) fn require(
         .ok_or_else(|| KfvsError::invalid(what, value, valid))
 }
 
+/// Nothing if `lo <= value <= hi`, else the refusal of `value` for `what`
+/// saying `lo ... hi` and then `unit`.
+pub(super) fn within<T>(what: &str, value: T, (lo, hi): (T, T), unit: &str) -> Result<()>
+where
+    T: PartialOrd + std::fmt::Display,
+{
+    let valid = format!("{lo} ... {hi}{unit}");
+    require(lo <= value && value <= hi, what, value, valid)
+}
+
 /// The scenario `case` of a study of errors against the exact solution,
 /// with its ladder, `cfl` and then `more` checked.
 pub(super) fn exact_case(
@@ -82,8 +92,7 @@ pub(super) fn check_cfl(cfl: f64) -> Result<()> {
 pub const MAX_REPEATS: usize = 100;
 
 pub(super) fn check_repeats(repeats: usize) -> Result<()> {
-    let ok = (1..=MAX_REPEATS).contains(&repeats);
-    require(ok, "--repeats", repeats, format!("1 ... {MAX_REPEATS}"))
+    within("--repeats", repeats, (1, MAX_REPEATS), "")
 }
 
 /// The built-in 2D case `name` of a 2D study.

@@ -36,7 +36,7 @@ use crate::grid::{Grid, State};
 use crate::particles::{run_particles, CellKinds, ParticleParams, ParticleRun};
 use crate::scheme::{LimiterName, Order};
 use crate::solver;
-use crate::time_loop::{Event, Hooks, RunParams, RunResult};
+use crate::time_loop::{Event, Hooks, NonPhysical, RunParams, RunResult};
 
 /// A numerical method: flux, order and (at second order) limiter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -188,6 +188,12 @@ pub fn errors_if_ok(
 ) -> Option<L1Errors> {
     let exact = s.exact(grid)?;
     ok.then(|| l1_errors(grid.dx, &cells(), &exact))
+}
+
+/// Whether the bad state of a failed 1D run is finite (a density or
+/// pressure at or below zero) rather than NaN or infinite.
+pub fn finite_failure(f: &NonPhysical<Grid>) -> bool {
+    f.rho.is_finite() && f.p.is_finite() && f.velocity.iter().all(|v| v.is_finite())
 }
 
 /// `ok`, or `failed: ` and why.

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use super::command::{check_repeats, exact_case, Common};
-use super::report::{aligned, by_key, draw_lines, write_csv};
+use super::report::{aligned, by_key, draw_charts, write_csv, Chart, SECONDS};
 use super::{each, errors_if_ok, pairs, run_once, run_particles_once, status, timed};
 use super::{Method, Progress, Scenario};
 use crate::error::Result;
@@ -167,23 +167,17 @@ pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
         Some(p) => format!("{} ppc={p}", r.method),
         None => r.method.clone(),
     });
-    let seconds = "wall seconds of the time loop (median)";
-    for (file, x_label, time) in [
-        ("precision.png", seconds, true),
-        ("precision-n.png", "cells n", false),
-    ] {
-        let against = if time { "time" } else { "n" };
-        draw_lines(
-            &dir.join(file),
-            format!("work-precision, {case}: L1(rho) against {against}"),
-            (x_label, "L1 error of density"),
-            (true, true),
-            &lines,
-            |r| if time { r.seconds } else { r.n as f64 },
-            |r| r.l1_rho,
-        )?;
-    }
-    Ok(())
+    let title = |against| format!("work-precision, {case}: L1(rho) against {against}");
+    let (seconds, y) = (SECONDS, "L1 error of density");
+    let charts: [Chart<PrecisionRow>; 2] = [
+        ("precision.png", title("time"), (seconds, y), |r| {
+            Some((r.seconds, r.l1_rho?))
+        }),
+        ("precision-n.png", title("n"), ("cells n", y), |r| {
+            Some((r.n as f64, r.l1_rho?))
+        }),
+    ];
+    draw_charts(dir, (true, true), &lines, &charts)
 }
 
 /// `kfvs study precision`: validate, run, write `precision.csv` and the

@@ -17,8 +17,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::command::{case2d, check_cfl, require, Common};
-use super::report::{aligned, by_key, draw_lines, write_csv};
+use super::command::{case2d, check_cfl, require, within, Common};
+use super::report::{aligned, by_key, draw_charts, write_csv, Chart};
 use super::{each, Method, Progress};
 use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
@@ -207,26 +207,23 @@ pub fn figures(dir: &Path, rows: &[QuirkRow], (nx, ny): (usize, usize)) -> Resul
             "every method of the Quirk study failed: nothing to draw".into(),
         ));
     }
-    for (file, y_label, what, velocity) in [
+    let title = |what| format!("Quirk's odd-even test, {nx} x {ny}: {what} against t");
+    let rho = "max |rho - column mean| / column mean (log scale)";
+    let charts: [Chart<QuirkRow>; 2] = [
         (
             "quirk.png",
-            "max |rho - column mean| / column mean (log scale)",
-            "odd-even density departure",
-            false,
+            title("odd-even density departure"),
+            ("t", rho),
+            |r| Some((r.t, r.max_rel_rho)),
         ),
-        ("quirk-v.png", "max |v| (log scale)", "max |v|", true),
-    ] {
-        draw_lines(
-            &dir.join(file),
-            format!("Quirk's odd-even test, {nx} x {ny}: {what} against t"),
-            ("t", y_label),
-            (false, true),
-            &lines,
-            |r| r.t,
-            |r| Some(if velocity { r.max_abs_v } else { r.max_rel_rho }),
-        )?;
-    }
-    Ok(())
+        (
+            "quirk-v.png",
+            title("max |v|"),
+            ("t", "max |v| (log scale)"),
+            |r| Some((r.t, r.max_abs_v)),
+        ),
+    ];
+    draw_charts(dir, (false, true), &lines, &charts)
 }
 
 /// Largest number of samples of a history.
@@ -247,9 +244,12 @@ pub fn quirk_study(
     let across = "at least 2 cells across (the seed is in row ny / 2)";
     require(ny >= 2, "--ny", ny, across)?;
     crate::config::check_memory("--nx/--ny", nx, ny)?;
-    let valid = format!("1 ... {MAX_SAMPLES} samples of the history");
-    let ok = (1..=MAX_SAMPLES).contains(&samples);
-    require(ok, "--samples", samples, valid)?;
+    within(
+        "--samples",
+        samples,
+        (1, MAX_SAMPLES),
+        " samples of the history",
+    )?;
     let cfl = cfl.unwrap_or(case.cfl());
     check_cfl(cfl)?;
     let dir = &common.out;

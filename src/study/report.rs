@@ -7,11 +7,21 @@ use super::Rates;
 use crate::error::Result;
 use crate::plot::{draw_png, Figure, Series, Style};
 
+/// The x label of charts against the time loop's wall time.
+pub const SECONDS: &str = "wall seconds of the time loop (median)";
+
 /// Write rows as CSV with a header (serde field names), as every CSV is
 /// written ([`crate::output::write_csv_with`]: never cut off, listed in the
 /// folder's manifest).
 pub fn write_csv<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<()> {
     crate::output::write_csv_with(path, |w| rows.iter().try_for_each(|r| w.serialize(r)))
+}
+
+/// The name of `value` as the command line spells it (kebab-case, as serde
+/// spells it in CSV).
+pub fn name(value: impl clap::ValueEnum) -> String {
+    let named = value.to_possible_value();
+    named.map_or_else(String::new, |v| v.get_name().to_string())
 }
 
 /// `items` grouped by `key`, the groups in first-seen order.
@@ -60,40 +70,48 @@ pub fn rates_text(rates: &Rates) -> String {
         .collect()
 }
 
-/// Draw a 1000 x 700 line chart with markers: one line per group of rows
-/// (its key in the legend) through the points `(x(r), y(r))` of the rows
-/// whose `y` is known.
-pub fn draw_lines<R>(
-    path: &Path,
-    title: String,
-    (x_label, y_label): (&str, &str),
+/// One chart of [`draw_charts`]: its file, title, axis labels `(x, y)`, and
+/// the point `(x, y)` of a row (None: the row is left out).
+pub type Chart<'a, R> = (
+    &'a str,
+    String,
+    (&'a str, &'a str),
+    fn(&R) -> Option<(f64, f64)>,
+);
+
+/// Draw each chart into `dir` as a 1000 x 700 line chart with markers, axes
+/// logarithmic as `(log_x, log_y)`: one line per group of rows (its key in
+/// the legend) through the points of the rows that have one.
+pub fn draw_charts<R>(
+    dir: &Path,
     (log_x, log_y): (bool, bool),
     groups: &[(String, Vec<&R>)],
-    x: impl Fn(&R) -> f64,
-    y: impl Fn(&R) -> Option<f64>,
+    charts: &[Chart<'_, R>],
 ) -> Result<()> {
-    let points: Vec<(Vec<f64>, Vec<f64>)> = groups
-        .iter()
-        .map(|(_, rows)| rows.iter().filter_map(|r| Some((x(r), y(r)?))).unzip())
-        .collect();
-    let series = groups
-        .iter()
-        .zip(&points)
-        .map(|((label, _), (x, y))| Series {
-            label: label.clone(),
-            x,
-            y,
-            style: Style::LineMarkers,
-        })
-        .collect();
-    let fig = Figure {
-        title,
-        x_label: x_label.into(),
-        y_label: y_label.into(),
-        series,
-        log_x,
-        log_y,
-    };
-    draw_png(&fig, path, 1000, 700)?;
+    for (file, title, (x_label, y_label), point) in charts {
+        let points: Vec<(Vec<f64>, Vec<f64>)> = groups
+            .iter()
+            .map(|(_, rows)| rows.iter().filter_map(|r| point(r)).unzip())
+            .collect();
+        let series = groups
+            .iter()
+            .zip(&points)
+            .map(|((label, _), (x, y))| Series {
+                label: label.clone(),
+                x,
+                y,
+                style: Style::LineMarkers,
+            })
+            .collect();
+        let fig = Figure {
+            title: title.clone(),
+            x_label: x_label.to_string(),
+            y_label: y_label.to_string(),
+            series,
+            log_x,
+            log_y,
+        };
+        draw_png(&fig, &dir.join(file), 1000, 700)?;
+    }
     Ok(())
 }

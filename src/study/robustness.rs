@@ -17,10 +17,13 @@
 //! the total's scale `(|U_L| + |U_R|)/2`, far above the `~1e-14` of a sum of
 //! `n` cells over a hundred steps).
 
-use super::command::{check_cfl, require, Common};
-use super::report::{aligned, write_csv};
-use super::Progress;
+use clap::ValueEnum;
+
+use super::command::{check_cfl, within, Common};
+use super::report::{aligned, name, write_csv};
+use super::{finite_failure, Method, Progress};
 use crate::boundary::{Boundaries, Side};
+use crate::driver::method_label;
 use crate::error::Result;
 use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
@@ -31,8 +34,8 @@ use crate::scheme::{LimiterName, Order};
 use crate::solver;
 use crate::time_loop::{NonPhysical, RunParams};
 
-/// The kinds of random problems (named as [`Category::name`] in CSV too).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+/// The kinds of random problems (named as in CSV, [`super::report::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Category {
     /// Two rarefactions that open a vacuum: `u_R - u_L` from 1 to 1.5 times
@@ -45,24 +48,6 @@ pub enum Category {
     StrongShock,
     /// Velocities uniform in [-5 c, 5 c] on each side (`c` its sound speed).
     Generic,
-}
-
-impl Category {
-    pub const ALL: [Category; 4] = [
-        Category::Vacuum,
-        Category::NearVacuum,
-        Category::StrongShock,
-        Category::Generic,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Category::Vacuum => "vacuum",
-            Category::NearVacuum => "near-vacuum",
-            Category::StrongShock => "strong-shock",
-            Category::Generic => "generic",
-        }
-    }
 }
 
 /// One random problem.
@@ -78,7 +63,8 @@ pub struct Problem {
 /// The `index`-th problem of the stream `seed` (categories in turn).
 pub fn problem(seed: u64, index: usize) -> Problem {
     let mut rng = cell_stream(seed, 0, index as i64);
-    let category = Category::ALL[index % Category::ALL.len()];
+    let all = Category::value_variants();
+    let category = all[index % all.len()];
     let gamma = 1.1 + 1.9 * rng.unit();
     let log_uniform = |u: f64| 10f64.powf(-3.0 + 6.0 * u);
     let (rho_l, p_l) = (log_uniform(rng.unit()), log_uniform(rng.unit()));
@@ -116,8 +102,8 @@ pub fn problem(seed: u64, index: usize) -> Problem {
     }
 }
 
-/// What became of one run (named as [`Outcome::name`] in CSV too).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+/// What became of one run (named as in CSV, [`super::report::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Outcome {
     Ok,
@@ -126,53 +112,26 @@ pub enum Outcome {
     Conservation,
 }
 
-impl Outcome {
-    pub const ALL: [Outcome; 4] = [
-        Outcome::Ok,
-        Outcome::Stopped,
-        Outcome::Nan,
-        Outcome::Conservation,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Ok => "ok",
-            Outcome::Stopped => "stopped",
-            Outcome::Nan => "nan",
-            Outcome::Conservation => "conservation",
-        }
-    }
-}
-
-/// Run `flux` at `order` on `problem` with `n` cells at CFL `cfl`: the
-/// outcome, for a stopped run where it stopped, and the steps it took again.
+/// Run `m` on `problem` with `n` cells at CFL `cfl`: the outcome, for a
+/// stopped run where it stopped, and the steps it took again.
 pub fn run_one(
     problem: &Problem,
-    flux: FluxName,
-    order: Order,
-    limiter: LimiterName,
+    m: &Method,
     n: usize,
     cfl: f64,
 ) -> (Outcome, Option<NonPhysical<Grid>>, u64) {
     let gas = Gas::new(problem.gamma);
     let grid = Grid::new(n, 0.0, 1.0);
-    let initial: Vec<Primitive> = (0..n)
-        .map(|i| match grid.x(i) < 0.5 {
-            true => problem.left,
-            false => problem.right,
-        })
-        .collect();
-    let boundaries = Boundaries::both(Side::Periodic);
-    let params = RunParams {
-        order,
-        limiter,
-        ..RunParams::new(flux, cfl, problem.t_end, boundaries)
+    let side = |i| match grid.x(i) < 0.5 {
+        true => problem.left,
+        false => problem.right,
     };
+    let initial: Vec<Primitive> = (0..n).map(side).collect();
+    let boundaries = Boundaries::both(Side::Periodic);
+    let params = m.apply(RunParams::new(m.flux, cfl, problem.t_end, boundaries));
     let result = solver::run(gas, grid, &initial, &params);
     if let Some(f) = &result.failure {
-        let finite =
-            f.rho.is_finite() && f.p.is_finite() && f.velocity.iter().all(|v| v.is_finite());
-        let outcome = match finite {
+        let outcome = match finite_failure(f) {
             true => Outcome::Stopped,
             false => Outcome::Nan,
         };
@@ -272,8 +231,12 @@ pub fn records(
     for index in 0..count {
         let p = problem(seed, index);
         for &(flux, order) in methods {
-            let (outcome, failure, retaken_steps) =
-                run_one(&p, flux, order, limiter, n, cfl(order));
+            let m = Method {
+                flux,
+                order,
+                limiter,
+            };
+            let (outcome, failure, retaken_steps) = run_one(&p, &m, n, cfl(order));
             records.push(Record {
                 problem: index,
                 category: p.category,
@@ -285,7 +248,7 @@ pub fn records(
                 u_right: p.right.u,
                 p_right: p.right.p,
                 t_end: p.t_end,
-                method: crate::driver::method_label(flux, order),
+                method: m.label(),
                 outcome,
                 fail_step: failure.map(|f| f.step),
                 fail_cell: failure.map(|f| f.cell[0]),
@@ -314,7 +277,7 @@ pub fn tally(
 #[derive(Debug, Clone, serde::Serialize)]
 struct CountRow {
     method: String,
-    category: &'static str,
+    category: Category,
     ok: usize,
     stopped: usize,
     nan: usize,
@@ -339,64 +302,52 @@ pub fn robustness_study(
     cfl: f64,
     progress: Progress<'_>,
 ) -> Result<String> {
-    let valid = format!("1 ... {MAX_COUNT} problems");
-    require((1..=MAX_COUNT).contains(&count), "--count", count, valid)?;
-    require((4..=100_000).contains(&n), "--n", n, "4 ... 100000 cells")?;
+    within("--count", count, (1, MAX_COUNT), " problems")?;
+    within("--n", n, (4, 100_000), " cells")?;
     check_cfl(cfl)?;
     let methods: Vec<(FluxName, Order)> =
         common.methods().iter().map(|m| (m.flux, m.order)).collect();
     prepare_dir(&common.out)?;
     let what = format!("{count} problems x {} methods", methods.len());
-    let records = records(
-        &methods,
-        common.limiter,
-        (count, seed),
-        n,
-        |_| cfl,
-        |done, total| progress(done, total, &what),
-    );
+    let (limiter, report) = (common.limiter, |done, total| progress(done, total, &what));
+    let records = records(&methods, limiter, (count, seed), n, |_| cfl, report);
     write_csv(&common.out.join("robustness.csv"), &records)?;
     let tally = Tally::of(&records);
-    let widths = [-24, -13, 8, 8, 8, 13];
-    let mut text = format!(
-        "robustness: {count} random Riemann problems (seed {seed}), n = {n}, CFL {cfl}, limiter {}\n",
-        common.limiter.as_str()
-    ) + &aligned(&widths, ["method", "category", "ok", "stopped", "nan", "conservation"]);
     let mut rows = Vec::new();
     for &(flux, order) in &methods {
-        let method = crate::driver::method_label(flux, order);
-        for c in Category::ALL {
-            let [ok, stopped, nan, conservation] = Outcome::ALL.map(|o| tally.count(&method, c, o));
-            let counts = [ok, stopped, nan, conservation].map(|k| k.to_string());
-            text += &aligned(
-                &widths,
-                [method.clone(), c.name().into()].into_iter().chain(counts),
-            );
-            let category = c.name();
-            let method = method.clone();
+        let method = method_label(flux, order);
+        for &category in Category::value_variants() {
+            let count = |outcome| tally.count(&method, category, outcome);
             rows.push(CountRow {
-                method,
+                method: method.clone(),
                 category,
-                ok,
-                stopped,
-                nan,
-                conservation,
+                ok: count(Outcome::Ok),
+                stopped: count(Outcome::Stopped),
+                nan: count(Outcome::Nan),
+                conservation: count(Outcome::Conservation),
             });
         }
     }
     write_csv(&common.out.join("robustness-counts.csv"), &rows)?;
+    let widths = [-24, -13, 8, 8, 8, 13];
+    let mut text = format!(
+        "robustness: {count} random Riemann problems (seed {seed}), n = {n}, CFL {cfl}, limiter {}\n",
+        limiter.as_str()
+    ) + &aligned(&widths, ["method", "category", "ok", "stopped", "nan", "conservation"]);
+    for r in &rows {
+        let counts = [r.ok, r.stopped, r.nan, r.conservation].map(|k| k.to_string());
+        let first = [r.method.clone(), name(r.category)];
+        text += &aligned(&widths, first.into_iter().chain(counts));
+    }
     let failed: Vec<&Record> = records
         .iter()
         .filter(|r| r.outcome != Outcome::Ok)
         .collect();
     text += &format!("{} of {} runs not ok\n", failed.len(), records.len());
     for r in failed.iter().take(SHOWN_FAILURES) {
-        text += &format!(
-            "  {} ({}): {}\n",
-            r.outcome.name(),
-            r.category.name(),
-            r.command(n, cfl, common.limiter)
-        );
+        let (outcome, category) = (name(r.outcome), name(r.category));
+        let command = r.command(n, cfl, limiter);
+        text += &format!("  {outcome} ({category}): {command}\n");
     }
     Ok(text)
 }

@@ -17,41 +17,26 @@
 
 use std::path::Path;
 
-use super::command::{require, scenario, Common};
-use super::report::{aligned, by_key, write_csv};
-use super::{run_watched, Method, Progress, Scenario};
-use crate::analysis::{line_fields, Oscillation, Peak};
+use clap::ValueEnum;
+
+use super::command::{require, scenario, within, Common};
+use super::report::{aligned, by_key, name, write_csv};
+use super::{finite_failure, run_watched, Method, Progress, Scenario};
+use crate::analysis::{line_fields, Oscillation};
 use crate::error::Result;
 use crate::grid::Grid;
 use crate::output::prepare_dir;
 use crate::plot::{draw_heatmap_png, Heatmap};
 use crate::time_loop::RunResult;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+/// What became of a run (named as in CSV, [`super::report::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Status {
     Ok,
     Oscillatory,
     Negative,
     NonFinite,
-}
-
-impl Status {
-    pub const ALL: [Status; 4] = [
-        Status::Ok,
-        Status::Oscillatory,
-        Status::Negative,
-        Status::NonFinite,
-    ];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Oscillatory => "oscillatory",
-            Status::Negative => "negative",
-            Status::NonFinite => "non-finite",
-        }
-    }
 }
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -95,9 +80,7 @@ fn classify(
     ranges: &[(f64, f64); 2],
 ) -> StabilityRow {
     let status = match r.failure {
-        Some(f) if f.rho.is_finite() && f.velocity[0].is_finite() && f.p.is_finite() => {
-            Status::Negative
-        }
+        Some(f) if finite_failure(&f) => Status::Negative,
         Some(_) => Status::NonFinite,
         None => {
             let fields = line_fields(&r.primitives());
@@ -108,13 +91,8 @@ fn classify(
             }
         }
     };
-    let odd_even = oscillation.odd_even.unwrap_or(Peak {
-        size: 0.0,
-        variable: "rho".into(),
-        cell: vec![0],
-        step: 0,
-        t: 0.0,
-    });
+    let peak = oscillation.odd_even.as_ref();
+    let odd_even = peak.map_or((0.0, 0, 0), |p| (p.size, p.cell[0], p.step));
     let worst = oscillation.new_extremum;
     StabilityRow {
         method: m.label(),
@@ -128,9 +106,9 @@ fn classify(
         fail_cell: r.failure.map(|f| f.cell[0]),
         overshoot: worst.as_ref().map(|o| o.size),
         overshoot_cell: worst.and_then(|o| (o.size > 0.0).then_some(o.cell[0])),
-        odd_even: odd_even.size,
-        odd_even_cell: odd_even.cell[0],
-        odd_even_step: odd_even.step,
+        odd_even: odd_even.0,
+        odd_even_cell: odd_even.1,
+        odd_even_step: odd_even.2,
     }
 }
 
@@ -210,7 +188,9 @@ pub fn grid(rows: &[StabilityRow], key: Swept) -> StabilityMap {
 
 /// What one map shows: the swept quantity, how an entry is written, and the
 /// colour scale (entries are coloured by `value(entry)`; a case where even
-/// the smallest point fails is `below` and drawn at the bottom).
+/// the smallest point fails is `below` and drawn at the bottom); the
+/// `theory` columns of the table (none, or `min` and `theory`) give each
+/// method's smallest entry and its [`Method::theoretical_cfl`].
 struct MapStyle<'a> {
     title: String,
     swept: &'a str,
@@ -219,6 +199,7 @@ struct MapStyle<'a> {
     value: fn(f64) -> f64,
     value_range: (f64, f64),
     note: String,
+    theory: &'a [&'a str],
 }
 
 /// Draw the method x case `map` of largest `ok` values as a PNG.
@@ -254,33 +235,25 @@ fn figure(path: &Path, style: &MapStyle, (methods, cases, grid): &StabilityMap) 
     Ok(())
 }
 
-/// Extra columns of a table: their names and each method's entries.
-type Tail<'a> = (
-    &'a [&'a str],
-    &'a dyn Fn(&Method, &[Option<f64>]) -> Vec<String>,
-);
-
-/// The text table of `map`, with `tail` columns per method.
-fn table(
-    style: &MapStyle,
-    methods: &[Method],
-    (_, cases, grid): &StabilityMap,
-    tail: Tail<'_>,
-) -> String {
-    let widths = [vec![-24], vec![12; cases.len()], vec![9; tail.0.len()]].concat();
+/// The text table of `map`.
+fn table(style: &MapStyle, methods: &[Method], (_, cases, grid): &StabilityMap) -> String {
+    let tail = style.theory;
+    let widths = [vec![-24], vec![12; cases.len()], vec![9; tail.len()]].concat();
     let header = ["method"]
         .into_iter()
         .chain(cases.iter().map(String::as_str));
     let mut text = format!(
         "{}; entries: largest {} with every run up to it ok\n",
         style.title, style.swept
-    ) + &aligned(&widths, header.chain(tail.0.iter().copied()));
+    ) + &aligned(&widths, header.chain(tail.iter().copied()));
     for (method, row) in methods.iter().zip(grid) {
         let cells = row
             .iter()
             .map(|v| v.map_or(style.below.clone(), style.text));
-        let first = std::iter::once(method.label());
-        text += &aligned(&widths, first.chain(cells).chain((tail.1)(method, row)));
+        let worst = row.iter().fold(f64::MAX, |w, v| w.min(v.unwrap_or(0.0)));
+        let theory = [worst, method.theoretical_cfl()].map(|c| format!("{c:.2}"));
+        let first = std::iter::once(method.label()).chain(cells);
+        text += &aligned(&widths, first.chain(theory.into_iter().take(tail.len())));
     }
     text
 }
@@ -303,20 +276,14 @@ pub fn stability_study(
     let ok = step.is_finite() && step > 0.0 && step <= max - min;
     let why = format!("need 0 < step <= {}", max - min);
     require(ok, "--cfl-step", step, why)?;
-    let grids = "2 ... 100000 cells";
-    require((2..=100_000).contains(&n), "--n", n, grids)?;
-    require(
-        !ladder.is_empty(),
-        "--ladder",
-        "(empty)",
-        "e.g. 100,400,1600,6400",
-    )?;
-    if let Some(bad) = ladder.iter().find(|&&n| !(2..=100_000).contains(&n)) {
-        require(false, "--ladder", bad, grids)?;
+    within("--n", n, (2, 100_000), " cells")?;
+    let example = "e.g. 100,400,1600,6400";
+    require(!ladder.is_empty(), "--ladder", "(empty)", example)?;
+    for &n in ladder {
+        within("--ladder", n, (2, 100_000), " cells")?;
     }
-    super::command::check_cfl(ladder_cfl).map_err(|_| {
-        crate::error::KfvsError::invalid("--ladder-cfl", ladder_cfl, "finite and > 0")
-    })?;
+    let ok = ladder_cfl.is_finite() && ladder_cfl > 0.0;
+    require(ok, "--ladder-cfl", ladder_cfl, "finite and > 0")?;
     let scenarios: Vec<Scenario> = cases.iter().map(|c| scenario(c)).collect::<Result<_>>()?;
     let valid = format!("valid cases are {}", super::scenario::names());
     require(!scenarios.is_empty(), "--cases", "(empty)", valid)?;
@@ -331,24 +298,8 @@ pub fn stability_study(
         value: |c| c,
         value_range: (0.0, max),
         note: format!("CFL swept {min} ... {max} in steps of {step}, measured against each flux's largest signal speed; {not_ok}"),
+        theory: &["min", "theory"],
     };
-    let points: Vec<(usize, f64)> = sweep(min, max, step).into_iter().map(|c| (n, c)).collect();
-    let rows = run(&scenarios, &methods, &points, progress);
-    write_csv(&common.out.join("stability.csv"), &rows)?;
-    let map = grid(&rows, |r| r.cfl);
-    figure(&common.out.join("stability.png"), &cfl_style, &map)?;
-    let theory = |method: &Method, row: &[Option<f64>]| {
-        let worst = row
-            .iter()
-            .map(|v| v.unwrap_or(0.0))
-            .fold(f64::MAX, f64::min);
-        vec![
-            format!("{worst:.2}"),
-            format!("{:.2}", method.theoretical_cfl()),
-        ]
-    };
-    let mut text = table(&cfl_style, &methods, &map, (&["min", "theory"], &theory));
-
     let (smallest, largest) = (ladder.iter().min(), ladder.iter().max());
     let (smallest, largest) = (*smallest.unwrap_or(&2), *largest.unwrap_or(&2));
     let n_style = MapStyle {
@@ -359,23 +310,27 @@ pub fn stability_study(
         value: f64::log2,
         value_range: ((smallest as f64).log2() - 1.0, (largest as f64).log2()),
         note: format!("n swept over {ladder:?} (colour: log2 n); {not_ok}"),
+        theory: &[],
     };
-    let points: Vec<(usize, f64)> = ladder.iter().map(|&n| (n, ladder_cfl)).collect();
-    let n_rows = run(&scenarios, &methods, &points, progress);
-    write_csv(&common.out.join("stability-n.csv"), &n_rows)?;
-    let n_map = grid(&n_rows, |r| r.n as f64);
-    figure(&common.out.join("stability-n.png"), &n_style, &n_map)?;
-    text += &table(&n_style, &methods, &n_map, (&[], &|_, _| vec![]));
-
-    let count = |s: &Status| {
-        rows.iter()
-            .chain(&n_rows)
-            .filter(|r| r.status == *s)
-            .count()
-    };
-    let counts: Vec<String> = Status::ALL
+    let cfl_points = sweep(min, max, step).into_iter().map(|c| (n, c)).collect();
+    let n_points = ladder.iter().map(|&n| (n, ladder_cfl)).collect();
+    let sweeps: [(_, Vec<(usize, f64)>, _, Swept); 2] = [
+        (cfl_style, cfl_points, "stability", |r| r.cfl),
+        (n_style, n_points, "stability-n", |r| r.n as f64),
+    ];
+    let (mut text, mut all) = (String::new(), Vec::new());
+    for (style, points, file, key) in sweeps {
+        let rows = run(&scenarios, &methods, &points, progress);
+        write_csv(&common.out.join(format!("{file}.csv")), &rows)?;
+        let map = grid(&rows, key);
+        figure(&common.out.join(format!("{file}.png")), &style, &map)?;
+        text += &table(&style, &methods, &map);
+        all.extend(rows);
+    }
+    let count = |s: Status| all.iter().filter(|r| r.status == s).count();
+    let counts: Vec<String> = Status::value_variants()
         .iter()
-        .map(|s| format!("{}: {}", s.as_str(), count(s)))
+        .map(|&s| format!("{}: {}", name(s), count(s)))
         .collect();
     Ok(text + &counts.join(", ") + &format!("\nwrote {}\n", common.out.display()))
 }

@@ -22,7 +22,7 @@
 use std::path::Path;
 
 use super::command::{case2d, check_cfl, check_repeats, require, Common};
-use super::report::{aligned, by_key, draw_lines, rates_text, write_csv};
+use super::report::{aligned, by_key, draw_charts, rates_text, write_csv, Chart, SECONDS};
 use super::{each, ladder_rates, observed_orders, pairs, status, timed};
 use super::{LadderPoint, Method, Progress, Rates};
 use crate::error::{KfvsError, Result};
@@ -161,69 +161,49 @@ pub fn figures(dir: &Path, rows: &[VortexRow]) -> Result<()> {
         ));
     }
     let lines = by_key(rows, |r| r.method.clone());
-    let seconds = "wall seconds of the time loop (median)";
-    for (file, x_label, time) in [
-        ("vortex.png", "cells per side n", false),
-        ("vortex-time.png", seconds, true),
-    ] {
-        let against = if time { "wall time" } else { "n" };
-        draw_lines(
-            &dir.join(file),
-            format!("isentropic vortex: L1(rho) against {against}"),
-            (x_label, "mean absolute density error"),
-            (true, true),
-            &lines,
-            |r| if time { r.wall_seconds } else { r.n as f64 },
-            |r| r.l1_rho,
-        )?;
-    }
-    Ok(())
-}
-
-/// What `kfvs study vortex` takes besides [`Common`].
-#[derive(Debug, Clone)]
-pub struct VortexArgs {
-    /// Cells per side, at least two sizes.
-    pub ladder: Vec<usize>,
-    /// One end time for every order, or None for [`default_t_end`].
-    pub t_end: Option<f64>,
-    pub cfl: f64,
-    pub repeats: usize,
+    let title = |against| format!("isentropic vortex: L1(rho) against {against}");
+    let y = "mean absolute density error";
+    let charts: [Chart<VortexRow>; 2] = [
+        ("vortex.png", title("n"), ("cells per side n", y), |r| {
+            Some((r.n as f64, r.l1_rho?))
+        }),
+        ("vortex-time.png", title("wall time"), (SECONDS, y), |r| {
+            Some((r.wall_seconds, r.l1_rho?))
+        }),
+    ];
+    draw_charts(dir, (true, true), &lines, &charts)
 }
 
 /// `kfvs study vortex`: validate, run every method of `common` on the
-/// ladder, write the files into `common.out` and return the table.
-pub fn vortex_study(common: &Common, args: &VortexArgs, progress: Progress<'_>) -> Result<String> {
-    let case = case2d("vortex")?;
-    let (ladder, dir) = (&args.ladder, &common.out);
+/// `ladder` (cells per side, at least two sizes), each to `t_end` (None: the
+/// order's [`default_t_end`]) at `cfl`, timed `repeats` times, write the files
+/// into `common.out` and return the table.
+pub fn vortex_study(
+    common: &Common,
+    ladder: &[usize],
+    (t_end, cfl, repeats): (Option<f64>, f64, usize),
+    progress: Progress<'_>,
+) -> Result<String> {
+    let (case, dir) = (case2d("vortex")?, &common.out);
     let listed = format!("{ladder:?}");
     let why = "at least two grid sizes for a rate, e.g. 32,64,128";
     require(ladder.len() >= 2, "--ladder", &listed, why)?;
-    if let Some(n) = ladder.iter().find(|&&n| n < 4) {
-        let why = "every n must be at least 4";
-        return Err(KfvsError::invalid("--ladder", n, why));
+    for &n in ladder {
+        require(n >= 4, "--ladder", n, "every n must be at least 4")?;
     }
-    let mut sorted = ladder.clone();
-    sorted.sort_unstable();
-    sorted.dedup();
-    let distinct = sorted.len() == ladder.len();
+    let distinct = (1..ladder.len()).all(|k| !ladder[..k].contains(&ladder[k]));
     require(distinct, "--ladder", &listed, "distinct grid sizes")?;
     for &n in ladder {
         crate::config::check_memory("--ladder", n, n)?;
     }
-    if let Some(t) = args.t_end {
-        require(
-            t.is_finite() && t > 0.0,
-            "--t-end",
-            t,
-            "a finite end time > 0",
-        )?;
+    if let Some(t) = t_end {
+        let ok = t.is_finite() && t > 0.0;
+        require(ok, "--t-end", t, "a finite end time > 0")?;
     }
-    check_cfl(args.cfl)?;
-    check_repeats(args.repeats)?;
+    check_cfl(cfl)?;
+    check_repeats(repeats)?;
     prepare_dir(dir)?;
     let methods = common.methods();
-    let (t_end, cfl, repeats) = (args.t_end, args.cfl, args.repeats);
     let (rows, rates) = run(&case, &methods, ladder, t_end, cfl, repeats, progress)?;
     write_csv(&dir.join("vortex.csv"), &rows)?;
     figures(dir, &rows)?;
