@@ -510,21 +510,15 @@ fn run_study(
             let common = a.common.common("order")?;
             command::order_study(&common, &a.case, &a.ladder, a.cfl, progress)
         }
-        StudyCommand::Precision(a) => {
-            let particles = command::ParticleLadder {
-                ppcs: a.ppc,
-                max_n: a.particle_max_n,
-            };
-            command::precision_study(
-                &a.common.common("precision")?,
-                &a.case,
-                &a.ladder,
-                a.cfl,
-                a.repeats,
-                &particles,
-                progress,
-            )
-        }
+        StudyCommand::Precision(a) => command::precision_study(
+            &a.common.common("precision")?,
+            &a.case,
+            &a.ladder,
+            a.cfl,
+            a.repeats,
+            (&a.ppc, a.particle_max_n),
+            progress,
+        ),
         StudyCommand::Particles(a) => particle_study(&a, progress),
         StudyCommand::Quirk(a) => command::quirk_study(
             &a.common.common("quirk")?,

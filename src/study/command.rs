@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 pub use super::order::order_study;
-pub use super::precision::{precision_study, ParticleLadder};
+pub use super::precision::precision_study;
 pub use super::quirk::quirk_study;
 pub use super::robustness::robustness_study;
 use super::scenario::{self, Scenario};

@@ -98,14 +98,6 @@ pub fn methods(fluxes: &[FluxName], orders: &[Order], limiter: LimiterName) -> V
         .collect()
 }
 
-/// Every `(method, n)` of a ladder, method by method.
-pub fn pairs<'a>(methods: &'a [Method], ladder: &[usize]) -> Vec<(&'a Method, usize)> {
-    methods
-        .iter()
-        .flat_map(|m| ladder.iter().map(move |&n| (m, n)))
-        .collect()
-}
-
 /// A progress callback: `(done, total, what is running)`.
 pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
 
@@ -124,6 +116,21 @@ pub fn each<T: Copy, R>(
     }
     progress(items.len(), items.len(), "done");
     out
+}
+
+/// `run` on every `(method, n)` of a ladder, method by method ([`each`]).
+pub fn each_on_ladder<R>(
+    methods: &[Method],
+    ladder: &[usize],
+    progress: Progress<'_>,
+    mut run: impl FnMut(&Method, usize) -> R,
+) -> Vec<R> {
+    let points: Vec<(&Method, usize)> = methods
+        .iter()
+        .flat_map(|m| ladder.iter().map(move |&n| (m, n)))
+        .collect();
+    let what = |(m, n): (&Method, usize)| format!("{} n={n}", m.label());
+    each(&points, progress, what, |(m, n)| run(m, n))
 }
 
 /// One run of a method on a scenario, with its errors against the exact
@@ -219,15 +226,12 @@ pub fn timed<R>(
 
 /// Median of a list (NaN if empty).
 pub fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
     v.sort_by(f64::total_cmp);
     let k = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[k]
-    } else {
-        0.5 * (v[k - 1] + v[k])
+    match v.len() {
+        0 => f64::NAN,
+        len if len % 2 == 1 => v[k],
+        _ => 0.5 * (v[k - 1] + v[k]),
     }
 }
 
@@ -240,14 +244,10 @@ pub fn fitted_rate(x: &[f64], y: &[f64]) -> f64 {
         .filter(|(a, b)| **a > 0.0 && **b > 0.0)
         .map(|(a, b)| (a.ln(), b.ln()))
         .collect();
-    let k = pts.len() as f64;
-    let (sx, sy) = pts
-        .iter()
-        .fold((0.0, 0.0), |(sx, sy), (a, b)| (sx + a, sy + b));
-    let (mx, my) = (sx / k, sy / k);
-    let (num, den) = pts.iter().fold((0.0, 0.0), |(num, den), (a, b)| {
-        (num + (a - mx) * (b - my), den + (a - mx) * (a - mx))
-    });
+    let mean = |part: fn(&(f64, f64)) -> f64| pts.iter().map(part).sum::<f64>() / pts.len() as f64;
+    let (mx, my) = (mean(|p| p.0), mean(|p| p.1));
+    let num: f64 = pts.iter().map(|(a, b)| (a - mx) * (b - my)).sum();
+    let den: f64 = pts.iter().map(|(a, _)| (a - mx) * (a - mx)).sum();
     num / den
 }
 

@@ -7,7 +7,7 @@
 
 use super::command::{exact_case, Common};
 use super::report::{aligned, rates_text, write_csv};
-use super::{each, ladder_rates, observed_orders, pairs, run_once, status};
+use super::{each_on_ladder, ladder_rates, observed_orders, run_once, status};
 use super::{LadderPoint, Method, Progress, Rates, Scenario};
 use crate::error::Result;
 use crate::output::prepare_dir;
@@ -33,8 +33,7 @@ pub fn run(
     cfl: f64,
     progress: Progress<'_>,
 ) -> (Vec<OrderRow>, Rates) {
-    let what = |(m, n): (&Method, usize)| format!("{} n={n}", m.label());
-    let mut rows = each(&pairs(methods, ladder), progress, what, |(m, n)| {
+    let mut rows = each_on_ladder(methods, ladder, progress, |m, n| {
         let (r, e) = run_once(s, m, n, cfl);
         OrderRow {
             method: m.label(),

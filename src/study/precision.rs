@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::command::{check_repeats, exact_case, Common};
 use super::report::{aligned, by_key, draw_charts, write_csv, Chart, SECONDS};
-use super::{each, errors_if_ok, pairs, run_once, run_particles_once, status, timed};
+use super::{each, each_on_ladder, errors_if_ok, run_once, run_particles_once, status, timed};
 use super::{Method, Progress, Scenario};
 use crate::error::Result;
 use crate::grid::Grid;
@@ -45,13 +45,6 @@ pub fn repeats_for(cell_steps: f64, max_repeats: usize) -> usize {
     } else {
         1
     }
-}
-
-/// Particle runs of the precision study: `ppc` values and the largest grid.
-#[derive(Debug, Clone)]
-pub struct ParticleLadder {
-    pub ppcs: Vec<usize>,
-    pub max_n: usize,
 }
 
 /// One point: `m` on `n` cells, with finite volumes, or in particle mode
@@ -94,17 +87,13 @@ fn point(
         Ok((r, errors)) => (r.steps, errors, status(r.failure)),
         Err(e) => (0, None, status(Some(e))),
     };
+    let method = ppc.map_or_else(|| m.label(), |_| format!("{}-particles", m.flux));
+    let limiter = (m.order == Order::Second).then(|| m.limiter.to_string());
     PrecisionRow {
-        method: match ppc {
-            Some(_) => format!("{}-particles", m.flux),
-            None => m.label(),
-        },
+        method,
         flux: m.flux.to_string(),
         order: m.order.number(),
-        limiter: match m.order {
-            Order::First => String::new(),
-            Order::Second => m.limiter.to_string(),
-        },
+        limiter: limiter.unwrap_or_default(),
         n,
         ppc,
         steps,
@@ -118,36 +107,33 @@ fn point(
 }
 
 /// Every method on every grid of `ladder`, then the particle mode of each
-/// first-order kinetic method at each `ppc` on the grids up to `max_n`
+/// first-order kinetic method at each of `ppcs` on the grids up to `max_n`
 /// (particle runs cost `ppc` times more per cell).
 pub fn run(
     s: &Scenario,
     methods: &[Method],
     ladder: &[usize],
-    particles: &ParticleLadder,
+    (ppcs, max_n): (&[usize], usize),
     cfl: f64,
     max_repeats: usize,
     progress: Progress<'_>,
 ) -> Vec<PrecisionRow> {
-    let what = |(m, n, ppc): (&Method, usize, Option<usize>)| match ppc {
-        None => format!("{} n={n}", m.label()),
-        Some(ppc) => format!("{}-particles ppc={ppc} n={n}", m.flux),
-    };
-    let run = |p| point(s, p, cfl, max_repeats);
-    let fv: Vec<_> = pairs(methods, ladder)
-        .into_iter()
-        .map(|(m, n)| (m, n, None))
-        .collect();
-    let mut rows = each(&fv, progress, what, run);
+    let run = |m: &Method, n, ppc| point(s, (m, n, ppc), cfl, max_repeats);
+    let mut rows = each_on_ladder(methods, ladder, progress, |m, n| run(m, n, None));
     let mut with_particles = Vec::new();
     let kinetic = |m: &&Method| m.flux.is_kinetic() && m.order == Order::First;
     for m in methods.iter().filter(kinetic) {
-        for &ppc in &particles.ppcs {
-            let grids = ladder.iter().filter(|&&n| n <= particles.max_n);
-            with_particles.extend(grids.map(|&n| (m, n, Some(ppc))));
+        for &ppc in ppcs {
+            let grids = ladder.iter().filter(|&&n| n <= max_n);
+            with_particles.extend(grids.map(|&n| (m, n, ppc)));
         }
     }
-    rows.extend(each(&with_particles, progress, what, run));
+    let what =
+        |(m, n, ppc): (&Method, usize, usize)| format!("{}-particles ppc={ppc} n={n}", m.flux);
+    let particle_rows = each(&with_particles, progress, what, |(m, n, ppc)| {
+        run(m, n, Some(ppc))
+    });
+    rows.extend(particle_rows);
     rows
 }
 
@@ -180,23 +166,25 @@ pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
     draw_charts(dir, (true, true), &lines, &charts)
 }
 
-/// `kfvs study precision`: validate, run, write `precision.csv` and the
-/// figures, return the table and the cheapest method to three errors.
+/// `kfvs study precision`: validate, run (with the particle lines of `ppcs`
+/// up to `max_n` cells, [`run`]), write `precision.csv` and the figures,
+/// return the table and the cheapest method to three errors.
 pub fn precision_study(
     common: &Common,
     case: &str,
     ladder: &[usize],
     cfl: f64,
     repeats: usize,
-    particles: &ParticleLadder,
+    (ppcs, max_n): (&[usize], usize),
     progress: Progress<'_>,
 ) -> Result<String> {
     let s = exact_case(case, ladder, cfl, "precision", || check_repeats(repeats))?;
-    for &ppc in &particles.ppcs {
-        particles::check_ppc("--ppc", ppc, particles.max_n, 1)?;
+    for &ppc in ppcs {
+        particles::check_ppc("--ppc", ppc, max_n, 1)?;
     }
     prepare_dir(&common.out)?;
     let methods = common.methods();
+    let particles = (ppcs, max_n);
     let rows = run(&s, &methods, ladder, particles, cfl, repeats, progress);
     write_csv(&common.out.join("precision.csv"), &rows)?;
     figures(&common.out, case, &rows)?;
@@ -210,13 +198,10 @@ pub fn precision_study(
         text += &aligned(&widths, [&r.method, &n, &ppc, &seconds, &l1, &r.status]);
     }
     for target in [1e-2, 3e-3, 1e-3] {
-        text += &match cheapest_at(&rows, target) {
-            Some(r) => format!(
-                "cheapest to L1(rho) <= {target:e}: {} at n = {} ({:.3e} s)\n",
-                r.method, r.n, r.seconds
-            ),
-            None => format!("cheapest to L1(rho) <= {target:e}: none on this ladder\n"),
-        };
+        let found = cheapest_at(&rows, target);
+        let found = found.map(|r| format!("{} at n = {} ({:.3e} s)", r.method, r.n, r.seconds));
+        let found = found.unwrap_or_else(|| "none on this ladder".into());
+        text += &format!("cheapest to L1(rho) <= {target:e}: {found}\n");
     }
     Ok(text + &format!("wrote {}\n", common.out.display()))
 }

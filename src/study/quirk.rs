@@ -128,10 +128,8 @@ pub fn conclusion(runs: &[QuirkRun]) -> String {
         if all_kinetic {
             format!("the kinetic splittings {verb_many} {object} ({range})")
         } else if group.len() == 1 {
-            format!(
-                "{} {verb_one} {object} ({range})",
-                group[0].0.method.label()
-            )
+            let method = group[0].0.method.label();
+            format!("{method} {verb_one} {object} ({range})")
         } else {
             let each: Vec<String> = group
                 .iter()
@@ -141,19 +139,16 @@ pub fn conclusion(runs: &[QuirkRun]) -> String {
         }
     };
     let mut parts: Vec<String> = Vec::new();
-    // The first clause names the perturbation, the second says "it".
-    let object = |parts: &Vec<String>| {
-        if parts.is_empty() {
+    for (group, one, many) in [(grows, "grows", "grow"), (damps, "damps", "damp")] {
+        // The first clause names the perturbation, the second says "it".
+        let object = if parts.is_empty() {
             "the perturbation"
         } else {
             "it"
+        };
+        if !group.is_empty() {
+            parts.push(phrase(&group, one, many, object));
         }
-    };
-    if !grows.is_empty() {
-        parts.push(phrase(&grows, "grows", "grow", object(&parts)));
-    }
-    if !damps.is_empty() {
-        parts.push(phrase(&damps, "damps", "damp", object(&parts)));
     }
     for r in failed {
         parts.push(format!("{} failed", r.method.label()));
@@ -187,13 +182,9 @@ pub fn table(runs: &[QuirkRun], (nx, ny): (usize, usize), samples: usize, t_end:
             (Err(e), _) => (["-"; 4].map(String::from), format!("failed: {e}")),
             (Ok(_), None) => continue,
         };
-        let seconds = format!("{:.2}", r.wall_seconds);
-        s += &aligned(
-            &widths,
-            std::iter::once(r.method.label())
-                .chain(numbers)
-                .chain([seconds, status]),
-        );
+        let (method, seconds) = (r.method.label(), format!("{:.2}", r.wall_seconds));
+        let cells = std::iter::once(method).chain(numbers);
+        s += &aligned(&widths, cells.chain([seconds, status]));
     }
     s + &format!("conclusion: {}\n", conclusion(runs))
 }

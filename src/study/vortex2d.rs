@@ -23,7 +23,7 @@ use std::path::Path;
 
 use super::command::{case2d, check_cfl, check_repeats, require, Common};
 use super::report::{aligned, by_key, draw_charts, rates_text, write_csv, Chart, SECONDS};
-use super::{each, ladder_rates, observed_orders, pairs, status, timed};
+use super::{each_on_ladder, ladder_rates, observed_orders, status, timed};
 use super::{LadderPoint, Method, Progress, Rates};
 use crate::error::{KfvsError, Result};
 use crate::output::{prepare_dir, write_text};
@@ -79,8 +79,7 @@ pub fn run(
             "the isentropic vortex",
         ));
     };
-    let what = |(m, n): (&Method, usize)| format!("{} n={n}", m.label());
-    let rows = each(&pairs(methods, ladder), progress, what, |(m, n)| {
+    let rows = each_on_ladder(methods, ladder, progress, |m, n| {
         let t_end = t_end.unwrap_or_else(|| default_t_end(m.order));
         let params = m.apply(RunParams {
             cfl,
