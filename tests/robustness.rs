@@ -6,14 +6,21 @@
 
 use kfvs::flux::FluxName;
 use kfvs::scheme::{LimiterName, Order};
-use kfvs::study::robustness::{records, tally, Outcome};
+use kfvs::study::methods;
+use kfvs::study::robustness::{records, Outcome, Tally};
+use kfvs::study::Method;
 
-fn every_method() -> Vec<(FluxName, Order)> {
-    let orders = [Order::First, Order::Second];
-    orders
-        .iter()
-        .flat_map(|&o| FluxName::ALL.iter().map(move |&f| (f, o)))
-        .collect()
+fn every_method() -> Vec<Method> {
+    methods(
+        FluxName::ALL,
+        &[Order::First, Order::Second],
+        LimiterName::VanLeer,
+    )
+}
+
+/// Every flux at second order with `limiter`.
+fn second_order(limiter: LimiterName) -> Vec<Method> {
+    methods(FluxName::ALL, &[Order::Second], limiter)
 }
 
 /// Past the one-cell limit a second-order run may fail, but it ends: the
@@ -22,16 +29,9 @@ fn every_method() -> Vec<(FluxName, Order)> {
 /// the retry was bounded). 100 problems, CFL 1.5, every flux.
 #[test]
 fn second_order_past_the_one_cell_limit_ends() {
-    let second: Vec<_> = FluxName::ALL.iter().map(|&f| (f, Order::Second)).collect();
-    let t = tally(
-        &second,
-        LimiterName::VanLeer,
-        100,
-        5,
-        100,
-        |_| 1.5,
-        |_, _| {},
-    );
+    let second = second_order(LimiterName::VanLeer);
+    let runs = records(&second, (100, 5), 100, 1.5, |_, _| {});
+    let t = Tally::of(&runs);
     assert_eq!(t.counts.values().sum::<usize>(), 100 * second.len());
     let stopped: usize = t
         .counts
@@ -42,16 +42,16 @@ fn second_order_past_the_one_cell_limit_ends() {
     assert!(stopped > 0, "CFL 1.5 is past the limit of some runs");
 }
 
-/// Runs `methods` with `limiter` on `count` problems of stream `seed` at
-/// CFL 0.8 (the default) and fails on any outcome but `ok`.
-fn never_fails(methods: &[(FluxName, Order)], limiter: LimiterName, count: usize, seed: u64) {
-    let t = tally(methods, limiter, count, seed, 100, |_| 0.8, |_, _| {});
+/// Runs `methods` on `count` problems of stream `seed` at CFL 0.8 (the
+/// default) and fails on any outcome but `ok`.
+fn never_fails(methods: &[Method], count: usize, seed: u64) {
+    let t = Tally::of(&records(methods, (count, seed), 100, 0.8, |_, _| {}));
     let bad: Vec<_> = t
         .counts
         .iter()
         .filter(|((_, _, o), _)| *o != Outcome::Ok)
         .collect();
-    assert!(bad.is_empty(), "{limiter}: {bad:?}");
+    assert!(bad.is_empty(), "{}: {bad:?}", methods[0].limiter);
     assert_eq!(t.counts.values().sum::<usize>(), count * methods.len());
 }
 
@@ -66,10 +66,9 @@ fn never_fails(methods: &[(FluxName, Order)], limiter: LimiterName, count: usize
 /// leaks, or a correction that gives a face two fluxes.
 #[test]
 fn no_method_fails_on_random_problems() {
-    never_fails(&every_method(), LimiterName::VanLeer, 3000, 1);
-    let second: Vec<_> = FluxName::ALL.iter().map(|&f| (f, Order::Second)).collect();
+    never_fails(&every_method(), 3000, 1);
     for limiter in [LimiterName::Minmod, LimiterName::Mc, LimiterName::Superbee] {
-        never_fails(&second, limiter, 500, 3);
+        never_fails(&second_order(limiter), 500, 3);
     }
 }
 
@@ -80,15 +79,8 @@ fn no_method_fails_on_random_problems() {
 /// stream 1 hold four such runs of hllc-o2.
 #[test]
 fn steps_retaken_at_the_one_cell_limit_are_counted_and_end_ok() {
-    let methods = [(FluxName::Hllc, Order::Second)];
-    let runs = records(
-        &methods,
-        LimiterName::VanLeer,
-        (40, 1),
-        100,
-        |_| 1.0,
-        |_, _| {},
-    );
+    let methods = methods(&[FluxName::Hllc], &[Order::Second], LimiterName::VanLeer);
+    let runs = records(&methods, (40, 1), 100, 1.0, |_, _| {});
     let retaken: Vec<_> = runs.iter().filter(|r| r.retaken_steps > 0).collect();
     assert!(retaken.len() >= 2, "{}", retaken.len());
     assert!(runs.iter().all(|r| r.outcome == Outcome::Ok));

@@ -23,14 +23,12 @@ use super::command::{check_cfl, within, Common};
 use super::report::{aligned, name, write_csv};
 use super::{finite_failure, Method, Progress};
 use crate::boundary::{Boundaries, Side};
-use crate::driver::method_label;
 use crate::error::Result;
-use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
 use crate::grid::{Grid, State};
 use crate::output::prepare_dir;
 use crate::particles::sampling::cell_stream;
-use crate::scheme::{LimiterName, Order};
+use crate::scheme::LimiterName;
 use crate::solver;
 use crate::time_loop::{NonPhysical, RunParams};
 
@@ -155,7 +153,7 @@ pub fn run_one(
     (outcome, None, result.retaken_steps)
 }
 
-/// Counts of outcomes per method and category.
+/// Counts of outcomes per method and category ([`Tally::of`] the [`records`]).
 #[derive(Debug, Clone, Default)]
 pub struct Tally {
     /// `(method label, category, outcome) -> count`, sorted.
@@ -216,27 +214,21 @@ impl Record {
     }
 }
 
-/// Run every `(flux, order)` of `methods` on problems `0..count` of stream
-/// `seed`, `n` cells, CFL `cfl(order)`; `progress(done, total)` after each
-/// problem. The records problem by problem, methods in their order.
+/// Run every method of `methods` on problems `0..count` of stream `seed`,
+/// `n` cells, CFL `cfl`; `progress(done, total)` after each problem. The
+/// records problem by problem, methods in their order.
 pub fn records(
-    methods: &[(FluxName, Order)],
-    limiter: LimiterName,
+    methods: &[Method],
     (count, seed): (usize, u64),
     n: usize,
-    cfl: impl Fn(Order) -> f64,
+    cfl: f64,
     mut progress: impl FnMut(usize, usize),
 ) -> Vec<Record> {
     let mut records = Vec::with_capacity(count * methods.len());
     for index in 0..count {
         let p = problem(seed, index);
-        for &(flux, order) in methods {
-            let m = Method {
-                flux,
-                order,
-                limiter,
-            };
-            let (outcome, failure, retaken_steps) = run_one(&p, &m, n, cfl(order));
+        for m in methods {
+            let (outcome, failure, retaken_steps) = run_one(&p, m, n, cfl);
             records.push(Record {
                 problem: index,
                 category: p.category,
@@ -258,19 +250,6 @@ pub fn records(
         progress(index + 1, count);
     }
     records
-}
-
-/// [`records`] counted per method, category and outcome.
-pub fn tally(
-    methods: &[(FluxName, Order)],
-    limiter: LimiterName,
-    count: usize,
-    seed: u64,
-    n: usize,
-    cfl: impl Fn(Order) -> f64,
-    progress: impl FnMut(usize, usize),
-) -> Tally {
-    Tally::of(&records(methods, limiter, (count, seed), n, cfl, progress))
 }
 
 /// A row of `robustness-counts.csv`: one method on one category.
@@ -305,21 +284,19 @@ pub fn robustness_study(
     within("--count", count, (1, MAX_COUNT), " problems")?;
     within("--n", n, (4, 100_000), " cells")?;
     check_cfl(cfl)?;
-    let methods: Vec<(FluxName, Order)> =
-        common.methods().iter().map(|m| (m.flux, m.order)).collect();
+    let methods = common.methods();
     prepare_dir(&common.out)?;
     let what = format!("{count} problems x {} methods", methods.len());
     let (limiter, report) = (common.limiter, |done, total| progress(done, total, &what));
-    let records = records(&methods, limiter, (count, seed), n, |_| cfl, report);
+    let records = records(&methods, (count, seed), n, cfl, report);
     write_csv(&common.out.join("robustness.csv"), &records)?;
     let tally = Tally::of(&records);
     let mut rows = Vec::new();
-    for &(flux, order) in &methods {
-        let method = method_label(flux, order);
+    for m in &methods {
         for &category in Category::value_variants() {
-            let count = |outcome| tally.count(&method, category, outcome);
+            let count = |outcome| tally.count(&m.label(), category, outcome);
             rows.push(CountRow {
-                method: method.clone(),
+                method: m.label(),
                 category,
                 ok: count(Outcome::Ok),
                 stopped: count(Outcome::Stopped),

@@ -127,11 +127,8 @@ pub fn run(
     let done = AtomicUsize::new(0);
     let mut rows = Vec::with_capacity(total);
     for s in cases {
-        progress(
-            done.load(Ordering::Relaxed),
-            total,
-            &format!("{}: reference range", s.name),
-        );
+        let what = format!("{}: reference range", s.name);
+        progress(done.load(Ordering::Relaxed), total, &what);
         let range = s.reference_range();
         let runs: Vec<(&Method, (usize, f64))> = methods
             .iter()
@@ -139,12 +136,8 @@ pub fn run(
             .collect();
         rows.par_extend(runs.into_par_iter().map(|(m, (n, cfl))| {
             let row = classify(s, m, (n, cfl), run_watched(s, m, n, cfl), &range);
-            let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
-            progress(
-                finished,
-                total,
-                &format!("{} {} n = {n} cfl = {cfl}", s.name, m.label()),
-            );
+            let what = format!("{} {} n = {n} cfl = {cfl}", s.name, m.label());
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total, &what);
             row
         }));
     }
