@@ -71,10 +71,9 @@ pub(super) fn exact_case(
     let s = scenario(case)?;
     let example = "give at least one n, e.g. 25,50,100";
     require(!ladder.is_empty(), "--ladder", "(empty)", example)?;
-    let max = crate::config::MAX_CELLS;
-    if let Some(n) = ladder.iter().find(|&&n| !(2..=max).contains(&n)) {
-        let why = format!("every n must be 2 ... {max}");
-        return Err(KfvsError::invalid("--ladder", n, why));
+    let (max, why) = (crate::config::MAX_CELLS, "every n must be 2 ... ");
+    for &n in ladder {
+        require((2..=max).contains(&n), "--ladder", n, format!("{why}{max}"))?;
     }
     check_cfl(cfl)?;
     more()?;

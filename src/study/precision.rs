@@ -154,14 +154,12 @@ pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
         None => r.method.clone(),
     });
     let title = |against| format!("work-precision, {case}: L1(rho) against {against}");
-    let (seconds, y) = (SECONDS, "L1 error of density");
+    let y = "L1 error of density";
+    let (by_time, by_n) = (title("time"), title("n"));
+    let (time, n) = ((SECONDS, y), ("cells n", y));
     let charts: [Chart<PrecisionRow>; 2] = [
-        ("precision.png", title("time"), (seconds, y), |r| {
-            Some((r.seconds, r.l1_rho?))
-        }),
-        ("precision-n.png", title("n"), ("cells n", y), |r| {
-            Some((r.n as f64, r.l1_rho?))
-        }),
+        ("precision.png", by_time, time, |r| (r.seconds, r.l1_rho)),
+        ("precision-n.png", by_n, n, |r| (r.n as f64, r.l1_rho)),
     ];
     draw_charts(dir, (true, true), &lines, &charts)
 }

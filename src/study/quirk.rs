@@ -194,25 +194,16 @@ pub fn table(runs: &[QuirkRun], (nx, ny): (usize, usize), samples: usize, t_end:
 pub fn figures(dir: &Path, rows: &[QuirkRow], (nx, ny): (usize, usize)) -> Result<()> {
     let lines = by_key(rows, |r| r.method.clone());
     if lines.is_empty() {
-        return Err(KfvsError::RunFailed(
-            "every method of the Quirk study failed: nothing to draw".into(),
-        ));
+        let why = "every method of the Quirk study failed: nothing to draw";
+        return Err(KfvsError::RunFailed(why.into()));
     }
     let title = |what| format!("Quirk's odd-even test, {nx} x {ny}: {what} against t");
-    let rho = "max |rho - column mean| / column mean (log scale)";
+    let rho = ("t", "max |rho - column mean| / column mean (log scale)");
+    let v = ("t", "max |v| (log scale)");
+    let (departure, speed) = (title("odd-even density departure"), title("max |v|"));
     let charts: [Chart<QuirkRow>; 2] = [
-        (
-            "quirk.png",
-            title("odd-even density departure"),
-            ("t", rho),
-            |r| Some((r.t, r.max_rel_rho)),
-        ),
-        (
-            "quirk-v.png",
-            title("max |v|"),
-            ("t", "max |v| (log scale)"),
-            |r| Some((r.t, r.max_abs_v)),
-        ),
+        ("quirk.png", departure, rho, |r| (r.t, Some(r.max_rel_rho))),
+        ("quirk-v.png", speed, v, |r| (r.t, Some(r.max_abs_v))),
     ];
     draw_charts(dir, (false, true), &lines, &charts)
 }
@@ -235,12 +226,8 @@ pub fn quirk_study(
     let across = "at least 2 cells across (the seed is in row ny / 2)";
     require(ny >= 2, "--ny", ny, across)?;
     crate::config::check_memory("--nx/--ny", nx, ny)?;
-    within(
-        "--samples",
-        samples,
-        (1, MAX_SAMPLES),
-        " samples of the history",
-    )?;
+    let unit = " samples of the history";
+    within("--samples", samples, (1, MAX_SAMPLES), unit)?;
     let cfl = cfl.unwrap_or(case.cfl());
     check_cfl(cfl)?;
     let dir = &common.out;
@@ -308,11 +295,8 @@ pub fn odd_even_history(
         };
         let r = run2d(gas, grid, state, &piece)?;
         if let Some(f) = r.failure {
-            return Err(KfvsError::invalid(
-                format!("{} with {}", case.name, params.flux),
-                f,
-                "a run that stays physical",
-            ));
+            let what = format!("{} with {}", case.name, params.flux);
+            return Err(KfvsError::invalid(what, f, "a run that stays physical"));
         }
         state = r.state;
         history.push((t_end, odd_even(gas, &state)));

@@ -71,13 +71,18 @@ pub fn rates_text(rates: &Rates) -> String {
 }
 
 /// One chart of [`draw_charts`]: its file, title, axis labels `(x, y)`, and
-/// the point `(x, y)` of a row (None: the row is left out).
+/// the point `(x, y)` of a row (a row whose `y` is None is left out).
 pub type Chart<'a, R> = (
     &'a str,
     String,
     (&'a str, &'a str),
-    fn(&R) -> Option<(f64, f64)>,
+    fn(&R) -> (f64, Option<f64>),
 );
+
+/// The point `(x, y)` of a row whose `y` is known.
+fn drawn((x, y): (f64, Option<f64>)) -> Option<(f64, f64)> {
+    Some((x, y?))
+}
 
 /// Draw each chart into `dir` as a 1000 x 700 line chart with markers, axes
 /// logarithmic as `(log_x, log_y)`: one line per group of rows (its key in
@@ -91,7 +96,7 @@ pub fn draw_charts<R>(
     for (file, title, (x_label, y_label), point) in charts {
         let points: Vec<(Vec<f64>, Vec<f64>)> = groups
             .iter()
-            .map(|(_, rows)| rows.iter().filter_map(|r| point(r)).unzip())
+            .map(|(_, rows)| rows.iter().map(|r| point(r)).filter_map(drawn).unzip())
             .collect();
         let series = groups
             .iter()

@@ -73,11 +73,8 @@ pub fn run(
     progress: Progress<'_>,
 ) -> Result<(Vec<VortexRow>, Rates)> {
     let Initial2d::Vortex(vortex) = case.initial else {
-        return Err(KfvsError::invalid(
-            "case",
-            case.name,
-            "the isentropic vortex",
-        ));
+        let why = "the isentropic vortex";
+        return Err(KfvsError::invalid("case", case.name, why));
     };
     let rows = each_on_ladder(methods, ladder, progress, |m, n| {
         let t_end = t_end.unwrap_or_else(|| default_t_end(m.order));
@@ -155,19 +152,18 @@ pub fn table(rows: &[VortexRow], rates: &Rates, cfl: f64) -> String {
 /// failed points are left out.
 pub fn figures(dir: &Path, rows: &[VortexRow]) -> Result<()> {
     if rows.iter().all(|r| r.l1_rho.is_none()) {
-        return Err(KfvsError::RunFailed(
-            "every run of the vortex study failed: nothing to draw".into(),
-        ));
+        let why = "every run of the vortex study failed: nothing to draw";
+        return Err(KfvsError::RunFailed(why.into()));
     }
     let lines = by_key(rows, |r| r.method.clone());
     let title = |against| format!("isentropic vortex: L1(rho) against {against}");
     let y = "mean absolute density error";
+    let (by_n, by_time) = (title("n"), title("wall time"));
+    let (n, time) = (("cells per side n", y), (SECONDS, y));
     let charts: [Chart<VortexRow>; 2] = [
-        ("vortex.png", title("n"), ("cells per side n", y), |r| {
-            Some((r.n as f64, r.l1_rho?))
-        }),
-        ("vortex-time.png", title("wall time"), (SECONDS, y), |r| {
-            Some((r.wall_seconds, r.l1_rho?))
+        ("vortex.png", by_n, n, |r| (r.n as f64, r.l1_rho)),
+        ("vortex-time.png", by_time, time, |r| {
+            (r.wall_seconds, r.l1_rho)
         }),
     ];
     draw_charts(dir, (true, true), &lines, &charts)
