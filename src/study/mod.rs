@@ -36,7 +36,7 @@ use crate::grid::{Grid, State};
 use crate::particles::{run_particles, CellKinds, ParticleParams, ParticleRun};
 use crate::scheme::{LimiterName, Order};
 use crate::solver;
-use crate::time_loop::{Event, Hooks, NonPhysical, RunParams, RunResult};
+use crate::time_loop::{Event, Hooks, Mesh, NonPhysical, RunParams, RunResult};
 
 /// A numerical method: flux, order and (at second order) limiter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,17 +208,22 @@ pub fn status(failure: Option<impl std::fmt::Display>) -> String {
     failure.map_or_else(|| "ok".into(), |f| format!("failed: {f}"))
 }
 
-/// Run `once`, then again up to `repeats(first)` runs in all: the first
-/// result and the median wall seconds of the runs that give them (NaN if
-/// none does).
-pub fn timed<R>(
-    mut once: impl FnMut() -> R,
-    seconds: impl Fn(&R) -> Option<f64>,
-    repeats: impl FnOnce(&R) -> usize,
-) -> (R, f64) {
+/// Run `once` (whose run is `run(result)`), then, if that run reached its
+/// end, again up to `repeats(run)` runs in all: the first result and the
+/// median wall seconds of the runs that gave one (NaN if none did).
+pub fn timed<T, M: Mesh>(
+    mut once: impl FnMut() -> Result<T>,
+    run: fn(&T) -> &RunResult<M>,
+    repeats: impl FnOnce(&RunResult<M>) -> usize,
+) -> (Result<T>, f64) {
+    let seconds = |r: &Result<T>| Some(run(r.as_ref().ok()?).wall_seconds);
     let first = once();
     let mut times: Vec<f64> = seconds(&first).into_iter().collect();
-    for _ in 1..repeats(&first) {
+    let count = match &first {
+        Ok(t) if run(t).failure.is_none() => repeats(run(t)),
+        _ => 1,
+    };
+    for _ in 1..count {
         times.extend(seconds(&once()));
     }
     (first, median(times))

@@ -75,14 +75,8 @@ fn point(
     };
     // Particle runs cost `ppc` times more per cell and step.
     let cell_steps = |r: &RunResult<Grid>| (n * ppc.unwrap_or(1) * r.steps) as f64;
-    let (first, seconds) = timed(
-        once,
-        |r| Some(r.as_ref().ok()?.0.wall_seconds),
-        |r| match r {
-            Ok((r, _)) if r.failure.is_none() => repeats_for(cell_steps(r), max_repeats),
-            _ => 1,
-        },
-    );
+    let repeats = |r: &RunResult<Grid>| repeats_for(cell_steps(r), max_repeats);
+    let (first, seconds) = timed(once, |(r, _)| r, repeats);
     let (steps, errors, status) = match first {
         Ok((r, errors)) => (r.steps, errors, status(r.failure)),
         Err(e) => (0, None, status(Some(e))),

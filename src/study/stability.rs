@@ -166,10 +166,8 @@ pub type StabilityMap = (Vec<String>, Vec<String>, Vec<Vec<Option<f64>>>);
 /// The [`StabilityMap`] of a sweep of `key`.
 pub fn grid(rows: &[StabilityRow], key: Swept) -> StabilityMap {
     let names = |name: fn(&StabilityRow) -> String| -> Vec<String> {
-        by_key(rows.iter().map(name), String::clone)
-            .into_iter()
-            .map(|(k, _)| k)
-            .collect()
+        let groups = by_key(rows.iter().map(name), String::clone);
+        groups.into_iter().map(|(k, _)| k).collect()
     };
     let (methods, cases) = (names(|r| r.method.clone()), names(|r| r.case.clone()));
     let grid = methods
@@ -195,25 +193,25 @@ struct MapStyle<'a> {
     theory: &'a [&'a str],
 }
 
+impl MapStyle<'_> {
+    /// How an entry of the map is written.
+    fn entry(&self, v: &Option<f64>) -> String {
+        v.map_or(self.below.clone(), self.text)
+    }
+}
+
+/// `f` of every entry of a map, row by row.
+fn per_entry<T>(grid: &[Vec<Option<f64>>], f: impl Fn(&Option<f64>) -> T) -> Vec<Vec<T>> {
+    grid.iter()
+        .map(|row| row.iter().map(&f).collect())
+        .collect()
+}
+
 /// Draw the method x case `map` of largest `ok` values as a PNG.
 fn figure(path: &Path, style: &MapStyle, (methods, cases, grid): &StabilityMap) -> Result<()> {
-    let cell_text = grid
-        .iter()
-        .map(|row| {
-            row.iter()
-                .map(|v| v.map_or(style.below.clone(), style.text))
-                .collect()
-        })
-        .collect();
+    let cell_text = per_entry(grid, |v| style.entry(v));
     let bottom = style.value_range.0;
-    let values = grid
-        .iter()
-        .map(|row| {
-            row.iter()
-                .map(|v| Some(v.map_or(bottom, style.value)))
-                .collect()
-        })
-        .collect();
+    let values = per_entry(grid, |v| Some(v.map_or(bottom, style.value)));
     let h = Heatmap {
         title: style.title.clone(),
         row_labels: methods.to_vec(),
@@ -240,9 +238,7 @@ fn table(style: &MapStyle, methods: &[Method], (_, cases, grid): &StabilityMap) 
         style.title, style.swept
     ) + &aligned(&widths, header.chain(tail.iter().copied()));
     for (method, row) in methods.iter().zip(grid) {
-        let cells = row
-            .iter()
-            .map(|v| v.map_or(style.below.clone(), style.text));
+        let cells = row.iter().map(|v| style.entry(v));
         let worst = row.iter().fold(f64::MAX, |w, v| w.min(v.unwrap_or(0.0)));
         let theory = [worst, method.theoretical_cfl()].map(|c| format!("{c:.2}"));
         let first = std::iter::once(method.label()).chain(cells);

@@ -85,22 +85,15 @@ pub fn run(
         });
         let once = || {
             let (gas, grid, state, _) = case.build(n, n)?;
-            Ok((grid, run2d(gas, grid, state, &params)?))
+            run2d(gas, grid, state, &params)
         };
-        let (first, wall_seconds) = timed(
-            once,
-            |r: &Result<_>| Some(r.as_ref().ok()?.1.wall_seconds),
-            |r| match r {
-                Ok((_, r)) if r.failure.is_none() => repeats,
-                _ => 1,
-            },
-        );
-        let (grid, r) = first?;
+        let (r, wall_seconds) = timed(once, |r| r, |_| repeats);
+        let r = r?;
         let l1_rho = r.failure.is_none().then(|| {
             let mut sum = 0.0;
             for j in 0..n {
                 for i in 0..n {
-                    let exact = vortex.state(grid.x(i), grid.y(j), r.t);
+                    let exact = vortex.state(r.grid.x(i), r.grid.y(j), r.t);
                     sum += (r.state.get(i, j).rho - exact.rho).abs();
                 }
             }
