@@ -518,21 +518,15 @@ fn run_study(
             let common = a.common.common("order")?;
             command::order_study(&common, &a.case, &a.ladder, a.cfl, progress)
         }
-        StudyCommand::Precision(a) => {
-            let particles = command::ParticleLadder {
-                ppcs: a.ppc,
-                max_n: a.particle_max_n,
-            };
-            command::precision_study(
-                &a.common.common("precision")?,
-                &a.case,
-                &a.ladder,
-                a.cfl,
-                a.repeats,
-                &particles,
-                progress,
-            )
-        }
+        StudyCommand::Precision(a) => command::precision_study(
+            &a.common.common("precision")?,
+            &a.case,
+            &a.ladder,
+            a.cfl,
+            a.repeats,
+            (&a.ppc, a.particle_max_n),
+            progress,
+        ),
         StudyCommand::Particles(a) => particle_study(&a, progress),
         StudyCommand::Quirk(a) => command::quirk_study(
             &a.common.common("quirk")?,
@@ -543,12 +537,8 @@ fn run_study(
         ),
         StudyCommand::Vortex(a) => command::vortex_study(
             &a.common.common("vortex")?,
-            &command::VortexArgs {
-                ladder: a.ladder,
-                t_end: a.t_end,
-                cfl: a.cfl,
-                repeats: a.repeats,
-            },
+            &a.ladder,
+            (a.t_end, a.cfl, a.repeats),
             progress,
         ),
         StudyCommand::Stability(a) => {

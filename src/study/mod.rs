@@ -36,7 +36,7 @@ use crate::grid::{Grid, State};
 use crate::particles::{run_particles, CellKinds, ParticleParams, ParticleRun};
 use crate::scheme::{LimiterName, Order};
 use crate::solver;
-use crate::time_loop::{Event, Hooks, RunParams, RunResult};
+use crate::time_loop::{Event, Hooks, Mesh, NonPhysical, RunParams, RunResult};
 
 /// A numerical method: flux, order and (at second order) limiter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,14 +98,6 @@ pub fn methods(fluxes: &[FluxName], orders: &[Order], limiter: LimiterName) -> V
         .collect()
 }
 
-/// Every `(method, n)` of a ladder, method by method.
-pub fn pairs<'a>(methods: &'a [Method], ladder: &[usize]) -> Vec<(&'a Method, usize)> {
-    methods
-        .iter()
-        .flat_map(|m| ladder.iter().map(move |&n| (m, n)))
-        .collect()
-}
-
 /// A progress callback: `(done, total, what is running)`.
 pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
 
@@ -124,6 +116,21 @@ pub fn each<T: Copy, R>(
     }
     progress(items.len(), items.len(), "done");
     out
+}
+
+/// `run` on every `(method, n)` of a ladder, method by method ([`each`]).
+pub fn each_on_ladder<R>(
+    methods: &[Method],
+    ladder: &[usize],
+    progress: Progress<'_>,
+    mut run: impl FnMut(&Method, usize) -> R,
+) -> Vec<R> {
+    let points: Vec<(&Method, usize)> = methods
+        .iter()
+        .flat_map(|m| ladder.iter().map(move |&n| (m, n)))
+        .collect();
+    let what = |(m, n): (&Method, usize)| format!("{} n={n}", m.label());
+    each(&points, progress, what, |(m, n)| run(m, n))
 }
 
 /// One run of a method on a scenario, with its errors against the exact
@@ -190,22 +197,33 @@ pub fn errors_if_ok(
     ok.then(|| l1_errors(grid.dx, &cells(), &exact))
 }
 
+/// Whether the bad state of a failed 1D run is finite (a density or
+/// pressure at or below zero) rather than NaN or infinite.
+pub fn finite_failure(f: &NonPhysical<Grid>) -> bool {
+    f.rho.is_finite() && f.p.is_finite() && f.velocity.iter().all(|v| v.is_finite())
+}
+
 /// `ok`, or `failed: ` and why.
 pub fn status(failure: Option<impl std::fmt::Display>) -> String {
     failure.map_or_else(|| "ok".into(), |f| format!("failed: {f}"))
 }
 
-/// Run `once`, then again up to `repeats(first)` runs in all: the first
-/// result and the median wall seconds of the runs that give them (NaN if
-/// none does).
-pub fn timed<R>(
-    mut once: impl FnMut() -> R,
-    seconds: impl Fn(&R) -> Option<f64>,
-    repeats: impl FnOnce(&R) -> usize,
-) -> (R, f64) {
+/// Run `once` (whose run is `run(result)`), then, if that run reached its
+/// end, again up to `repeats(run)` runs in all: the first result and the
+/// median wall seconds of the runs that gave one (NaN if none did).
+pub fn timed<T, M: Mesh>(
+    mut once: impl FnMut() -> Result<T>,
+    run: fn(&T) -> &RunResult<M>,
+    repeats: impl FnOnce(&RunResult<M>) -> usize,
+) -> (Result<T>, f64) {
+    let seconds = |r: &Result<T>| Some(run(r.as_ref().ok()?).wall_seconds);
     let first = once();
     let mut times: Vec<f64> = seconds(&first).into_iter().collect();
-    for _ in 1..repeats(&first) {
+    let count = match &first {
+        Ok(t) if run(t).failure.is_none() => repeats(run(t)),
+        _ => 1,
+    };
+    for _ in 1..count {
         times.extend(seconds(&once()));
     }
     (first, median(times))
@@ -213,15 +231,12 @@ pub fn timed<R>(
 
 /// Median of a list (NaN if empty).
 pub fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
     v.sort_by(f64::total_cmp);
     let k = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[k]
-    } else {
-        0.5 * (v[k - 1] + v[k])
+    match v.len() {
+        0 => f64::NAN,
+        len if len % 2 == 1 => v[k],
+        _ => 0.5 * (v[k - 1] + v[k]),
     }
 }
 
@@ -234,14 +249,10 @@ pub fn fitted_rate(x: &[f64], y: &[f64]) -> f64 {
         .filter(|(a, b)| **a > 0.0 && **b > 0.0)
         .map(|(a, b)| (a.ln(), b.ln()))
         .collect();
-    let k = pts.len() as f64;
-    let (sx, sy) = pts
-        .iter()
-        .fold((0.0, 0.0), |(sx, sy), (a, b)| (sx + a, sy + b));
-    let (mx, my) = (sx / k, sy / k);
-    let (num, den) = pts.iter().fold((0.0, 0.0), |(num, den), (a, b)| {
-        (num + (a - mx) * (b - my), den + (a - mx) * (a - mx))
-    });
+    let mean = |part: fn(&(f64, f64)) -> f64| pts.iter().map(part).sum::<f64>() / pts.len() as f64;
+    let (mx, my) = (mean(|p| p.0), mean(|p| p.1));
+    let num: f64 = pts.iter().map(|(a, b)| (a - mx) * (b - my)).sum();
+    let den: f64 = pts.iter().map(|(a, _)| (a - mx) * (a - mx)).sum();
     num / den
 }
 

@@ -17,8 +17,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::command::{case2d, check_cfl, require, Common};
-use super::report::{aligned, by_key, draw_lines, write_csv};
+use super::command::{case2d, check_cfl, require, within, Common};
+use super::report::{aligned, by_key, draw_charts, write_csv, Chart};
 use super::{each, Method, Progress};
 use crate::boundary::Side;
 use crate::error::{KfvsError, Result};
@@ -128,10 +128,8 @@ pub fn conclusion(runs: &[QuirkRun]) -> String {
         if all_kinetic {
             format!("the kinetic splittings {verb_many} {object} ({range})")
         } else if group.len() == 1 {
-            format!(
-                "{} {verb_one} {object} ({range})",
-                group[0].0.method.label()
-            )
+            let method = group[0].0.method.label();
+            format!("{method} {verb_one} {object} ({range})")
         } else {
             let each: Vec<String> = group
                 .iter()
@@ -141,19 +139,16 @@ pub fn conclusion(runs: &[QuirkRun]) -> String {
         }
     };
     let mut parts: Vec<String> = Vec::new();
-    // The first clause names the perturbation, the second says "it".
-    let object = |parts: &Vec<String>| {
-        if parts.is_empty() {
+    for (group, one, many) in [(grows, "grows", "grow"), (damps, "damps", "damp")] {
+        // The first clause names the perturbation, the second says "it".
+        let object = if parts.is_empty() {
             "the perturbation"
         } else {
             "it"
+        };
+        if !group.is_empty() {
+            parts.push(phrase(&group, one, many, object));
         }
-    };
-    if !grows.is_empty() {
-        parts.push(phrase(&grows, "grows", "grow", object(&parts)));
-    }
-    if !damps.is_empty() {
-        parts.push(phrase(&damps, "damps", "damp", object(&parts)));
     }
     for r in failed {
         parts.push(format!("{} failed", r.method.label()));
@@ -187,13 +182,9 @@ pub fn table(runs: &[QuirkRun], (nx, ny): (usize, usize), samples: usize, t_end:
             (Err(e), _) => (["-"; 4].map(String::from), format!("failed: {e}")),
             (Ok(_), None) => continue,
         };
-        let seconds = format!("{:.2}", r.wall_seconds);
-        s += &aligned(
-            &widths,
-            std::iter::once(r.method.label())
-                .chain(numbers)
-                .chain([seconds, status]),
-        );
+        let (method, seconds) = (r.method.label(), format!("{:.2}", r.wall_seconds));
+        let cells = std::iter::once(method).chain(numbers);
+        s += &aligned(&widths, cells.chain([seconds, status]));
     }
     s + &format!("conclusion: {}\n", conclusion(runs))
 }
@@ -203,30 +194,18 @@ pub fn table(runs: &[QuirkRun], (nx, ny): (usize, usize), samples: usize, t_end:
 pub fn figures(dir: &Path, rows: &[QuirkRow], (nx, ny): (usize, usize)) -> Result<()> {
     let lines = by_key(rows, |r| r.method.clone());
     if lines.is_empty() {
-        return Err(KfvsError::RunFailed(
-            "every method of the Quirk study failed: nothing to draw".into(),
-        ));
+        let why = "every method of the Quirk study failed: nothing to draw";
+        return Err(KfvsError::RunFailed(why.into()));
     }
-    for (file, y_label, what, velocity) in [
-        (
-            "quirk.png",
-            "max |rho - column mean| / column mean (log scale)",
-            "odd-even density departure",
-            false,
-        ),
-        ("quirk-v.png", "max |v| (log scale)", "max |v|", true),
-    ] {
-        draw_lines(
-            &dir.join(file),
-            format!("Quirk's odd-even test, {nx} x {ny}: {what} against t"),
-            ("t", y_label),
-            (false, true),
-            &lines,
-            |r| r.t,
-            |r| Some(if velocity { r.max_abs_v } else { r.max_rel_rho }),
-        )?;
-    }
-    Ok(())
+    let title = |what| format!("Quirk's odd-even test, {nx} x {ny}: {what} against t");
+    let rho = ("t", "max |rho - column mean| / column mean (log scale)");
+    let v = ("t", "max |v| (log scale)");
+    let (departure, speed) = (title("odd-even density departure"), title("max |v|"));
+    let charts: [Chart<QuirkRow>; 2] = [
+        ("quirk.png", departure, rho, |r| (r.t, Some(r.max_rel_rho))),
+        ("quirk-v.png", speed, v, |r| (r.t, Some(r.max_abs_v))),
+    ];
+    draw_charts(dir, (false, true), &lines, &charts)
 }
 
 /// Largest number of samples of a history.
@@ -247,9 +226,8 @@ pub fn quirk_study(
     let across = "at least 2 cells across (the seed is in row ny / 2)";
     require(ny >= 2, "--ny", ny, across)?;
     crate::config::check_memory("--nx/--ny", nx, ny)?;
-    let valid = format!("1 ... {MAX_SAMPLES} samples of the history");
-    let ok = (1..=MAX_SAMPLES).contains(&samples);
-    require(ok, "--samples", samples, valid)?;
+    let unit = " samples of the history";
+    within("--samples", samples, (1, MAX_SAMPLES), unit)?;
     let cfl = cfl.unwrap_or(case.cfl());
     check_cfl(cfl)?;
     let dir = &common.out;
@@ -317,11 +295,8 @@ pub fn odd_even_history(
         };
         let r = run2d(gas, grid, state, &piece)?;
         if let Some(f) = r.failure {
-            return Err(KfvsError::invalid(
-                format!("{} with {}", case.name, params.flux),
-                f,
-                "a run that stays physical",
-            ));
+            let what = format!("{} with {}", case.name, params.flux);
+            return Err(KfvsError::invalid(what, f, "a run that stays physical"));
         }
         state = r.state;
         history.push((t_end, odd_even(gas, &state)));

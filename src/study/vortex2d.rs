@@ -22,8 +22,8 @@
 use std::path::Path;
 
 use super::command::{case2d, check_cfl, check_repeats, require, Common};
-use super::report::{aligned, by_key, draw_lines, rates_text, write_csv};
-use super::{each, ladder_rates, observed_orders, pairs, status, timed};
+use super::report::{aligned, by_key, draw_charts, rates_text, write_csv, Chart, SECONDS};
+use super::{each_on_ladder, ladder_rates, observed_orders, status, timed};
 use super::{LadderPoint, Method, Progress, Rates};
 use crate::error::{KfvsError, Result};
 use crate::output::{prepare_dir, write_text};
@@ -73,14 +73,10 @@ pub fn run(
     progress: Progress<'_>,
 ) -> Result<(Vec<VortexRow>, Rates)> {
     let Initial2d::Vortex(vortex) = case.initial else {
-        return Err(KfvsError::invalid(
-            "case",
-            case.name,
-            "the isentropic vortex",
-        ));
+        let why = "the isentropic vortex";
+        return Err(KfvsError::invalid("case", case.name, why));
     };
-    let what = |(m, n): (&Method, usize)| format!("{} n={n}", m.label());
-    let rows = each(&pairs(methods, ladder), progress, what, |(m, n)| {
+    let rows = each_on_ladder(methods, ladder, progress, |m, n| {
         let t_end = t_end.unwrap_or_else(|| default_t_end(m.order));
         let params = m.apply(RunParams {
             cfl,
@@ -89,22 +85,15 @@ pub fn run(
         });
         let once = || {
             let (gas, grid, state, _) = case.build(n, n)?;
-            Ok((grid, run2d(gas, grid, state, &params)?))
+            run2d(gas, grid, state, &params)
         };
-        let (first, wall_seconds) = timed(
-            once,
-            |r: &Result<_>| Some(r.as_ref().ok()?.1.wall_seconds),
-            |r| match r {
-                Ok((_, r)) if r.failure.is_none() => repeats,
-                _ => 1,
-            },
-        );
-        let (grid, r) = first?;
+        let (r, wall_seconds) = timed(once, |r| r, |_| repeats);
+        let r = r?;
         let l1_rho = r.failure.is_none().then(|| {
             let mut sum = 0.0;
             for j in 0..n {
                 for i in 0..n {
-                    let exact = vortex.state(grid.x(i), grid.y(j), r.t);
+                    let exact = vortex.state(r.grid.x(i), r.grid.y(j), r.t);
                     sum += (r.state.get(i, j).rho - exact.rho).abs();
                 }
             }
@@ -156,74 +145,53 @@ pub fn table(rows: &[VortexRow], rates: &Rates, cfl: f64) -> String {
 /// failed points are left out.
 pub fn figures(dir: &Path, rows: &[VortexRow]) -> Result<()> {
     if rows.iter().all(|r| r.l1_rho.is_none()) {
-        return Err(KfvsError::RunFailed(
-            "every run of the vortex study failed: nothing to draw".into(),
-        ));
+        let why = "every run of the vortex study failed: nothing to draw";
+        return Err(KfvsError::RunFailed(why.into()));
     }
     let lines = by_key(rows, |r| r.method.clone());
-    let seconds = "wall seconds of the time loop (median)";
-    for (file, x_label, time) in [
-        ("vortex.png", "cells per side n", false),
-        ("vortex-time.png", seconds, true),
-    ] {
-        let against = if time { "wall time" } else { "n" };
-        draw_lines(
-            &dir.join(file),
-            format!("isentropic vortex: L1(rho) against {against}"),
-            (x_label, "mean absolute density error"),
-            (true, true),
-            &lines,
-            |r| if time { r.wall_seconds } else { r.n as f64 },
-            |r| r.l1_rho,
-        )?;
-    }
-    Ok(())
-}
-
-/// What `kfvs study vortex` takes besides [`Common`].
-#[derive(Debug, Clone)]
-pub struct VortexArgs {
-    /// Cells per side, at least two sizes.
-    pub ladder: Vec<usize>,
-    /// One end time for every order, or None for [`default_t_end`].
-    pub t_end: Option<f64>,
-    pub cfl: f64,
-    pub repeats: usize,
+    let title = |against| format!("isentropic vortex: L1(rho) against {against}");
+    let y = "mean absolute density error";
+    let (by_n, by_time) = (title("n"), title("wall time"));
+    let (n, time) = (("cells per side n", y), (SECONDS, y));
+    let charts: [Chart<VortexRow>; 2] = [
+        ("vortex.png", by_n, n, |r| (r.n as f64, r.l1_rho)),
+        ("vortex-time.png", by_time, time, |r| {
+            (r.wall_seconds, r.l1_rho)
+        }),
+    ];
+    draw_charts(dir, (true, true), &lines, &charts)
 }
 
 /// `kfvs study vortex`: validate, run every method of `common` on the
-/// ladder, write the files into `common.out` and return the table.
-pub fn vortex_study(common: &Common, args: &VortexArgs, progress: Progress<'_>) -> Result<String> {
-    let case = case2d("vortex")?;
-    let (ladder, dir) = (&args.ladder, &common.out);
+/// `ladder` (cells per side, at least two sizes), each to `t_end` (None: the
+/// order's [`default_t_end`]) at `cfl`, timed `repeats` times, write the files
+/// into `common.out` and return the table.
+pub fn vortex_study(
+    common: &Common,
+    ladder: &[usize],
+    (t_end, cfl, repeats): (Option<f64>, f64, usize),
+    progress: Progress<'_>,
+) -> Result<String> {
+    let (case, dir) = (case2d("vortex")?, &common.out);
     let listed = format!("{ladder:?}");
     let why = "at least two grid sizes for a rate, e.g. 32,64,128";
     require(ladder.len() >= 2, "--ladder", &listed, why)?;
-    if let Some(n) = ladder.iter().find(|&&n| n < 4) {
-        let why = "every n must be at least 4";
-        return Err(KfvsError::invalid("--ladder", n, why));
+    for &n in ladder {
+        require(n >= 4, "--ladder", n, "every n must be at least 4")?;
     }
-    let mut sorted = ladder.clone();
-    sorted.sort_unstable();
-    sorted.dedup();
-    let distinct = sorted.len() == ladder.len();
+    let distinct = (1..ladder.len()).all(|k| !ladder[..k].contains(&ladder[k]));
     require(distinct, "--ladder", &listed, "distinct grid sizes")?;
     for &n in ladder {
         crate::config::check_memory("--ladder", n, n)?;
     }
-    if let Some(t) = args.t_end {
-        require(
-            t.is_finite() && t > 0.0,
-            "--t-end",
-            t,
-            "a finite end time > 0",
-        )?;
+    if let Some(t) = t_end {
+        let ok = t.is_finite() && t > 0.0;
+        require(ok, "--t-end", t, "a finite end time > 0")?;
     }
-    check_cfl(args.cfl)?;
-    check_repeats(args.repeats)?;
+    check_cfl(cfl)?;
+    check_repeats(repeats)?;
     prepare_dir(dir)?;
     let methods = common.methods();
-    let (t_end, cfl, repeats) = (args.t_end, args.cfl, args.repeats);
     let (rows, rates) = run(&case, &methods, ladder, t_end, cfl, repeats, progress)?;
     write_csv(&dir.join("vortex.csv"), &rows)?;
     figures(dir, &rows)?;
