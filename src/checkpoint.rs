@@ -286,10 +286,7 @@ pub fn read_restart(out: &Path, cli: Layer) -> Result<(Scene, Restart)> {
         })?;
     let mut scene = config::read(Some(&out.join("config.toml")), cli, None)?;
     let sources = serde_json::from_value(written.config["sources"].clone()).unwrap_or_default();
-    let (scene_out, scene_sources) = match &mut scene {
-        Scene::Line(c) => (&mut c.out, &mut c.sources),
-        Scene::Plane(s) => (&mut s.out, &mut s.sources),
-    };
+    let (scene_out, scene_sources) = scene.out_and_sources();
     // The folder keeps the name it was written under, unless it moved.
     let same = |a: &Path, b: &Path| {
         a.canonicalize()
@@ -300,11 +297,8 @@ pub fn read_restart(out: &Path, cli: Layer) -> Result<(Scene, Restart)> {
         *scene_out = out.to_path_buf();
     }
     *scene_sources = sources;
-    let config = match &scene {
-        Scene::Line(c) => serde_json::to_value(c),
-        Scene::Plane(s) => serde_json::to_value(s),
-    }
-    .map_err(|e| KfvsError::io("read", &path, e.into()))?;
+    let config =
+        serde_json::to_value(&scene).map_err(|e| KfvsError::io("read", &path, e.into()))?;
     let differs = config
         .as_object()
         .into_iter()

@@ -428,27 +428,10 @@ fn solve(
     restart: Option<Restart>,
 ) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
     let installed = crate::interrupt::install();
-    let (report, out, mut warnings) = match &scene {
-        Scene::Line(cfg) => (
-            driver::execute_from(cfg, restart),
-            &cfg.out,
-            config::warnings(cfg),
-        ),
-        Scene::Plane(scene) => {
-            let cfl = scene.numerics.cfl;
-            let warning = format!(
-                "cfl = {cfl} is above 1, the bound of the unsplit 2D update (see README): expect blow-up"
-            );
-            let mut warnings: Vec<String> = (cfl > 1.0).then_some(warning).into_iter().collect();
-            let numerics = &scene.numerics;
-            if numerics.order.contains(&2) && numerics.flux.iter().any(|f| f.one_stage()) {
-                warnings.push(
-                    "gks at order 2 in 2D converges at first order (rate 1.1 on the isentropic vortex): its one-stage flux does not yet take the derivatives along the face (README, \"The gas-kinetic flux\")"
-                        .to_string(),
-                );
-            }
-            (driver::execute_from(scene, restart), &scene.out, warnings)
-        }
+    let mut warnings = scene.warnings();
+    let (report, out) = match &scene {
+        Scene::Line(cfg) => (driver::execute_from(cfg, restart), &cfg.out),
+        Scene::Plane(scene) => (driver::execute_from(scene, restart), &scene.out),
     };
     if let Err(e) = installed {
         warnings.push(format!(

@@ -428,15 +428,23 @@ impl RunSummary {
     pub fn oscillation_line(&self) -> Option<String> {
         let o = &self.oscillation;
         let above = [
-            (&o.odd_even, "odd-even mode"),
-            (&o.new_extremum, "new extremum"),
+            (
+                &o.odd_even,
+                "odd-even mode",
+                crate::analysis::ODD_EVEN_TOLERANCE,
+            ),
+            (
+                &o.new_extremum,
+                "new extremum",
+                crate::analysis::NEW_EXTREMUM_TOLERANCE,
+            ),
         ];
         let parts: Vec<String> = above
             .iter()
-            .filter_map(|(peak, what)| peak.as_ref().map(|p| (p, what)))
-            .filter(|(p, what)| match **what {
-                "odd-even mode" => p.size > crate::analysis::ODD_EVEN_TOLERANCE,
-                _ => p.size > crate::analysis::NEW_EXTREMUM_TOLERANCE,
+            .filter_map(|(peak, what, tolerance)| {
+                peak.as_ref()
+                    .filter(|p| p.size > *tolerance)
+                    .map(|p| (p, what))
             })
             .map(|(p, what)| {
                 format!(
@@ -566,17 +574,14 @@ pub fn write_figures(
                 style: Style::Line,
             });
         }
+        let style = if markers {
+            Style::LineMarkers
+        } else {
+            Style::Line
+        };
         for ((label, _), y) in profiles.iter().zip(&ys) {
-            series.push(Series {
-                label: label.clone(),
-                x,
-                y,
-                style: if markers {
-                    Style::LineMarkers
-                } else {
-                    Style::Line
-                },
-            });
+            let label = label.clone();
+            series.push(Series { label, x, y, style });
         }
         let fig = Figure {
             title: format!("{title}: {label}"),

@@ -5,9 +5,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::{
-    boxes, check_numerics, Layer, Layers, Numerics, Outputs, DEFAULT_CASE, DEFAULT_CFL, DEFAULT_N,
-};
+use super::{boxes, check_numerics, finite_positive, require, Layer, Layers, Numerics, Origin};
+use super::{Outputs, DEFAULT_CASE, DEFAULT_CFL, DEFAULT_N};
 use crate::boundary::{Boundaries, BoundarySpec, Side};
 use crate::cases::{self, RiemannProblem};
 use crate::error::{KfvsError, Result};
@@ -71,7 +70,8 @@ impl RunConfig {
 }
 
 /// Checks of the 1D keys of one layer.
-pub(super) fn check(layer: &Layer, name: &dyn Fn(&str) -> String) -> Result<()> {
+pub(super) fn check(layer: &Layer, origin: &Origin) -> Result<()> {
+    let name = |key: &str| origin.name(key);
     if let Some(case) = &layer.case {
         if cases::find(case).is_none() {
             return Err(KfvsError::invalid(
@@ -82,29 +82,20 @@ pub(super) fn check(layer: &Layer, name: &dyn Fn(&str) -> String) -> Result<()> 
         }
     }
     for (key, state) in [("left", layer.left), ("right", layer.right)] {
-        if let Some([rho, u, p]) = state {
-            if !(rho.is_finite() && rho > 0.0) {
-                return Err(KfvsError::invalid(
-                    format!("{} density rho", name(key)),
-                    rho,
-                    "density must be finite and > 0 (states are rho,u,p)",
-                ));
-            }
-            if !u.is_finite() {
-                return Err(KfvsError::invalid(
-                    format!("{} velocity u", name(key)),
-                    u,
-                    "velocity must be finite",
-                ));
-            }
-            if !(p.is_finite() && p > 0.0) {
-                return Err(KfvsError::invalid(
-                    format!("{} pressure p", name(key)),
-                    p,
-                    "pressure must be finite and > 0 (states are rho,u,p)",
-                ));
-            }
-        }
+        let Some([rho, u, p]) = state.map(|s| s.map(Some)) else {
+            continue;
+        };
+        let what = |part: &str| format!("{} {part}", name(key));
+        let msg = "density must be finite and > 0 (states are rho,u,p)";
+        require(what("density rho"), rho, finite_positive, msg)?;
+        require(
+            what("velocity u"),
+            u,
+            f64::is_finite,
+            "velocity must be finite",
+        )?;
+        let msg = "pressure must be finite and > 0 (states are rho,u,p)";
+        require(what("pressure p"), p, finite_positive, msg)?;
     }
     if let Some([a, b]) = layer.domain {
         if !(a.is_finite() && b.is_finite() && a < b) {
@@ -115,20 +106,16 @@ pub(super) fn check(layer: &Layer, name: &dyn Fn(&str) -> String) -> Result<()> 
             ));
         }
     }
-    if let Some(n) = layer.n {
-        if n < 2 {
-            return Err(KfvsError::invalid(name("n"), n, "n (cells) must be >= 2"));
-        }
-        if n > MAX_CELLS {
-            return Err(KfvsError::invalid(
-                name("n"),
-                n,
-                format!(
-                    "n = {n} cells would need {:.1} GB for the state and its buffer; at most {MAX_CELLS} cells",
-                    n as f64 * 48.0 / 1e9
-                ),
-            ));
-        }
+    require(name("n"), layer.n, |n| n >= 2, "n (cells) must be >= 2")?;
+    if let Some(n) = layer.n.filter(|&n| n > MAX_CELLS) {
+        return Err(KfvsError::invalid(
+            name("n"),
+            n,
+            format!(
+                "n = {n} cells would need {:.1} GB for the state and its buffer; at most {MAX_CELLS} cells",
+                n as f64 * 48.0 / 1e9
+            ),
+        ));
     }
     if let Some(b) = &layer.boundary {
         Boundaries::of_spec(b, &name("boundary"))?;
@@ -159,11 +146,7 @@ pub(super) fn resolve(
         || merged.right.is_some_and(|r| r != of(base.right))
         || merged.gamma.is_some_and(|g| g != base.gamma);
     let name = (!custom).then(|| case.name.to_string());
-    let out = merged
-        .out
-        .clone()
-        .or_else(|| default_out.map(Path::to_path_buf))
-        .unwrap_or_else(|| Path::new("out").join(name.as_deref().unwrap_or("custom")));
+    let out = merged.out_folder(default_out, name.as_deref().unwrap_or("custom"));
     let cfg = RunConfig {
         kfvs_version: env!("CARGO_PKG_VERSION").to_string(),
         case: name,
@@ -180,10 +163,7 @@ pub(super) fn resolve(
             .clone()
             .unwrap_or_else(|| Boundaries::both(Side::Transmissive).spec()),
         out,
-        particle_regions: match &merged.particle_regions {
-            Some(r) => boxes::<2>("particle_regions", r, "")?,
-            None => Vec::new(),
-        },
+        particle_regions: merged.particle_boxes()?,
         outputs: Outputs::of(merged),
         sources: layers.sources(format!("case {}", case.name)),
     };

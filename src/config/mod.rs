@@ -38,7 +38,7 @@ use crate::two_d::regions::{Region, StateSpec};
 pub mod line;
 pub mod plane;
 
-pub use line::{warnings, RunConfig, MAX_CELLS};
+pub use line::{RunConfig, MAX_CELLS};
 pub use plane::{available_bytes, check_memory, Scene2d, BYTES_PER_CELL_RUN};
 
 /// The defaults of every scene, 1D and 2D alike (the particle default is
@@ -333,6 +333,22 @@ fn regions(text: &str) -> std::result::Result<Vec<Vec<f64>>, String> {
         .collect()
 }
 
+impl Layer {
+    /// The output folder of a merged layer: its `out`, else `default_out`,
+    /// else `out/<name>` (git-ignored).
+    fn out_folder(&self, default_out: Option<&Path>, name: &str) -> PathBuf {
+        let default = || default_out.map_or_else(|| Path::new("out").join(name), Path::to_path_buf);
+        self.out.clone().unwrap_or_else(default)
+    }
+
+    /// The particle regions of a merged layer as `N`-number boxes (none
+    /// without the key; each layer's were checked).
+    fn particle_boxes<const N: usize>(&self) -> Result<Vec<[f64; N]>> {
+        let regions = self.particle_regions.as_deref().unwrap_or_default();
+        boxes::<N>("particle_regions", regions, "")
+    }
+}
+
 /// A scheme preset: only numerical-method keys.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -461,11 +477,32 @@ impl Outputs {
 
 /// A resolved scene of either dimension (read once, so the size
 /// difference of the two does not matter).
-#[derive(Debug, Clone)]
+/// Serialized as the configuration it holds.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
 #[allow(clippy::large_enum_variant)]
 pub enum Scene {
     Line(RunConfig),
     Plane(Scene2d),
+}
+
+impl Scene {
+    /// The output folder and the layers applied.
+    pub fn out_and_sources(&mut self) -> (&mut PathBuf, &mut Vec<String>) {
+        match self {
+            Scene::Line(c) => (&mut c.out, &mut c.sources),
+            Scene::Plane(s) => (&mut s.out, &mut s.sources),
+        }
+    }
+
+    /// Warnings about a valid but risky configuration, for the command line
+    /// to print.
+    pub fn warnings(&self) -> Vec<String> {
+        match self {
+            Scene::Line(c) => line::warnings(c),
+            Scene::Plane(s) => plane::warnings(s),
+        }
+    }
 }
 
 /// Read and check a run: the scene file (none for `kfvs riemann`), the
@@ -668,18 +705,27 @@ impl Layers {
     }
 }
 
-fn finite_positive(what: String, v: f64, msg: &str) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(KfvsError::invalid(what, v, msg))
+/// Refuse `value` of `what`, when a layer gives it, unless `valid` holds
+/// for it (`msg` says what is valid).
+pub(crate) fn require<T: Copy + ToString>(
+    what: String,
+    value: Option<T>,
+    valid: impl Fn(T) -> bool,
+    msg: &str,
+) -> Result<()> {
+    match value {
+        Some(v) if !valid(v) => Err(KfvsError::invalid(what, v, msg)),
+        _ => Ok(()),
     }
+}
+
+pub(crate) fn finite_positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
 }
 
 /// Per-value checks of one layer of a `dim`-dimensional scene; each message
 /// names the flag or the file and line.
 fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
-    let name = |key: &str| origin.name(key);
     let other = if dim == 1 { KEYS_2D } else { KEYS_1D };
     let keys = layer.keys();
     if let Some(&key) = other.iter().find(|k| keys.contains(k)) {
@@ -696,46 +742,20 @@ fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
         };
         return Err(origin.error(key, "given", msg));
     }
-    if let Some(g) = layer.gamma {
-        if !(g.is_finite() && g > 1.0) {
-            return Err(KfvsError::invalid(
-                name("gamma"),
-                g,
-                "gamma must be a finite number > 1 (and <= 3 for the kinetic splittings)",
-            ));
-        }
+    let name = |key: &str| origin.name(key);
+    let msg = "gamma must be a finite number > 1 (and <= 3 for the kinetic splittings)";
+    let above_one = |g: f64| g.is_finite() && g > 1.0;
+    require(name("gamma"), layer.gamma, above_one, msg)?;
+    for (key, value) in [("t_end", layer.t_end), ("cfl", layer.cfl)] {
+        let msg = format!("{key} must be finite and > 0");
+        require(name(key), value, finite_positive, &msg)?;
     }
-    if let Some(t) = layer.t_end {
-        finite_positive(name("t_end"), t, "t_end must be finite and > 0")?;
-    }
-    if let Some(c) = layer.cfl {
-        finite_positive(name("cfl"), c, "cfl must be finite and > 0")?;
-    }
-    if let Some(t) = layer.threads {
-        if !(1..=1024).contains(&t) {
-            return Err(KfvsError::invalid(
-                name("threads"),
-                t,
-                "threads must be 1 ... 1024",
-            ));
-        }
-    }
-    if layer.max_steps == Some(0) {
-        return Err(KfvsError::invalid(
-            name("max_steps"),
-            0,
-            "max_steps must be at least 1",
-        ));
-    }
-    if let Some(ppc) = layer.ppc {
-        if ppc < 1 {
-            return Err(KfvsError::invalid(
-                name("ppc"),
-                ppc,
-                "ppc (particles per cell) must be >= 1",
-            ));
-        }
-    }
+    let msg = "threads must be 1 ... 1024";
+    require(name("threads"), layer.threads, |t| t <= 1024 && t > 0, msg)?;
+    let msg = "max_steps must be at least 1";
+    require(name("max_steps"), layer.max_steps, |s| s > 0, msg)?;
+    let msg = "ppc (particles per cell) must be >= 1";
+    require(name("ppc"), layer.ppc, |p| p > 0, msg)?;
     if let Some(list) = &layer.flux {
         list.parse()
             .map_err(|msg| KfvsError::invalid(name("flux"), list.text(), msg))?;
@@ -744,12 +764,11 @@ fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
         list.parse()
             .map_err(|msg| KfvsError::invalid(name("order"), list.text(), msg))?;
     }
-    if let Some(e) = layer.every {
-        finite_positive(name("every"), e, "a snapshot interval, finite and > 0")?;
-    }
+    let msg = "a snapshot interval, finite and > 0";
+    require(name("every"), layer.every, finite_positive, msg)?;
     match dim {
-        1 => line::check(layer, &name),
-        _ => plane::check(layer, &name),
+        1 => line::check(layer, origin),
+        _ => plane::check(layer, origin),
     }
 }
 

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::{boxes, check_numerics, Layer, Layers, Numerics, Outputs, DEFAULT_CFL};
+use super::{
+    boxes, check_numerics, require, Layer, Layers, Numerics, Origin, Outputs, DEFAULT_CFL,
+};
 use crate::boundary::{BoundarySpec, Side};
 use crate::error::{KfvsError, Result};
 use crate::gas::Gas;
@@ -90,7 +92,8 @@ impl Scene2d {
 }
 
 /// Checks of the 2D keys of one layer.
-pub(super) fn check(layer: &Layer, name: &dyn Fn(&str) -> String) -> Result<()> {
+pub(super) fn check(layer: &Layer, origin: &Origin) -> Result<()> {
+    let name = |key: &str| origin.name(key);
     if let Some(c) = &layer.case {
         if cases::case2d(c).is_none() {
             return Err(KfvsError::invalid(
@@ -118,9 +121,7 @@ pub(super) fn check(layer: &Layer, name: &dyn Fn(&str) -> String) -> Result<()> 
         r.validate(&format!("{}[{}]", name("region"), k + 1))?;
     }
     for (key, n) in [("nx", layer.nx), ("ny", layer.ny)] {
-        if n == Some(0) {
-            return Err(KfvsError::invalid(name(key), 0, "at least 1 cell"));
-        }
+        require(name(key), n, |n| n > 0, "at least 1 cell")?;
     }
     if let Some(b) = &layer.boundary {
         Boundaries2d::of_spec(b, &name("boundary"))?;
@@ -184,15 +185,8 @@ pub(super) fn resolve(
         t_end: merged.t_end.or(case.map(|c| c.t_end)).expect("checked"),
         numerics: Numerics::of(merged, case.and_then(|c| c.cfl).unwrap_or(DEFAULT_CFL)),
         boundary: BoundarySpec::Name(String::new()),
-        out: merged
-            .out
-            .clone()
-            .or_else(|| default_out.map(Path::to_path_buf))
-            .unwrap_or_else(|| Path::new("out").join(case_name)),
-        particle_regions: match &merged.particle_regions {
-            Some(r) => boxes::<4>("particle_regions", r, "")?,
-            None => Vec::new(),
-        },
+        out: merged.out_folder(default_out, case_name),
+        particle_regions: merged.particle_boxes()?,
         images: merged
             .images
             .clone()
@@ -269,6 +263,26 @@ pub(super) fn resolve(
         ));
     }
     Ok(s)
+}
+
+/// Warnings about a valid but risky 2D configuration, for the command line
+/// to print.
+pub fn warnings(scene: &Scene2d) -> Vec<String> {
+    let numerics = &scene.numerics;
+    let mut warnings = Vec::new();
+    if numerics.cfl > 1.0 {
+        warnings.push(format!(
+            "cfl = {} is above 1, the bound of the unsplit 2D update (see README): expect blow-up",
+            numerics.cfl
+        ));
+    }
+    if numerics.order.contains(&2) && numerics.flux.iter().any(|f| f.one_stage()) {
+        warnings.push(
+            "gks at order 2 in 2D converges at first order (rate 1.1 on the isentropic vortex): its one-stage flux does not yet take the derivatives along the face (README, \"The gas-kinetic flux\")"
+                .to_string(),
+        );
+    }
+    warnings
 }
 
 /// Bytes a cell needs at most during a run: the state and its double buffer
