@@ -550,30 +550,18 @@ fn run_study(
 
 /// A progress bar on a terminal; on a pipe or log, a line at every tenth.
 fn progress_reporter() -> impl Fn(usize, usize, &str) + Sync {
-    use std::io::IsTerminal;
-    let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let terminal = std::io::stderr().is_terminal();
-    let last_tenth = std::sync::atomic::AtomicUsize::new(usize::MAX);
+    let progress =
+        driver::Progress::new("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}", usize::MAX);
     let start = std::time::Instant::now();
     move |done: usize, total: usize, what: &str| {
-        if terminal {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-            bar.set_message(what.to_string());
-            if done == total {
-                bar.finish_and_clear();
-            }
-        } else if let Some(tenth) = (done * 10).checked_div(total) {
-            if last_tenth.swap(tenth, std::sync::atomic::Ordering::Relaxed) != tenth {
-                eprintln!(
-                    "[{:>6.1} s] {done}/{total} {what}",
-                    start.elapsed().as_secs_f64()
-                );
-            }
+        let Some(tenth) = (done * 10).checked_div(total) else {
+            return;
+        };
+        let seconds = start.elapsed().as_secs_f64();
+        let line = || format!("[{seconds:>6.1} s] {done}/{total} {what}");
+        progress.show((done as u64, total as u64), tenth, what, line);
+        if done == total {
+            progress.finish();
         }
     }
 }

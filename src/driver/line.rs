@@ -23,7 +23,7 @@ use crate::particles::{self, CellKinds, Mode};
 use crate::riemann::ExactRiemann;
 use crate::scheme::{Order, FV_CFL_LIMIT};
 use crate::solver::run_observed;
-use crate::time_loop::RunParams;
+use crate::time_loop::{Hooks, RunParams};
 use crate::two_d::Primitive2d;
 
 /// The name of a method in file names, tables and CSV: the flux at first
@@ -148,39 +148,14 @@ impl Driven for RunConfig {
         };
         let start = State::from_primitive(gas, initial);
         let start_totals = start.totals(grid.dx);
-        let method = method_label(flux, order);
         let shape = [grid.n];
         let check = |o: &mut Oscillation, steps, t, s: &State| {
             let fields = line_fields(&primitives_with_vacuum(s, gas));
             o.check(steps, t, &fields, &shape);
         };
-        let watch = |method| Watch {
-            method,
-            t_end: self.t_end,
-            cells: grid.n,
-            out: &self.out,
-            outputs: self.outputs,
-        };
         let write = |dir: &Path, stem: &str, t, s: &State| {
             l.write_state(dir, stem, t, &primitives_with_vacuum(s, gas))
         };
-        let mut variants = Vec::new();
-        if !runs.kept(&method) {
-            let (resume, mut oscillation) = runs.resume(&method, &start)?;
-            let checked = |steps, t, s: &State| check(&mut oscillation, steps, t, s);
-            let (result, snapshots) =
-                watch(method.clone()).run(resume, checked, write, |hooks| {
-                    run_observed(gas, grid, initial, &params, hooks)
-                })?;
-            let cells = result.primitives();
-            l.write_state(&self.out, &method, result.t, &cells)?;
-            let legend = match order {
-                Order::First => flux.to_string(),
-                Order::Second => format!("{flux} (2nd order, {})", n.limiter),
-            };
-            let run = (method, legend, result, cells, None, companion_cfl);
-            variants.push((run, oscillation, snapshots));
-        }
         // The particle form is the first-order kinetic scheme's twin: particle
         // cells only when the scene asks for them.
         let twin = self.has_particles() && flux.is_kinetic() && order == Order::First;
@@ -192,25 +167,44 @@ impl Driven for RunConfig {
             Mode::Particles => "particles",
             Mode::Fv => "hybrid",
         };
-        let method = format!("{flux}-{label}");
-        let stopped = variants.iter().any(|(v, ..)| v.2.interrupted.is_some());
-        if twin && kinds.count() > 0 && !stopped && !runs.kept(&method) {
-            let (resume, mut oscillation) = runs.resume(&method, &start)?;
-            let checked = |steps, t, s: &State| check(&mut oscillation, steps, t, s);
-            let (p, snapshots) = watch(method.clone()).run(resume, checked, write, |hooks| {
-                let (pp, params) = (&n.particles, &particle_params);
-                particles::run_particles_observed(gas, grid, initial, params, pp, &kinds, hooks)
-            })?;
-            let cells = p.primitives();
-            l.write_state(&self.out, &method, p.result.t, &cells)?;
-            let legend = format!("{flux} ({label})");
-            let run = (method, legend, p.result, cells, Some(p.stats), None);
-            variants.push((run, oscillation, snapshots));
+        let legend = match order {
+            Order::First => flux.to_string(),
+            Order::Second => format!("{flux} (2nd order, {})", n.limiter),
+        };
+        // The finite-volume run, then its particle twin: (method, legend,
+        // particle cells, cfl when it is not the scene's).
+        let mut variants = vec![(method_label(flux, order), legend, None, companion_cfl)];
+        if twin && kinds.count() > 0 {
+            let twin = (format!("{flux}-{label}"), format!("{flux} ({label})"));
+            variants.push((twin.0, twin.1, Some(&kinds), None));
         }
         let exact_ranges = l
             .exact_is_reference
             .then(|| ranges(&line_fields(&l.exact_cells)));
-        for ((method, label, result, cells, particle_stats, cfl), watched, snapshots) in variants {
+        let mut drawn = Vec::new();
+        for (method, legend, kinds, cfl) in variants {
+            if runs.kept(&method) {
+                continue;
+            }
+            let (resume, mut watched) = runs.resume(&method, &start)?;
+            let checked = |steps, t, s: &State| check(&mut watched, steps, t, s);
+            let run = |hooks: Hooks<'_, State>| match kinds {
+                None => run_observed(gas, grid, initial, &params, hooks).map(|r| (r, None)),
+                Some(kinds) => {
+                    let (pp, params) = (&n.particles, &particle_params);
+                    let p = particles::run_particles_observed(
+                        gas, grid, initial, params, pp, kinds, hooks,
+                    )?;
+                    Ok((p.result, Some(p.stats)))
+                }
+            };
+            let watch = Watch::new(method.clone(), self.t_end, grid.n, &self.out, self.outputs);
+            let ((result, particle_stats), snapshots) = watch.run(resume, checked, write, run)?;
+            let cells = match particle_stats {
+                None => result.primitives(),
+                Some(_) => primitives_with_vacuum(&result.state, gas),
+            };
+            l.write_state(&self.out, &method, result.t, &cells)?;
             // The indicators of the last state; a stopped run's checkpoint
             // keeps them as they were before it.
             let mut oscillation = watched.clone();
@@ -245,15 +239,18 @@ impl Driven for RunConfig {
             summary.cfl = cfl;
             summary.snapshots = snapshots;
             runs.record(summary, &result, watched);
-            let label = match result.failure {
-                None => label,
-                Some(_) => format!("{label} (failed at t = {:.4})", result.t),
+            let legend = match result.failure {
+                None => legend,
+                Some(_) => format!("{legend} (failed at t = {:.4})", result.t),
             };
-            // A stopped run is drawn when it has finished (after a restart).
-            if result.interrupted.is_none() {
-                l.drawn.push((label, cells));
+            // A stopped run is drawn when it has finished (after a restart);
+            // the runs after it wait for the restart too.
+            if result.interrupted.is_some() {
+                break;
             }
+            drawn.push((legend, cells));
         }
+        l.drawn.extend(drawn);
         Ok(())
     }
 

@@ -22,6 +22,7 @@ pub mod plane;
 
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde::Serialize;
 
@@ -233,7 +234,17 @@ struct Watch<'a> {
     outputs: Outputs,
 }
 
-impl Watch<'_> {
+impl<'a> Watch<'a> {
+    fn new(method: String, t_end: f64, cells: usize, out: &'a Path, outputs: Outputs) -> Self {
+        Watch {
+            method,
+            t_end,
+            cells,
+            out,
+            outputs,
+        }
+    }
+
     /// `run` given the hooks that continue `resume`, show the progress line
     /// (cleared after), hand the states to `check` and write each snapshot
     /// with `write(folder, stem, t, state)`. Returns what `run` does and the
@@ -260,9 +271,26 @@ impl Watch<'_> {
         let mut vti_files: Vec<(f64, String)> = times
             .map(|(k, t)| (t, format!("{}.vti", stem(k))))
             .collect();
-        let mut progress = Progress::new(&self.method, self.t_end, self.cells);
+        // A line at every tenth of t_end, from the first.
+        let progress = Progress::new("{elapsed_precise} [{bar:30}] {msg}", 0);
         let mut on_event = |e: Event<'_, S>| -> Result<()> {
-            progress.observe(&e);
+            if let Event::Progress {
+                steps,
+                t,
+                wall_seconds,
+            } = e
+            {
+                let rate = self.cells as f64 * steps as f64 / wall_seconds.max(1e-9);
+                let msg = format!(
+                    "{}: step {steps} t = {t:.4e} / {:.4e}, {rate:.3e} cells/s",
+                    self.method, self.t_end
+                );
+                let fraction = (t / self.t_end).clamp(0.0, 1.0);
+                let tenth = (fraction * 10.0 + 1e-9).floor() as usize;
+                progress.show(((fraction * 1000.0) as u64, 1000), tenth, &msg, || {
+                    msg.clone()
+                });
+            }
             if let Event::Check { steps, t, state } = e {
                 check(steps, t, state);
             }
@@ -286,67 +314,51 @@ impl Watch<'_> {
     }
 }
 
-/// A method's progress line on stderr: a bar on a terminal, else a line at
-/// every tenth of `t_end`.
-struct Progress {
+/// A progress display on stderr: a bar drawn with a template on a terminal,
+/// else a line at each new tenth of the way (the runs of a scene, the studies).
+pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
-    next_tenth: usize,
-    method: String,
-    t_end: f64,
-    cells: f64,
+    /// The tenth whose line was printed last.
+    last_tenth: AtomicUsize,
 }
 
 impl Progress {
-    fn new(method: &str, t_end: f64, cells: usize) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = indicatif::ProgressBar::new(1000);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            bar
-        });
-        Self {
-            bar,
-            next_tenth: 1,
-            method: method.to_string(),
-            t_end,
-            cells: cells as f64,
+    /// A display drawn with `template`, whose lines start after tenth
+    /// `shown` (`usize::MAX`: at the first tenth, 0).
+    pub fn new(template: &str, shown: usize) -> Self {
+        let style = indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        let terminal = std::io::stderr().is_terminal();
+        Progress {
+            bar: terminal.then(|| indicatif::ProgressBar::new(0).with_style(style)),
+            last_tenth: AtomicUsize::new(shown),
         }
     }
 
-    /// Show a progress event; snapshots are [`Watch`]'s.
-    fn observe<S>(&mut self, event: &Event<'_, S>) {
-        let &Event::Progress {
-            steps,
-            t,
-            wall_seconds,
-        } = event
-        else {
-            return;
-        };
-        let rate = self.cells * steps as f64 / wall_seconds.max(1e-9);
-        let msg = format!(
-            "{}: step {steps} t = {t:.4e} / {:.4e}, {rate:.3e} cells/s",
-            self.method, self.t_end
-        );
-        let fraction = (t / self.t_end).clamp(0.0, 1.0);
+    /// Show `done` of `total` with `msg` on the bar; off a terminal, print
+    /// `line()` when `tenth` is a new one.
+    pub fn show(
+        &self,
+        (done, total): (u64, u64),
+        tenth: usize,
+        msg: &str,
+        line: impl Fn() -> String,
+    ) {
         match &self.bar {
             Some(bar) => {
-                bar.set_position((fraction * 1000.0) as u64);
-                bar.set_message(msg);
+                bar.set_length(total);
+                bar.set_position(done);
+                bar.set_message(msg.to_string());
             }
-            None => {
-                let tenth = (fraction * 10.0 + 1e-9).floor() as usize;
-                if tenth >= self.next_tenth {
-                    eprintln!("{msg}");
-                    self.next_tenth = tenth + 1;
-                }
+            None if self.last_tenth.swap(tenth, Ordering::Relaxed) != tenth => {
+                eprintln!("{}", line())
             }
+            None => {}
         }
     }
 
-    fn finish(&self) {
+    /// Clear the bar.
+    pub fn finish(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }

@@ -85,13 +85,8 @@ impl Driven for Scene2d {
         let shape = [grid.nx, grid.ny];
         let fields =
             |state: &State2d| [Field::Rho, Field::P].map(|f| (f.name(), f.values(gas, state)));
-        let watch = Watch {
-            method: method.clone(),
-            t_end: self.t_end,
-            cells: grid.nx * grid.ny,
-            out: &self.out,
-            outputs: self.outputs,
-        };
+        let cells = grid.nx * grid.ny;
+        let watch = Watch::new(method.clone(), self.t_end, cells, &self.out, self.outputs);
         let check = |steps, t, state: &State2d| oscillation.check(steps, t, &fields(state), &shape);
         let write = |dir: &Path, stem: &str, t, state: &State2d| {
             write_state(self, dir, stem, gas, &grid, state, t)
@@ -99,7 +94,7 @@ impl Driven for Scene2d {
         let start = Instant::now();
         let kinds = match n.mode {
             Mode::Fv => CellKinds::from_rectangles(&grid, &self.particle_regions),
-            Mode::Particles => CellKinds::all(grid.nx * grid.ny, true),
+            Mode::Particles => CellKinds::all(cells, true),
         };
         // Without a particle cell the run is the finite-volume solver itself.
         let ((result, particle_stats), snapshots) = watch.run(resume, check, write, |hooks| {
@@ -128,15 +123,7 @@ impl Driven for Scene2d {
             momentum: vec![totals.mom_x - totals0.mom_x, totals.mom_y - totals0.mom_y],
             energy: totals.e_total - totals0.e_total,
         };
-        let mut summary = RunSummary::of(
-            method,
-            n.limiter,
-            &result,
-            grid.nx * grid.ny,
-            wall,
-            min,
-            change,
-        );
+        let mut summary = RunSummary::of(method, n.limiter, &result, cells, wall, min, change);
         // The indicators of the last state; a stopped run's checkpoint keeps
         // them as they were before it.
         let watched = oscillation.clone();
