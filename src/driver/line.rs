@@ -183,10 +183,9 @@ impl Driven for RunConfig {
             .then(|| ranges(&line_fields(&l.exact_cells)));
         let mut drawn = Vec::new();
         for (method, legend, kinds, cfl) in variants {
-            if runs.kept(&method) {
+            let Some((resume, mut watched)) = runs.start(&method, &start)? else {
                 continue;
-            }
-            let (resume, mut watched) = runs.resume(&method, &start)?;
+            };
             let checked = |steps, t, s: &State| check(&mut watched, steps, t, s);
             let run = |hooks: Hooks<'_, State>| match kinds {
                 None => run_observed(gas, grid, initial, &params, hooks).map(|r| (r, None)),

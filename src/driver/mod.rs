@@ -115,32 +115,29 @@ pub struct Runs {
 }
 
 impl Runs {
-    /// Whether `method` is a run that had finished before the interruption
-    /// a restart continues: its record is kept as it was, and its files.
-    pub fn kept(&mut self, method: &str) -> bool {
-        let Some(k) = self.finished.iter().position(|r| r.method == method) else {
-            return false;
-        };
-        self.records.push(self.finished.remove(k));
-        true
-    }
-
-    /// The checkpoint's state (shaped as `like`) and position when `method`
-    /// is the run a restart continues, and the oscillation indicators to
-    /// watch it with (those of the checkpoint, or new ones).
-    pub fn resume<S: Cells>(
+    /// How `method` starts: `None` when it is a run that had finished
+    /// before the interruption a restart continues (its record is kept as it
+    /// was, and its files); else the checkpoint's state (shaped as `like`)
+    /// and position when it is the run a restart continues, and the
+    /// oscillation indicators to watch it with (those of the checkpoint, or
+    /// new ones).
+    pub fn start<S: Cells>(
         &mut self,
         method: &str,
         like: &S,
-    ) -> Result<(Option<Resume<S>>, Oscillation)> {
+    ) -> Result<Option<(Option<Resume<S>>, Oscillation)>> {
+        if let Some(k) = self.finished.iter().position(|r| r.method == method) {
+            self.records.push(self.finished.remove(k));
+            return Ok(None);
+        }
         let Some(c) = self.resume.take_if(|c| c.method == method) else {
-            return Ok((None, Oscillation::default()));
+            return Ok(Some((None, Oscillation::default())));
         };
         let state = like.with_values(&c.state).ok_or_else(|| {
             let valid = format!("the {} of the grid", like.values().len());
             KfvsError::invalid("checkpoint's state values", c.state.len(), valid)
         })?;
-        Ok((Some(Resume { state, at: c.at }), c.oscillation))
+        Ok(Some((Some(Resume { state, at: c.at }), c.oscillation)))
     }
 
     /// Record a run as `summary`; a stopped one leaves its checkpoint, with

@@ -76,11 +76,10 @@ impl Driven for Scene2d {
             Mode::Fv if !self.particle_regions.is_empty() => format!("{flux}-hybrid"),
             Mode::Fv => method_label(flux, order),
         };
-        if runs.kept(&method) {
+        let Some((resume, mut oscillation)) = runs.start(&method, &initial)? else {
             return Ok(());
-        }
+        };
         let totals0 = initial.totals(grid.dx, grid.dy);
-        let (resume, mut oscillation) = runs.resume(&method, &initial)?;
         let params = n.params(flux, order, self.t_end, self.boundaries);
         let shape = [grid.nx, grid.ny];
         let fields =

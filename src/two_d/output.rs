@@ -123,7 +123,7 @@ impl Cut {
 }
 
 /// The cells of a cut, in order along it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct LineCut {
     /// `(i, j)` of each cell.
     pub cells: Vec<(usize, usize)>,
@@ -162,12 +162,7 @@ pub fn line_cut(grid: &Grid2d, cut: Cut) -> Result<LineCut> {
             ))
         }
     };
-    let mut out = LineCut {
-        cells: Vec::new(),
-        s: Vec::new(),
-        x: Vec::new(),
-        y: Vec::new(),
-    };
+    let mut out = LineCut::default();
     let mut push = |i: usize, j: usize, s: f64| {
         out.cells.push((i, j));
         out.s.push(s);
