@@ -436,27 +436,10 @@ fn solve(
     restart: Option<Restart>,
 ) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
     let installed = crate::interrupt::install();
-    let (report, out, mut warnings) = match &scene {
-        Scene::Line(cfg) => (
-            driver::execute_from(cfg, restart),
-            &cfg.out,
-            config::warnings(cfg),
-        ),
-        Scene::Plane(scene) => {
-            let cfl = scene.numerics.cfl;
-            let warning = format!(
-                "cfl = {cfl} is above 1, the bound of the unsplit 2D update (see README): expect blow-up"
-            );
-            let mut warnings: Vec<String> = (cfl > 1.0).then_some(warning).into_iter().collect();
-            let numerics = &scene.numerics;
-            if numerics.order.contains(&2) && numerics.flux.iter().any(|f| f.one_stage()) {
-                warnings.push(
-                    "gks at order 2 in 2D converges at first order (rate 1.1 on the isentropic vortex): its one-stage flux does not yet take the derivatives along the face (README, \"The gas-kinetic flux\")"
-                        .to_string(),
-                );
-            }
-            (driver::execute_from(scene, restart), &scene.out, warnings)
-        }
+    let mut warnings = scene.warnings();
+    let (report, out) = match &scene {
+        Scene::Line(cfg) => (driver::execute_from(cfg, restart), &cfg.out),
+        Scene::Plane(scene) => (driver::execute_from(scene, restart), &scene.out),
     };
     if let Err(e) = installed {
         warnings.push(format!(
@@ -565,30 +548,18 @@ fn run_study(
 
 /// A progress bar on a terminal; on a pipe or log, a line at every tenth.
 fn progress_reporter() -> impl Fn(usize, usize, &str) + Sync {
-    use std::io::IsTerminal;
-    let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let terminal = std::io::stderr().is_terminal();
-    let last_tenth = std::sync::atomic::AtomicUsize::new(usize::MAX);
+    let progress =
+        driver::Progress::new("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}", usize::MAX);
     let start = std::time::Instant::now();
     move |done: usize, total: usize, what: &str| {
-        if terminal {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-            bar.set_message(what.to_string());
-            if done == total {
-                bar.finish_and_clear();
-            }
-        } else if let Some(tenth) = (done * 10).checked_div(total) {
-            if last_tenth.swap(tenth, std::sync::atomic::Ordering::Relaxed) != tenth {
-                eprintln!(
-                    "[{:>6.1} s] {done}/{total} {what}",
-                    start.elapsed().as_secs_f64()
-                );
-            }
+        let Some(tenth) = (done * 10).checked_div(total) else {
+            return;
+        };
+        let seconds = start.elapsed().as_secs_f64();
+        let line = || format!("[{seconds:>6.1} s] {done}/{total} {what}");
+        progress.show((done as u64, total as u64), tenth, what, line);
+        if done == total {
+            progress.finish();
         }
     }
 }
