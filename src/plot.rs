@@ -25,8 +25,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use ab_glyph::{Font as _, FontRef};
-use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged};
-use plotters::coord::{CoordTranslate, Shift};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
@@ -95,16 +94,6 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
-
-#[derive(Clone, Copy, PartialEq)]
-enum Shape {
-    Circle,
-    Triangle,
-    Cross,
-    Square,
-}
-
-const SHAPES: [Shape; 4] = [Shape::Circle, Shape::Triangle, Shape::Cross, Shape::Square];
 
 /// Draw the figure as a PNG of width x height pixels (default use: 1000 x 700).
 ///
@@ -374,9 +363,8 @@ fn power_label(v: f64) -> String {
     }
 }
 
-/// A linear or logarithmic axis with precomputed ticks; it replaces
-/// plotters' own coordinates so that tick choice and labels are ours.
-#[derive(Clone)]
+/// A linear or logarithmic axis with precomputed ticks, ours rather than
+/// plotters' coordinates so that tick choice and labels are ours.
 struct Axis {
     log: bool,
     lo: f64,
@@ -418,26 +406,11 @@ impl Axis {
             frac(v, self.lo, self.hi)
         }
     }
-}
 
-impl Ranged for Axis {
-    type FormatOption = NoDefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        let p = f64::from(limit.0) + self.frac(*value) * f64::from(limit.1 - limit.0);
-        p.round() as i32 // saturating; NaN gives 0
-    }
-
-    /// All ticks, sorted.
-    fn key_points<Hint: KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
-        let mut ticks: Vec<f64> = self.ticks().map(|t| t.0).collect();
-        ticks.sort_by(f64::total_cmp);
-        ticks
-    }
-
-    fn range(&self) -> Range<f64> {
-        self.lo..self.hi
+    /// The pixel of `v` when `lo` is at pixel `from` and `hi` at `to`, as
+    /// plotters' `Ranged::map` rounds it (saturating; NaN gives 0).
+    fn pixel(&self, v: f64, from: i32, to: i32) -> i32 {
+        (f64::from(from) + self.frac(v) * f64::from(to - from)).round() as i32
     }
 }
 
@@ -688,31 +661,22 @@ pub(crate) fn draw_ticks(
 // ---------------------------------------------------------------------------
 // Legend.
 
-/// What a legend entry shows for one series.
-#[derive(Clone, Copy)]
-struct Glyph {
-    has_line: bool,
-    has_markers: bool,
-    line_style: ShapeStyle,
+/// Draws marker `shape` (circle, triangle, cross, square for 0 to 3, in
+/// turn) of radius `r` in `color` centred at pixel `c`; a cross is stroked
+/// `w` wide.
+fn draw_marker(
+    root: &Area,
     color: RGBColor,
-    shape: Shape,
-    r: i32,
-    marker_w: u32,
-}
-
-/// Draws a marker of `shape` centred at pixel `c`.
-fn draw_marker(root: &Area, g: &Glyph, c: (i32, i32)) -> DrawResult {
-    let fill = g.color.filled();
-    let r = g.r;
-    match g.shape {
-        Shape::Circle => root.draw(&Circle::new(c, r as u32, fill)),
-        Shape::Triangle => root.draw(&TriangleMarker::new(c, r as u32 + 1, fill)),
-        Shape::Cross => root.draw(&Cross::new(
-            c,
-            r as u32 + 1,
-            g.color.stroke_width(g.marker_w),
-        )),
-        Shape::Square => root.draw(&Rectangle::new(
+    shape: usize,
+    (r, w): (i32, u32),
+    c: (i32, i32),
+) -> DrawResult {
+    let fill = color.filled();
+    match shape % 4 {
+        0 => root.draw(&Circle::new(c, r as u32, fill)),
+        1 => root.draw(&TriangleMarker::new(c, r as u32 + 1, fill)),
+        2 => root.draw(&Cross::new(c, r as u32 + 1, color.stroke_width(w))),
+        _ => root.draw(&Rectangle::new(
             [(c.0 - r, c.1 - r), (c.0 + r, c.1 + r)],
             fill,
         )),
@@ -824,11 +788,9 @@ fn render(
         // Too little room for a plot: leave the image blank.
         return Ok(());
     }
-    let (pw, ph) = ((right - left) as u32, (bottom - top) as u32);
-    let plot_area = root.clone().shrink((left, top), (pw, ph));
-    let mut chart = ChartBuilder::on(&plot_area).build_cartesian_2d(xa.clone(), ya.clone())?;
-    let coord = chart.as_coord_spec().clone();
-    let to_px = |x: f64, y: f64| coord.translate(&(x, y));
+    // Pixels as plotters' chart on the plot area maps them: x from `left`
+    // to `right - 1`, y from `bottom - 1` up to `top`.
+    let to_px = |x: f64, y: f64| (xa.pixel(x, left, right - 1), ya.pixel(y, bottom - 1, top));
     let (x_lo, x_hi, y_lo, y_hi) = (xa.lo, xa.hi, ya.lo, ya.hi);
     let (frame_l, frame_b) = to_px(x_lo, y_lo);
     let (frame_r, frame_t) = to_px(x_hi, y_hi);
@@ -838,57 +800,43 @@ fn render(
     let major_style = RGBColor(210, 210, 210).stroke_width(1);
     for (axis, vertical) in [(&xa, true), (&ya, false)] {
         for (major, style) in [(false, minor_style), (true, major_style)] {
-            let lines = axis
-                .ticks()
-                .filter(|t| t.1.is_some() == major)
-                .map(|(t, _)| {
-                    let ends = if vertical {
-                        vec![(t, y_lo), (t, y_hi)]
-                    } else {
-                        vec![(x_lo, t), (x_hi, t)]
-                    };
-                    PathElement::new(ends, style)
-                });
-            chart.draw_series(lines)?;
+            for (t, _) in axis.ticks().filter(|t| t.1.is_some() == major) {
+                let ends = if vertical {
+                    vec![to_px(t, y_lo), to_px(t, y_hi)]
+                } else {
+                    vec![to_px(x_lo, t), to_px(x_hi, t)]
+                };
+                root.draw(&PathElement::new(ends, style))?;
+            }
         }
     }
 
-    // Data.
+    // Data; each legend entry: label, colour, line and marker shape.
     let mut legend = Vec::new();
     let mut n_marked = 0usize;
-    let r = px(3.0);
+    let mark = (px(3.0), px(2.0) as u32);
     for (i, s) in fig.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let line_w = if i == 0 { px(3.0) } else { px(2.0) } as u32;
-        let line_style = color.stroke_width(line_w);
-        let has_line = matches!(s.style, Style::Line | Style::LineMarkers);
-        let has_markers = matches!(s.style, Style::Markers | Style::LineMarkers);
-        let shape = SHAPES[n_marked % SHAPES.len()];
-        if has_markers {
+        let line = (s.style != Style::Markers).then(|| color.stroke_width(line_w));
+        let marker = (s.style != Style::Line).then(|| {
             n_marked += 1;
-        }
-        let glyph = Glyph {
-            has_line,
-            has_markers,
-            line_style,
-            color,
-            shape,
-            r,
-            marker_w: px(2.0) as u32,
-        };
+            n_marked - 1
+        });
         let segments = segments(s, fig.log_x, fig.log_y);
-        if has_line {
+        if let Some(style) = line {
             for seg in &segments {
-                chart.draw_series(LineSeries::new(seg.iter().copied(), line_style))?;
+                let points: Vec<_> = seg.iter().map(|&(x, y)| to_px(x, y)).collect();
+                root.draw(&PathElement::new(points, style))?;
             }
         }
-        if has_markers {
+        if let Some(shape) = marker {
             for &(x, y) in segments.iter().flatten() {
-                draw_marker(root, &glyph, to_px(x, y))?;
+                draw_marker(root, color, shape, mark, to_px(x, y))?;
             }
         }
         if !s.label.is_empty() {
-            legend.push((s.label.as_str(), glyph));
+            legend.push((s.label.as_str(), color, line, marker));
         }
     }
 
@@ -941,17 +889,14 @@ fn render(
             box_corners,
             RGBColor(160, 160, 160).stroke_width(1),
         ))?;
-        for (k, (text, g)) in legend.iter().enumerate() {
+        for (k, &(text, color, line, marker)) in legend.iter().enumerate() {
             let y = by + pad + row_h * k as i32 + legend_size.round() as i32 / 2 + 1;
             let x = bx + pad;
-            if g.has_line {
-                root.draw(&PathElement::new(
-                    vec![(x, y), (x + sample_w, y)],
-                    g.line_style,
-                ))?;
+            if let Some(style) = line {
+                root.draw(&PathElement::new(vec![(x, y), (x + sample_w, y)], style))?;
             }
-            if g.has_markers {
-                draw_marker(root, g, (x + sample_w / 2, y))?;
+            if let Some(shape) = marker {
+                draw_marker(root, color, shape, mark, (x + sample_w / 2, y))?;
             }
             let l = Label::new(text, legend_size, Align::Start, Align::Middle);
             l.draw(root, m, (x + sample_w + gap, y))?;
