@@ -207,31 +207,27 @@ fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Ra
             .map(|(x, y)| if want_x { x } else { y })
             .map(|v| if log { v.log10() } else { v }),
     )?;
-    // Half the span, which cannot overflow.
+    // Half the span, which cannot overflow. Constant data gets a visible
+    // extent around the value (on a log axis about a factor of 2 either way).
     let half = hi / 2.0 - lo / 2.0;
-    let (a, b) = if half <= 0.5e-12 * lo.abs().max(hi.abs()) {
-        // Constant data: give the axis a visible extent around the value.
-        let pad = if log {
-            0.3 // about a factor of 2 either way
-        } else if lo != 0.0 {
-            0.1 * lo.abs()
-        } else {
-            1.0
-        };
-        (lo - pad, hi + pad)
+    let pad = if half > 0.5e-12 * lo.abs().max(hi.abs()) {
+        0.1 * half
+    } else if log {
+        0.3
+    } else if lo != 0.0 {
+        0.1 * lo.abs()
     } else {
-        (lo - 0.1 * half, hi + 0.1 * half)
+        1.0
     };
     // Where the padding overflows (or underflows to zero on a log axis),
     // keep the data's own bound.
-    let (a, b) = if log {
-        (10f64.powf(a), 10f64.powf(b))
-    } else {
-        (a, b)
-    };
     let unlog = |v: f64| if log { 10f64.powf(v) } else { v };
-    let a = if usable(a, log) { a } else { unlog(lo) };
-    let b = if usable(b, log) { b } else { unlog(hi) };
+    let padded = |v: f64, bound: f64| {
+        Some(unlog(v))
+            .filter(|&v| usable(v, log))
+            .unwrap_or(unlog(bound))
+    };
+    let (a, b) = (padded(lo - pad, lo), padded(hi + pad, hi));
     (usable(a, log) && usable(b, log) && a < b).then_some(a..b)
 }
 
@@ -263,21 +259,15 @@ pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<(f64, String)
         .map(|k| if k == 0 { 0.0 } else { k as f64 * step })
         .collect();
     let max_abs = ticks.iter().fold(0f64, |m, t| m.max(t.abs()));
-    let label: Box<dyn Fn(f64) -> String> = if max_abs >= 1e5 || (max_abs > 0.0 && max_abs < 1e-3) {
-        // A common power of ten: 0.5×10⁶, 1.0×10⁶, 1.5×10⁶.
-        let e = (max_abs.log10() + 1e-9).floor() as i32;
-        let f = 10f64.powi(e);
-        let decimals = (-((step / f).log10() + 1e-9).floor()).max(0.0) as usize;
-        Box::new(move |t| {
-            if t == 0.0 {
-                "0".into()
-            } else {
-                format!("{:.decimals$}×10{}", t / f, superscript(e))
-            }
-        })
-    } else {
-        let decimals = (-(step.log10() + 1e-9).floor()).max(0.0) as usize;
-        Box::new(move |t| format!("{t:.decimals$}"))
+    // Large or small ticks get a common power of ten: 0.5×10⁶, 1.0×10⁶, 1.5×10⁶.
+    let power = (max_abs >= 1e5 || (max_abs > 0.0 && max_abs < 1e-3))
+        .then(|| (max_abs.log10() + 1e-9).floor() as i32);
+    let f = power.map_or(1.0, |e| 10f64.powi(e));
+    let decimals = (-((step / f).log10() + 1e-9).floor()).max(0.0) as usize;
+    let label = |t: f64| match power {
+        Some(_) if t == 0.0 => "0".into(),
+        Some(e) => format!("{:.decimals$}×10{}", t / f, superscript(e)),
+        None => format!("{t:.decimals$}"),
     };
     ticks.into_iter().map(|t| (t, minus(&label(t)))).collect()
 }
