@@ -454,10 +454,14 @@ impl Metrics {
     }
 
     /// The largest [`width`](Self::width) of `texts` (0 for none).
-    pub(crate) fn widest<'t>(&self, texts: impl IntoIterator<Item = &'t str>, size: f64) -> f64 {
+    pub(crate) fn widest(
+        &self,
+        texts: impl IntoIterator<Item = impl AsRef<str>>,
+        size: f64,
+    ) -> f64 {
         texts
             .into_iter()
-            .map(|t| self.width(t, size))
+            .map(|t| self.width(t.as_ref(), size))
             .fold(0.0, f64::max)
     }
 }
@@ -608,7 +612,7 @@ pub(crate) fn draw_title(
     }
     let w = root.dim_in_pixel().0 as i32;
     let room = f64::from(w - 2 * margin);
-    let fitted = fit_size(m, &[title], size, room).max(smallest);
+    let fitted = fit_size(m, [title], size, room).max(smallest);
     let half = (m.width(title, fitted) / 2.0).ceil() as i32;
     let x = mid_x.clamp(margin + half, (w - margin - half).max(margin + half));
     Label::new(title, fitted, Align::Middle, Align::Start).draw(root, m, (x, margin))
@@ -712,14 +716,7 @@ fn legend_corner(
     let right = aw - bw - inset;
     let bottom = ah - bh - inset;
     let middle = (ah - bh) / 2;
-    let candidates = [
-        (right, inset),
-        (inset, inset),
-        (right, bottom),
-        (inset, bottom),
-        (right, middle),
-        (inset, middle),
-    ];
+    let candidates = [inset, bottom, middle].map(|y| [(right, y), (inset, y)]);
     let hidden = |&(x0, y0): &(i32, i32)| {
         let pad = 4.0;
         let (x0, y0) = (f64::from(x0) - pad, f64::from(y0) - pad);
@@ -733,10 +730,8 @@ fn legend_corner(
             .count()
     };
     // The first of the least hidden.
-    candidates
-        .into_iter()
-        .min_by_key(hidden)
-        .unwrap_or(candidates[0])
+    let candidates = candidates.into_iter().flatten();
+    candidates.min_by_key(hidden).unwrap_or((right, inset))
 }
 
 // ---------------------------------------------------------------------------
@@ -999,8 +994,13 @@ fn text_colour_on(bg: RGBColor) -> RGBColor {
 }
 
 /// The largest size up to `size` at which every text is at most `room` wide.
-pub(crate) fn fit_size(m: &Metrics, texts: &[&str], size: f64, room: f64) -> f64 {
-    let widest = m.widest(texts.iter().copied(), 1.0);
+pub(crate) fn fit_size(
+    m: &Metrics,
+    texts: impl IntoIterator<Item = impl AsRef<str>>,
+    size: f64,
+    room: f64,
+) -> f64 {
+    let widest = m.widest(texts, 1.0);
     if widest > 0.0 {
         size.min(room / widest)
     } else {
@@ -1023,9 +1023,15 @@ pub(crate) fn blit(root: &Area, at: (i32, i32), size: (u32, u32), pixels: Vec<u8
 /// black frame on the block's edge pixels, or just outside them
 /// (`outside`); right of the frame a mark `len` long for each of `ticks`, at
 /// `frac(value)` up the bar, and its label (pixel size `size`) `gap` after
-/// the mark; and `offset` past where the tick labels start, the bar's label
+/// the mark; `space` past the tick labels (`tick_w` wide), the bar's label
 /// read upwards, centred on the bar and shrunk from `label_size` to at most
-/// its height. An empty label draws nothing.
+/// its height (an empty label draws nothing); and `space` under the bar, a
+/// `swatch`'s `side` pixel square of its colour with its text (pixel size
+/// `size`) `gap` to the right: the key for cells off the scale.
+/// A colour bar's label and its size, the tick labels' width, the space
+/// around them and the swatch: see [`draw_colour_bar`].
+pub(crate) type ColourKey<'k> = (&'k str, f64, i32, i32, Option<(&'k str, RGBColor, i32)>);
+
 pub(crate) fn draw_colour_bar(
     root: &Area,
     m: &Metrics,
@@ -1033,7 +1039,7 @@ pub(crate) fn draw_colour_bar(
     colour: impl Fn(f64) -> [u8; 3],
     (ticks, frac): (&[(f64, String)], impl Fn(f64) -> f64),
     (len, gap, size): (i32, i32, f64),
-    (label, label_size, offset): (&str, f64, i32),
+    (label, label_size, tick_w, space, swatch): ColourKey,
 ) -> DrawResult {
     let mut pixels = Vec::with_capacity(3 * (w * h).max(0) as usize);
     for y in 0..h {
@@ -1050,29 +1056,19 @@ pub(crate) fn draw_colour_bar(
         root.draw(&PathElement::new(vec![(x, y), (x + len, y)], frame))?;
         Label::new(s, size, Align::Start, Align::Middle).draw(root, m, (x + len + gap, y))?;
     }
-    if label.is_empty() {
-        return Ok(());
+    if !label.is_empty() {
+        let label_size = fit_size(m, [label], label_size, f64::from(h));
+        let l = Label::new(label, label_size, Align::Middle, Align::Start).upward();
+        l.draw(root, m, (x + len + gap + tick_w + space, at.1 + h / 2))?;
     }
-    let label_size = fit_size(m, &[label], label_size, f64::from(h));
-    let l = Label::new(label, label_size, Align::Middle, Align::Start).upward();
-    l.draw(root, m, (x + len + gap + offset, at.1 + h / 2))
-}
-
-/// A `side` pixel square of `colour` with its top-left corner at `at`, and
-/// `text` (`size`) `gap` to the right of it: a colour bar's key for cells
-/// off the scale.
-pub(crate) fn draw_swatch(
-    root: &Area,
-    m: &Metrics,
-    at: (i32, i32),
-    side: i32,
-    colour: RGBColor,
-    (text, size, gap): (&str, f64, i32),
-) -> DrawResult {
-    let corner = (at.0 + side - 1, at.1 + side - 1);
-    root.draw(&Rectangle::new([at, corner], colour.filled()))?;
+    let Some((text, colour, side)) = swatch else {
+        return Ok(());
+    };
+    let (sx, sy) = (at.0, at.1 + h + space);
+    let corners = [(sx, sy), (sx + side - 1, sy + side - 1)];
+    root.draw(&Rectangle::new(corners, colour.filled()))?;
     let l = Label::new(text, size, Align::Start, Align::Middle);
-    l.draw(root, m, (at.0 + side + gap, at.1 + side / 2))
+    l.draw(root, m, (sx + side + gap, sy + side / 2))
 }
 
 fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawResult {
@@ -1094,19 +1090,16 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let note_h = band(note.unwrap_or_default(), note_size, gap);
 
     // Row labels, shrunk to at most a third of the width.
-    let row_texts: Vec<&str> = hm.row_labels.iter().map(String::as_str).collect();
-    let col_texts: Vec<&str> = hm.column_labels.iter().map(String::as_str).collect();
-    let row_size = fit_size(m, &row_texts, sz(15.0), fw / 3.0);
-    let row_w = m.widest(row_texts.iter().copied(), row_size).ceil() as i32;
+    let (row_texts, col_texts) = (&hm.row_labels, &hm.column_labels);
+    let row_size = fit_size(m, row_texts, sz(15.0), fw / 3.0);
+    let row_w = m.widest(row_texts, row_size).ceil() as i32;
 
     // Colour bar and its tick labels on the right.
     let bar_w = px(22.0);
     let tick_size = sz(14.0);
     let (tick_len, tick_gap) = (px(5.0), px(4.0));
-    let (lo, hi) = (
-        hm.value_range.0.min(hm.value_range.1),
-        hm.value_range.0.max(hm.value_range.1),
-    );
+    let (v0, v1) = hm.value_range;
+    let (lo, hi) = (v0.min(v1), v0.max(v1));
     let tick_w = ticks_width(m, &linear_ticks(lo, hi, 6), tick_size);
     let desc_w = band(&hm.colour_label, desc_size, gap);
     let bar_block = px(20.0) + bar_w + tick_len + tick_gap + tick_w + desc_w;
@@ -1115,12 +1108,12 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let grid_w_max = w - 2 * margin - row_w - gap - bar_block;
     let mut cw = f64::from(grid_w_max) / cols as f64;
     let col_size0 = sz(14.0);
-    let col_widest = m.widest(col_texts.iter().copied(), col_size0);
+    let col_widest = m.widest(col_texts, col_size0);
     let upright = col_widest + sz(6.0) > cw;
     let (col_size, col_h) = if upright {
         // Read upwards, ending just under the grid; at most 40% of the height.
-        let size = fit_size(m, &col_texts, col_size0, 0.4 * fh);
-        let ext = m.widest(col_texts.iter().copied(), size);
+        let size = fit_size(m, col_texts, col_size0, 0.4 * fh);
+        let ext = m.widest(col_texts, size);
         (size, ext.ceil() as i32 + gap)
     } else {
         (col_size0, col_size0.ceil() as i32 + gap)
@@ -1150,14 +1143,9 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     // Cells and their text, at one size for all.
     let sep = i32::from(cw >= 12.0 && ch >= 12.0);
     let none_bg = RGBColor(214, 214, 214);
-    let cell_texts: Vec<&str> = hm
-        .cell_text
-        .iter()
-        .flatten()
-        .map(String::as_str)
-        .chain(std::iter::once("–"))
-        .collect();
-    let text_size = fit_size(m, &cell_texts, sz(15.0), cw - sz(6.0)).min(0.6 * ch);
+    let cell_texts = hm.cell_text.iter().flatten().map(String::as_str);
+    let cell_texts = cell_texts.chain(std::iter::once("–"));
+    let text_size = fit_size(m, cell_texts, sz(15.0), cw - sz(6.0)).min(0.6 * ch);
     let mut any_none = false;
     for i in 0..rows {
         for j in 0..cols {
@@ -1204,7 +1192,6 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     // Colour bar: value_range.0 at the bottom, .1 at the top.
     let bx = xs[cols] - sep + px(20.0);
     let bar_h = (grid_b - gy).max(1);
-    let (v0, v1) = hm.value_range;
     let n_ticks = (f64::from(bar_h) / sz(50.0)).clamp(2.0, 8.0) as usize;
     let ticks = linear_ticks(lo, hi, n_ticks);
     let colour = |t| {
@@ -1212,23 +1199,14 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
         [c.0, c.1, c.2]
     };
     let bar = ((bx, gy), (bar_w, bar_h), false);
-    let key = (hm.colour_label.as_str(), desc_size, tick_w + gap);
     let ticks = (&ticks[..], |v| frac(v, v0, v1));
-    draw_colour_bar(
-        root,
-        m,
-        bar,
-        colour,
-        ticks,
-        (tick_len, tick_gap, tick_size),
-        key,
-    )?;
-    // A "no data" swatch under the bar.
-    let (sy, side) = (grid_b + gap, bar_w.min(px(16.0)));
-    if any_none && sy + side < h - margin - note_h {
-        let key = ("no data", tick_size, tick_gap);
-        draw_swatch(root, m, (bx, sy), side, none_bg, key)?;
-    }
+    // A "no data" swatch under the bar, where it fits above the note.
+    let side = bar_w.min(px(16.0));
+    let fits = any_none && grid_b + gap + side < h - margin - note_h;
+    let swatch = fits.then_some(("no data", none_bg, side));
+    let key = (hm.colour_label.as_str(), desc_size, tick_w, gap, swatch);
+    let tick_style = (tick_len, tick_gap, tick_size);
+    draw_colour_bar(root, m, bar, colour, ticks, tick_style, key)?;
 
     // Title and note.
     let mid_x = (gx + xs[cols]) / 2;
@@ -1242,7 +1220,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
         margin,
     )?;
     if let Some(note) = note {
-        let size = fit_size(m, &[note], note_size, f64::from(w - 2 * margin));
+        let size = fit_size(m, [note], note_size, f64::from(w - 2 * margin));
         let l = Label::new(note, size, Align::Start, Align::End).color(RGBColor(70, 70, 70));
         // Aligned with the row labels when it fits there.
         let x = if m.width(note, size) <= f64::from(w - margin - x0) {

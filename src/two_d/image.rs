@@ -29,7 +29,7 @@ use super::field::Field;
 use super::grid::{Grid2d, State2d};
 use crate::gas::Gas;
 use crate::plot::{
-    band, blit, check_target, draw_colour_bar, draw_swatch, draw_ticks, draw_title, font_for, frac,
+    band, blit, check_target, draw_colour_bar, draw_ticks, draw_title, font_for, frac,
     linear_ticks, min_max, paint, shortest, ticks_width, Align, Area, DrawResult, Label, Metrics,
     PlotError,
 };
@@ -323,22 +323,13 @@ impl FieldImage<'_> {
         let (scale, bar_h) = (&self.scale, ph.max(2));
         let colour = |f| scale.colour(scale.lo + f * (scale.hi - scale.lo));
         let ticks = (&l.bar_ticks[..], |v| scale.frac(v));
-        let key = (self.colour_label, DESC_SIZE, l.bar_tick_w + GAP);
         let bar = ((bx, y0), (BAR_W, bar_h), true);
-        draw_colour_bar(
-            root,
-            m,
-            bar,
-            colour,
-            ticks,
-            (TICK_LEN, TICK_GAP, TICK_SIZE),
-            key,
-        )?;
-        if self.values.iter().any(|v| !v.is_finite()) {
-            let [r, g, b] = NON_FINITE;
-            let key = ("non-finite", TICK_SIZE, TICK_GAP);
-            draw_swatch(root, m, (bx, y1 + GAP), 14, RGBColor(r, g, b), key)?;
-        }
+        let [r, g, b] = NON_FINITE;
+        let any_non_finite = self.values.iter().any(|v| !v.is_finite());
+        let swatch = any_non_finite.then_some(("non-finite", RGBColor(r, g, b), 14));
+        let key = (self.colour_label, DESC_SIZE, l.bar_tick_w, GAP, swatch);
+        let tick_style = (TICK_LEN, TICK_GAP, TICK_SIZE);
+        draw_colour_bar(root, m, bar, colour, ticks, tick_style, key)?;
 
         // Title, centred on the plot where it fits.
         draw_title(root, m, self.title, TITLE_SIZE, 0.0, (x0 + x1) / 2, MARGIN)
