@@ -101,10 +101,7 @@ const PALETTE: [RGBColor; 10] = [
 /// partial file is left behind.
 pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
     check_target(path, width, height)?;
-    let (Some(xr), Some(yr)) = (
-        axis_range(fig, fig.log_x, fig.log_y, true),
-        axis_range(fig, fig.log_x, fig.log_y, false),
-    ) else {
+    let (Some(xr), Some(yr)) = (axis_range(fig, true), axis_range(fig, false)) else {
         return Err(PlotError::NoData {
             title: fig.title.clone(),
         });
@@ -123,16 +120,14 @@ pub(crate) fn draw_error(path: &Path, msg: String) -> PlotError {
 
 /// The checks every figure's target passes: a `.png` name, at least 100 x 100.
 pub(crate) fn check_target(path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-    if width < 100 || height < 100 {
-        return Err(draw_error(
-            path,
-            format!("image size {width}x{height} is too small"),
-        ));
-    }
-    if !path
+    let png = path
         .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if width < 100 || height < 100 {
+        let msg = format!("image size {width}x{height} is too small");
+        return Err(draw_error(path, msg));
+    }
+    if !png {
         return Err(draw_error(path, "the file name must end in .png".into()));
     }
     Ok(())
@@ -197,12 +192,12 @@ fn segments(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
 
 /// Range of the x (`want_x`) or y axis over all drawable points, padded by 5%
 /// (in log space for a log axis) and never empty.
-fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Range<f64>> {
-    let log = if want_x { log_x } else { log_y };
+fn axis_range(fig: &Figure, want_x: bool) -> Option<Range<f64>> {
+    let log = if want_x { fig.log_x } else { fig.log_y };
     let (lo, hi) = min_max(
         fig.series
             .iter()
-            .flat_map(|s| segments(s, log_x, log_y))
+            .flat_map(|s| segments(s, fig.log_x, fig.log_y))
             .flatten()
             .map(|(x, y)| if want_x { x } else { y })
             .map(|v| if log { v.log10() } else { v }),
@@ -594,8 +589,8 @@ impl<'t> Label<'t> {
 
 /// Draws a black title with its top at `margin`, centred on `mid_x` but
 /// kept inside the image if it can be; one too wide for the image is
-/// shrunk, down to `smallest`, and starts at the left margin if it is
-/// still too wide (a 2D image passes 0: its title always fits, however
+/// shrunk, down to `least` times `size` (charts: half), and starts at the
+/// left margin if it is still too wide (a 2D image passes 0: its title always fits, however
 /// small, so that the end time it states is never cut off). An empty title
 /// draws nothing.
 pub(crate) fn draw_title(
@@ -603,7 +598,7 @@ pub(crate) fn draw_title(
     m: &Metrics,
     title: &str,
     size: f64,
-    smallest: f64,
+    least: f64,
     mid_x: i32,
     margin: i32,
 ) -> DrawResult {
@@ -612,7 +607,7 @@ pub(crate) fn draw_title(
     }
     let w = root.dim_in_pixel().0 as i32;
     let room = f64::from(w - 2 * margin);
-    let fitted = fit_size(m, [title], size, room).max(smallest);
+    let fitted = fit_size(m, [title], size, room).max(least * size);
     let half = (m.width(title, fitted) / 2.0).ceil() as i32;
     let x = mid_x.clamp(margin + half, (w - margin - half).max(margin + half));
     Label::new(title, fitted, Align::Middle, Align::Start).draw(root, m, (x, margin))
@@ -827,10 +822,8 @@ fn render(
 
     // Frame, tick marks and tick labels.
     let axis_style = BLACK.stroke_width(1);
-    root.draw(&Rectangle::new(
-        [(frame_l, frame_t), (frame_r, frame_b)],
-        axis_style,
-    ))?;
+    let frame = [(frame_l, frame_t), (frame_r, frame_b)];
+    root.draw(&Rectangle::new(frame, axis_style))?;
     let tick_style = (major_len, minor_len, tick_gap, tick_size);
     let x_ticks: Vec<_> = xa.ticks().map(|(t, l)| (to_px(t, y_lo).0, l)).collect();
     draw_ticks(root, m, (true, frame_b), &x_ticks, tick_style)?;
@@ -840,15 +833,7 @@ fn render(
     // Title and axis labels, centred on the plot.
     let mid_x = (frame_l + frame_r) / 2;
     let mid_y = (frame_t + frame_b) / 2;
-    draw_title(
-        root,
-        m,
-        &fig.title,
-        title_size,
-        title_size / 2.0,
-        mid_x,
-        margin,
-    )?;
+    draw_title(root, m, &fig.title, title_size, 0.5, mid_x, margin)?;
     let l = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
     l.draw(root, m, (mid_x, h - margin))?;
     let l = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
@@ -870,10 +855,8 @@ fn render(
         let (bx, by) = (frame_l + cx, frame_t + cy);
         let box_corners = [(bx, by), (bx + size.0, by + size.1)];
         root.draw(&Rectangle::new(box_corners, WHITE.mix(0.85).filled()))?;
-        root.draw(&Rectangle::new(
-            box_corners,
-            RGBColor(160, 160, 160).stroke_width(1),
-        ))?;
+        let outline = RGBColor(160, 160, 160).stroke_width(1);
+        root.draw(&Rectangle::new(box_corners, outline))?;
         for (k, &(text, color, line, marker)) in legend.iter().enumerate() {
             let y = by + pad + row_h * k as i32 + legend_size.round() as i32 / 2 + 1;
             let x = bx + pad;
@@ -1161,11 +1144,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
                 t => t,
             };
             if text_size >= 6.0 && !text.is_empty() {
-                let fg = if v.is_none() {
-                    RGBColor(90, 90, 90)
-                } else {
-                    text_colour_on(bg)
-                };
+                let fg = v.map_or(RGBColor(90, 90, 90), |_| text_colour_on(bg));
                 let at = ((xs[j] + xs[j + 1] - sep) / 2, (ys[i] + ys[i + 1] - sep) / 2);
                 let l = Label::new(text, text_size, Align::Middle, Align::Middle);
                 l.color(fg).draw(root, m, at)?;
@@ -1210,15 +1189,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
 
     // Title and note.
     let mid_x = (gx + xs[cols]) / 2;
-    draw_title(
-        root,
-        m,
-        &hm.title,
-        title_size,
-        title_size / 2.0,
-        mid_x,
-        margin,
-    )?;
+    draw_title(root, m, &hm.title, title_size, 0.5, mid_x, margin)?;
     if let Some(note) = note {
         let size = fit_size(m, [note], note_size, f64::from(w - 2 * margin));
         let l = Label::new(note, size, Align::Start, Align::End).color(RGBColor(70, 70, 70));
@@ -1408,12 +1379,13 @@ pub(crate) mod tests {
             log_x: false,
             log_y: false,
         };
-        let xr = axis_range(&fig, false, false, true).unwrap();
-        let yr = axis_range(&fig, false, false, false).unwrap();
+        let xr = axis_range(&fig, true).unwrap();
+        let yr = axis_range(&fig, false).unwrap();
         assert!((xr.start + 0.5).abs() < 1e-12 && (xr.end - 10.5).abs() < 1e-12);
         assert!((yr.start - 0.9).abs() < 1e-12 && (yr.end - 3.1).abs() < 1e-12);
         // On a log x axis the x = 0 point goes too.
-        let yr = axis_range(&fig, true, false, false).unwrap();
+        let fig = Figure { log_x: true, ..fig };
+        let yr = axis_range(&fig, false).unwrap();
         assert!((yr.start - 2.7).abs() < 1e-12 && (yr.end - 3.3).abs() < 1e-12);
     }
 
