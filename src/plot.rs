@@ -25,8 +25,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use ab_glyph::{Font as _, FontRef};
-use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged};
-use plotters::coord::{CoordTranslate, Shift};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
@@ -96,26 +95,13 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-#[derive(Clone, Copy, PartialEq)]
-enum Shape {
-    Circle,
-    Triangle,
-    Cross,
-    Square,
-}
-
-const SHAPES: [Shape; 4] = [Shape::Circle, Shape::Triangle, Shape::Cross, Shape::Square];
-
 /// Draw the figure as a PNG of width x height pixels (default use: 1000 x 700).
 ///
 /// `path` must end in `.png`; sizes below 100 x 100 are refused. On error no
 /// partial file is left behind.
 pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
     check_target(path, width, height)?;
-    let (Some(xr), Some(yr)) = (
-        axis_range(fig, fig.log_x, fig.log_y, true),
-        axis_range(fig, fig.log_x, fig.log_y, false),
-    ) else {
+    let (Some(xr), Some(yr)) = (axis_range(fig, true), axis_range(fig, false)) else {
         return Err(PlotError::NoData {
             title: fig.title.clone(),
         });
@@ -134,16 +120,14 @@ pub(crate) fn draw_error(path: &Path, msg: String) -> PlotError {
 
 /// The checks every figure's target passes: a `.png` name, at least 100 x 100.
 pub(crate) fn check_target(path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-    if width < 100 || height < 100 {
-        return Err(draw_error(
-            path,
-            format!("image size {width}x{height} is too small"),
-        ));
-    }
-    if !path
+    let png = path
         .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if width < 100 || height < 100 {
+        let msg = format!("image size {width}x{height} is too small");
+        return Err(draw_error(path, msg));
+    }
+    if !png {
         return Err(draw_error(path, "the file name must end in .png".into()));
     }
     Ok(())
@@ -208,41 +192,37 @@ fn segments(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
 
 /// Range of the x (`want_x`) or y axis over all drawable points, padded by 5%
 /// (in log space for a log axis) and never empty.
-fn axis_range(fig: &Figure, log_x: bool, log_y: bool, want_x: bool) -> Option<Range<f64>> {
-    let log = if want_x { log_x } else { log_y };
+fn axis_range(fig: &Figure, want_x: bool) -> Option<Range<f64>> {
+    let log = if want_x { fig.log_x } else { fig.log_y };
     let (lo, hi) = min_max(
         fig.series
             .iter()
-            .flat_map(|s| segments(s, log_x, log_y))
+            .flat_map(|s| segments(s, fig.log_x, fig.log_y))
             .flatten()
             .map(|(x, y)| if want_x { x } else { y })
             .map(|v| if log { v.log10() } else { v }),
     )?;
-    // Half the span, which cannot overflow.
+    // Half the span, which cannot overflow. Constant data gets a visible
+    // extent around the value (on a log axis about a factor of 2 either way).
     let half = hi / 2.0 - lo / 2.0;
-    let (a, b) = if half <= 0.5e-12 * lo.abs().max(hi.abs()) {
-        // Constant data: give the axis a visible extent around the value.
-        let pad = if log {
-            0.3 // about a factor of 2 either way
-        } else if lo != 0.0 {
-            0.1 * lo.abs()
-        } else {
-            1.0
-        };
-        (lo - pad, hi + pad)
+    let pad = if half > 0.5e-12 * lo.abs().max(hi.abs()) {
+        0.1 * half
+    } else if log {
+        0.3
+    } else if lo != 0.0 {
+        0.1 * lo.abs()
     } else {
-        (lo - 0.1 * half, hi + 0.1 * half)
+        1.0
     };
     // Where the padding overflows (or underflows to zero on a log axis),
     // keep the data's own bound.
-    let (a, b) = if log {
-        (10f64.powf(a), 10f64.powf(b))
-    } else {
-        (a, b)
-    };
     let unlog = |v: f64| if log { 10f64.powf(v) } else { v };
-    let a = if usable(a, log) { a } else { unlog(lo) };
-    let b = if usable(b, log) { b } else { unlog(hi) };
+    let padded = |v: f64, bound: f64| {
+        Some(unlog(v))
+            .filter(|&v| usable(v, log))
+            .unwrap_or(unlog(bound))
+    };
+    let (a, b) = (padded(lo - pad, lo), padded(hi + pad, hi));
     (usable(a, log) && usable(b, log) && a < b).then_some(a..b)
 }
 
@@ -274,21 +254,15 @@ pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<(f64, String)
         .map(|k| if k == 0 { 0.0 } else { k as f64 * step })
         .collect();
     let max_abs = ticks.iter().fold(0f64, |m, t| m.max(t.abs()));
-    let label: Box<dyn Fn(f64) -> String> = if max_abs >= 1e5 || (max_abs > 0.0 && max_abs < 1e-3) {
-        // A common power of ten: 0.5×10⁶, 1.0×10⁶, 1.5×10⁶.
-        let e = (max_abs.log10() + 1e-9).floor() as i32;
-        let f = 10f64.powi(e);
-        let decimals = (-((step / f).log10() + 1e-9).floor()).max(0.0) as usize;
-        Box::new(move |t| {
-            if t == 0.0 {
-                "0".into()
-            } else {
-                format!("{:.decimals$}×10{}", t / f, superscript(e))
-            }
-        })
-    } else {
-        let decimals = (-(step.log10() + 1e-9).floor()).max(0.0) as usize;
-        Box::new(move |t| format!("{t:.decimals$}"))
+    // Large or small ticks get a common power of ten: 0.5×10⁶, 1.0×10⁶, 1.5×10⁶.
+    let power = (max_abs >= 1e5 || (max_abs > 0.0 && max_abs < 1e-3))
+        .then(|| (max_abs.log10() + 1e-9).floor() as i32);
+    let f = power.map_or(1.0, |e| 10f64.powi(e));
+    let decimals = (-((step / f).log10() + 1e-9).floor()).max(0.0) as usize;
+    let label = |t: f64| match power {
+        Some(_) if t == 0.0 => "0".into(),
+        Some(e) => format!("{:.decimals$}×10{}", t / f, superscript(e)),
+        None => format!("{t:.decimals$}"),
     };
     ticks.into_iter().map(|t| (t, minus(&label(t)))).collect()
 }
@@ -374,9 +348,8 @@ fn power_label(v: f64) -> String {
     }
 }
 
-/// A linear or logarithmic axis with precomputed ticks; it replaces
-/// plotters' own coordinates so that tick choice and labels are ours.
-#[derive(Clone)]
+/// A linear or logarithmic axis with precomputed ticks, ours rather than
+/// plotters' coordinates so that tick choice and labels are ours.
 struct Axis {
     log: bool,
     lo: f64,
@@ -418,26 +391,11 @@ impl Axis {
             frac(v, self.lo, self.hi)
         }
     }
-}
 
-impl Ranged for Axis {
-    type FormatOption = NoDefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        let p = f64::from(limit.0) + self.frac(*value) * f64::from(limit.1 - limit.0);
-        p.round() as i32 // saturating; NaN gives 0
-    }
-
-    /// All ticks, sorted.
-    fn key_points<Hint: KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
-        let mut ticks: Vec<f64> = self.ticks().map(|t| t.0).collect();
-        ticks.sort_by(f64::total_cmp);
-        ticks
-    }
-
-    fn range(&self) -> Range<f64> {
-        self.lo..self.hi
+    /// The pixel of `v` when `lo` is at pixel `from` and `hi` at `to`, as
+    /// plotters' `Ranged::map` rounds it (saturating; NaN gives 0).
+    fn pixel(&self, v: f64, from: i32, to: i32) -> i32 {
+        (f64::from(from) + self.frac(v) * f64::from(to - from)).round() as i32
     }
 }
 
@@ -491,10 +449,14 @@ impl Metrics {
     }
 
     /// The largest [`width`](Self::width) of `texts` (0 for none).
-    pub(crate) fn widest<'t>(&self, texts: impl IntoIterator<Item = &'t str>, size: f64) -> f64 {
+    pub(crate) fn widest(
+        &self,
+        texts: impl IntoIterator<Item = impl AsRef<str>>,
+        size: f64,
+    ) -> f64 {
         texts
             .into_iter()
-            .map(|t| self.width(t, size))
+            .map(|t| self.width(t.as_ref(), size))
             .fold(0.0, f64::max)
     }
 }
@@ -627,8 +589,8 @@ impl<'t> Label<'t> {
 
 /// Draws a black title with its top at `margin`, centred on `mid_x` but
 /// kept inside the image if it can be; one too wide for the image is
-/// shrunk, down to `smallest`, and starts at the left margin if it is
-/// still too wide (a 2D image passes 0: its title always fits, however
+/// shrunk, down to `least` times `size` (charts: half), and starts at the
+/// left margin if it is still too wide (a 2D image passes 0: its title always fits, however
 /// small, so that the end time it states is never cut off). An empty title
 /// draws nothing.
 pub(crate) fn draw_title(
@@ -636,7 +598,7 @@ pub(crate) fn draw_title(
     m: &Metrics,
     title: &str,
     size: f64,
-    smallest: f64,
+    least: f64,
     mid_x: i32,
     margin: i32,
 ) -> DrawResult {
@@ -645,7 +607,7 @@ pub(crate) fn draw_title(
     }
     let w = root.dim_in_pixel().0 as i32;
     let room = f64::from(w - 2 * margin);
-    let fitted = fit_size(m, &[title], size, room).max(smallest);
+    let fitted = fit_size(m, [title], size, room).max(least * size);
     let half = (m.width(title, fitted) / 2.0).ceil() as i32;
     let x = mid_x.clamp(margin + half, (w - margin - half).max(margin + half));
     Label::new(title, fitted, Align::Middle, Align::Start).draw(root, m, (x, margin))
@@ -688,31 +650,22 @@ pub(crate) fn draw_ticks(
 // ---------------------------------------------------------------------------
 // Legend.
 
-/// What a legend entry shows for one series.
-#[derive(Clone, Copy)]
-struct Glyph {
-    has_line: bool,
-    has_markers: bool,
-    line_style: ShapeStyle,
+/// Draws marker `shape` (circle, triangle, cross, square for 0 to 3, in
+/// turn) of radius `r` in `color` centred at pixel `c`; a cross is stroked
+/// `w` wide.
+fn draw_marker(
+    root: &Area,
     color: RGBColor,
-    shape: Shape,
-    r: i32,
-    marker_w: u32,
-}
-
-/// Draws a marker of `shape` centred at pixel `c`.
-fn draw_marker(root: &Area, g: &Glyph, c: (i32, i32)) -> DrawResult {
-    let fill = g.color.filled();
-    let r = g.r;
-    match g.shape {
-        Shape::Circle => root.draw(&Circle::new(c, r as u32, fill)),
-        Shape::Triangle => root.draw(&TriangleMarker::new(c, r as u32 + 1, fill)),
-        Shape::Cross => root.draw(&Cross::new(
-            c,
-            r as u32 + 1,
-            g.color.stroke_width(g.marker_w),
-        )),
-        Shape::Square => root.draw(&Rectangle::new(
+    shape: usize,
+    (r, w): (i32, u32),
+    c: (i32, i32),
+) -> DrawResult {
+    let fill = color.filled();
+    match shape % 4 {
+        0 => root.draw(&Circle::new(c, r as u32, fill)),
+        1 => root.draw(&TriangleMarker::new(c, r as u32 + 1, fill)),
+        2 => root.draw(&Cross::new(c, r as u32 + 1, color.stroke_width(w))),
+        _ => root.draw(&Rectangle::new(
             [(c.0 - r, c.1 - r), (c.0 + r, c.1 + r)],
             fill,
         )),
@@ -758,14 +711,7 @@ fn legend_corner(
     let right = aw - bw - inset;
     let bottom = ah - bh - inset;
     let middle = (ah - bh) / 2;
-    let candidates = [
-        (right, inset),
-        (inset, inset),
-        (right, bottom),
-        (inset, bottom),
-        (right, middle),
-        (inset, middle),
-    ];
+    let candidates = [inset, bottom, middle].map(|y| [(right, y), (inset, y)]);
     let hidden = |&(x0, y0): &(i32, i32)| {
         let pad = 4.0;
         let (x0, y0) = (f64::from(x0) - pad, f64::from(y0) - pad);
@@ -779,10 +725,8 @@ fn legend_corner(
             .count()
     };
     // The first of the least hidden.
-    candidates
-        .into_iter()
-        .min_by_key(hidden)
-        .unwrap_or(candidates[0])
+    let candidates = candidates.into_iter().flatten();
+    candidates.min_by_key(hidden).unwrap_or((right, inset))
 }
 
 // ---------------------------------------------------------------------------
@@ -824,11 +768,9 @@ fn render(
         // Too little room for a plot: leave the image blank.
         return Ok(());
     }
-    let (pw, ph) = ((right - left) as u32, (bottom - top) as u32);
-    let plot_area = root.clone().shrink((left, top), (pw, ph));
-    let mut chart = ChartBuilder::on(&plot_area).build_cartesian_2d(xa.clone(), ya.clone())?;
-    let coord = chart.as_coord_spec().clone();
-    let to_px = |x: f64, y: f64| coord.translate(&(x, y));
+    // Pixels as plotters' chart on the plot area maps them: x from `left`
+    // to `right - 1`, y from `bottom - 1` up to `top`.
+    let to_px = |x: f64, y: f64| (xa.pixel(x, left, right - 1), ya.pixel(y, bottom - 1, top));
     let (x_lo, x_hi, y_lo, y_hi) = (xa.lo, xa.hi, ya.lo, ya.hi);
     let (frame_l, frame_b) = to_px(x_lo, y_lo);
     let (frame_r, frame_t) = to_px(x_hi, y_hi);
@@ -838,66 +780,50 @@ fn render(
     let major_style = RGBColor(210, 210, 210).stroke_width(1);
     for (axis, vertical) in [(&xa, true), (&ya, false)] {
         for (major, style) in [(false, minor_style), (true, major_style)] {
-            let lines = axis
-                .ticks()
-                .filter(|t| t.1.is_some() == major)
-                .map(|(t, _)| {
-                    let ends = if vertical {
-                        vec![(t, y_lo), (t, y_hi)]
-                    } else {
-                        vec![(x_lo, t), (x_hi, t)]
-                    };
-                    PathElement::new(ends, style)
-                });
-            chart.draw_series(lines)?;
+            for (t, _) in axis.ticks().filter(|t| t.1.is_some() == major) {
+                let ends = if vertical {
+                    vec![to_px(t, y_lo), to_px(t, y_hi)]
+                } else {
+                    vec![to_px(x_lo, t), to_px(x_hi, t)]
+                };
+                root.draw(&PathElement::new(ends, style))?;
+            }
         }
     }
 
-    // Data.
+    // Data; each legend entry: label, colour, line and marker shape.
     let mut legend = Vec::new();
     let mut n_marked = 0usize;
-    let r = px(3.0);
+    let mark = (px(3.0), px(2.0) as u32);
     for (i, s) in fig.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let line_w = if i == 0 { px(3.0) } else { px(2.0) } as u32;
-        let line_style = color.stroke_width(line_w);
-        let has_line = matches!(s.style, Style::Line | Style::LineMarkers);
-        let has_markers = matches!(s.style, Style::Markers | Style::LineMarkers);
-        let shape = SHAPES[n_marked % SHAPES.len()];
-        if has_markers {
+        let line = (s.style != Style::Markers).then(|| color.stroke_width(line_w));
+        let marker = (s.style != Style::Line).then(|| {
             n_marked += 1;
-        }
-        let glyph = Glyph {
-            has_line,
-            has_markers,
-            line_style,
-            color,
-            shape,
-            r,
-            marker_w: px(2.0) as u32,
-        };
+            n_marked - 1
+        });
         let segments = segments(s, fig.log_x, fig.log_y);
-        if has_line {
+        if let Some(style) = line {
             for seg in &segments {
-                chart.draw_series(LineSeries::new(seg.iter().copied(), line_style))?;
+                let points: Vec<_> = seg.iter().map(|&(x, y)| to_px(x, y)).collect();
+                root.draw(&PathElement::new(points, style))?;
             }
         }
-        if has_markers {
+        if let Some(shape) = marker {
             for &(x, y) in segments.iter().flatten() {
-                draw_marker(root, &glyph, to_px(x, y))?;
+                draw_marker(root, color, shape, mark, to_px(x, y))?;
             }
         }
         if !s.label.is_empty() {
-            legend.push((s.label.as_str(), glyph));
+            legend.push((s.label.as_str(), color, line, marker));
         }
     }
 
     // Frame, tick marks and tick labels.
     let axis_style = BLACK.stroke_width(1);
-    root.draw(&Rectangle::new(
-        [(frame_l, frame_t), (frame_r, frame_b)],
-        axis_style,
-    ))?;
+    let frame = [(frame_l, frame_t), (frame_r, frame_b)];
+    root.draw(&Rectangle::new(frame, axis_style))?;
     let tick_style = (major_len, minor_len, tick_gap, tick_size);
     let x_ticks: Vec<_> = xa.ticks().map(|(t, l)| (to_px(t, y_lo).0, l)).collect();
     draw_ticks(root, m, (true, frame_b), &x_ticks, tick_style)?;
@@ -907,15 +833,7 @@ fn render(
     // Title and axis labels, centred on the plot.
     let mid_x = (frame_l + frame_r) / 2;
     let mid_y = (frame_t + frame_b) / 2;
-    draw_title(
-        root,
-        m,
-        &fig.title,
-        title_size,
-        title_size / 2.0,
-        mid_x,
-        margin,
-    )?;
+    draw_title(root, m, &fig.title, title_size, 0.5, mid_x, margin)?;
     let l = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
     l.draw(root, m, (mid_x, h - margin))?;
     let l = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
@@ -937,21 +855,16 @@ fn render(
         let (bx, by) = (frame_l + cx, frame_t + cy);
         let box_corners = [(bx, by), (bx + size.0, by + size.1)];
         root.draw(&Rectangle::new(box_corners, WHITE.mix(0.85).filled()))?;
-        root.draw(&Rectangle::new(
-            box_corners,
-            RGBColor(160, 160, 160).stroke_width(1),
-        ))?;
-        for (k, (text, g)) in legend.iter().enumerate() {
+        let outline = RGBColor(160, 160, 160).stroke_width(1);
+        root.draw(&Rectangle::new(box_corners, outline))?;
+        for (k, &(text, color, line, marker)) in legend.iter().enumerate() {
             let y = by + pad + row_h * k as i32 + legend_size.round() as i32 / 2 + 1;
             let x = bx + pad;
-            if g.has_line {
-                root.draw(&PathElement::new(
-                    vec![(x, y), (x + sample_w, y)],
-                    g.line_style,
-                ))?;
+            if let Some(style) = line {
+                root.draw(&PathElement::new(vec![(x, y), (x + sample_w, y)], style))?;
             }
-            if g.has_markers {
-                draw_marker(root, g, (x + sample_w / 2, y))?;
+            if let Some(shape) = marker {
+                draw_marker(root, color, shape, mark, (x + sample_w / 2, y))?;
             }
             let l = Label::new(text, legend_size, Align::Start, Align::Middle);
             l.draw(root, m, (x + sample_w + gap, y))?;
@@ -1064,8 +977,13 @@ fn text_colour_on(bg: RGBColor) -> RGBColor {
 }
 
 /// The largest size up to `size` at which every text is at most `room` wide.
-pub(crate) fn fit_size(m: &Metrics, texts: &[&str], size: f64, room: f64) -> f64 {
-    let widest = m.widest(texts.iter().copied(), 1.0);
+pub(crate) fn fit_size(
+    m: &Metrics,
+    texts: impl IntoIterator<Item = impl AsRef<str>>,
+    size: f64,
+    room: f64,
+) -> f64 {
+    let widest = m.widest(texts, 1.0);
     if widest > 0.0 {
         size.min(room / widest)
     } else {
@@ -1088,9 +1006,15 @@ pub(crate) fn blit(root: &Area, at: (i32, i32), size: (u32, u32), pixels: Vec<u8
 /// black frame on the block's edge pixels, or just outside them
 /// (`outside`); right of the frame a mark `len` long for each of `ticks`, at
 /// `frac(value)` up the bar, and its label (pixel size `size`) `gap` after
-/// the mark; and `offset` past where the tick labels start, the bar's label
+/// the mark; `space` past the tick labels (`tick_w` wide), the bar's label
 /// read upwards, centred on the bar and shrunk from `label_size` to at most
-/// its height. An empty label draws nothing.
+/// its height (an empty label draws nothing); and `space` under the bar, a
+/// `swatch`'s `side` pixel square of its colour with its text (pixel size
+/// `size`) `gap` to the right: the key for cells off the scale.
+/// A colour bar's label and its size, the tick labels' width, the space
+/// around them and the swatch: see [`draw_colour_bar`].
+pub(crate) type ColourKey<'k> = (&'k str, f64, i32, i32, Option<(&'k str, RGBColor, i32)>);
+
 pub(crate) fn draw_colour_bar(
     root: &Area,
     m: &Metrics,
@@ -1098,7 +1022,7 @@ pub(crate) fn draw_colour_bar(
     colour: impl Fn(f64) -> [u8; 3],
     (ticks, frac): (&[(f64, String)], impl Fn(f64) -> f64),
     (len, gap, size): (i32, i32, f64),
-    (label, label_size, offset): (&str, f64, i32),
+    (label, label_size, tick_w, space, swatch): ColourKey,
 ) -> DrawResult {
     let mut pixels = Vec::with_capacity(3 * (w * h).max(0) as usize);
     for y in 0..h {
@@ -1115,29 +1039,19 @@ pub(crate) fn draw_colour_bar(
         root.draw(&PathElement::new(vec![(x, y), (x + len, y)], frame))?;
         Label::new(s, size, Align::Start, Align::Middle).draw(root, m, (x + len + gap, y))?;
     }
-    if label.is_empty() {
-        return Ok(());
+    if !label.is_empty() {
+        let label_size = fit_size(m, [label], label_size, f64::from(h));
+        let l = Label::new(label, label_size, Align::Middle, Align::Start).upward();
+        l.draw(root, m, (x + len + gap + tick_w + space, at.1 + h / 2))?;
     }
-    let label_size = fit_size(m, &[label], label_size, f64::from(h));
-    let l = Label::new(label, label_size, Align::Middle, Align::Start).upward();
-    l.draw(root, m, (x + len + gap + offset, at.1 + h / 2))
-}
-
-/// A `side` pixel square of `colour` with its top-left corner at `at`, and
-/// `text` (`size`) `gap` to the right of it: a colour bar's key for cells
-/// off the scale.
-pub(crate) fn draw_swatch(
-    root: &Area,
-    m: &Metrics,
-    at: (i32, i32),
-    side: i32,
-    colour: RGBColor,
-    (text, size, gap): (&str, f64, i32),
-) -> DrawResult {
-    let corner = (at.0 + side - 1, at.1 + side - 1);
-    root.draw(&Rectangle::new([at, corner], colour.filled()))?;
+    let Some((text, colour, side)) = swatch else {
+        return Ok(());
+    };
+    let (sx, sy) = (at.0, at.1 + h + space);
+    let corners = [(sx, sy), (sx + side - 1, sy + side - 1)];
+    root.draw(&Rectangle::new(corners, colour.filled()))?;
     let l = Label::new(text, size, Align::Start, Align::Middle);
-    l.draw(root, m, (at.0 + side + gap, at.1 + side / 2))
+    l.draw(root, m, (sx + side + gap, sy + side / 2))
 }
 
 fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawResult {
@@ -1159,19 +1073,16 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let note_h = band(note.unwrap_or_default(), note_size, gap);
 
     // Row labels, shrunk to at most a third of the width.
-    let row_texts: Vec<&str> = hm.row_labels.iter().map(String::as_str).collect();
-    let col_texts: Vec<&str> = hm.column_labels.iter().map(String::as_str).collect();
-    let row_size = fit_size(m, &row_texts, sz(15.0), fw / 3.0);
-    let row_w = m.widest(row_texts.iter().copied(), row_size).ceil() as i32;
+    let (row_texts, col_texts) = (&hm.row_labels, &hm.column_labels);
+    let row_size = fit_size(m, row_texts, sz(15.0), fw / 3.0);
+    let row_w = m.widest(row_texts, row_size).ceil() as i32;
 
     // Colour bar and its tick labels on the right.
     let bar_w = px(22.0);
     let tick_size = sz(14.0);
     let (tick_len, tick_gap) = (px(5.0), px(4.0));
-    let (lo, hi) = (
-        hm.value_range.0.min(hm.value_range.1),
-        hm.value_range.0.max(hm.value_range.1),
-    );
+    let (v0, v1) = hm.value_range;
+    let (lo, hi) = (v0.min(v1), v0.max(v1));
     let tick_w = ticks_width(m, &linear_ticks(lo, hi, 6), tick_size);
     let desc_w = band(&hm.colour_label, desc_size, gap);
     let bar_block = px(20.0) + bar_w + tick_len + tick_gap + tick_w + desc_w;
@@ -1180,12 +1091,12 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     let grid_w_max = w - 2 * margin - row_w - gap - bar_block;
     let mut cw = f64::from(grid_w_max) / cols as f64;
     let col_size0 = sz(14.0);
-    let col_widest = m.widest(col_texts.iter().copied(), col_size0);
+    let col_widest = m.widest(col_texts, col_size0);
     let upright = col_widest + sz(6.0) > cw;
     let (col_size, col_h) = if upright {
         // Read upwards, ending just under the grid; at most 40% of the height.
-        let size = fit_size(m, &col_texts, col_size0, 0.4 * fh);
-        let ext = m.widest(col_texts.iter().copied(), size);
+        let size = fit_size(m, col_texts, col_size0, 0.4 * fh);
+        let ext = m.widest(col_texts, size);
         (size, ext.ceil() as i32 + gap)
     } else {
         (col_size0, col_size0.ceil() as i32 + gap)
@@ -1215,14 +1126,9 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     // Cells and their text, at one size for all.
     let sep = i32::from(cw >= 12.0 && ch >= 12.0);
     let none_bg = RGBColor(214, 214, 214);
-    let cell_texts: Vec<&str> = hm
-        .cell_text
-        .iter()
-        .flatten()
-        .map(String::as_str)
-        .chain(std::iter::once("–"))
-        .collect();
-    let text_size = fit_size(m, &cell_texts, sz(15.0), cw - sz(6.0)).min(0.6 * ch);
+    let cell_texts = hm.cell_text.iter().flatten().map(String::as_str);
+    let cell_texts = cell_texts.chain(std::iter::once("–"));
+    let text_size = fit_size(m, cell_texts, sz(15.0), cw - sz(6.0)).min(0.6 * ch);
     let mut any_none = false;
     for i in 0..rows {
         for j in 0..cols {
@@ -1238,11 +1144,7 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
                 t => t,
             };
             if text_size >= 6.0 && !text.is_empty() {
-                let fg = if v.is_none() {
-                    RGBColor(90, 90, 90)
-                } else {
-                    text_colour_on(bg)
-                };
+                let fg = v.map_or(RGBColor(90, 90, 90), |_| text_colour_on(bg));
                 let at = ((xs[j] + xs[j + 1] - sep) / 2, (ys[i] + ys[i + 1] - sep) / 2);
                 let l = Label::new(text, text_size, Align::Middle, Align::Middle);
                 l.color(fg).draw(root, m, at)?;
@@ -1269,7 +1171,6 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
     // Colour bar: value_range.0 at the bottom, .1 at the top.
     let bx = xs[cols] - sep + px(20.0);
     let bar_h = (grid_b - gy).max(1);
-    let (v0, v1) = hm.value_range;
     let n_ticks = (f64::from(bar_h) / sz(50.0)).clamp(2.0, 8.0) as usize;
     let ticks = linear_ticks(lo, hi, n_ticks);
     let colour = |t| {
@@ -1277,37 +1178,20 @@ fn render_heatmap(hm: &Heatmap, root: &Area, m: &Metrics, scale: f64) -> DrawRes
         [c.0, c.1, c.2]
     };
     let bar = ((bx, gy), (bar_w, bar_h), false);
-    let key = (hm.colour_label.as_str(), desc_size, tick_w + gap);
     let ticks = (&ticks[..], |v| frac(v, v0, v1));
-    draw_colour_bar(
-        root,
-        m,
-        bar,
-        colour,
-        ticks,
-        (tick_len, tick_gap, tick_size),
-        key,
-    )?;
-    // A "no data" swatch under the bar.
-    let (sy, side) = (grid_b + gap, bar_w.min(px(16.0)));
-    if any_none && sy + side < h - margin - note_h {
-        let key = ("no data", tick_size, tick_gap);
-        draw_swatch(root, m, (bx, sy), side, none_bg, key)?;
-    }
+    // A "no data" swatch under the bar, where it fits above the note.
+    let side = bar_w.min(px(16.0));
+    let fits = any_none && grid_b + gap + side < h - margin - note_h;
+    let swatch = fits.then_some(("no data", none_bg, side));
+    let key = (hm.colour_label.as_str(), desc_size, tick_w, gap, swatch);
+    let tick_style = (tick_len, tick_gap, tick_size);
+    draw_colour_bar(root, m, bar, colour, ticks, tick_style, key)?;
 
     // Title and note.
     let mid_x = (gx + xs[cols]) / 2;
-    draw_title(
-        root,
-        m,
-        &hm.title,
-        title_size,
-        title_size / 2.0,
-        mid_x,
-        margin,
-    )?;
+    draw_title(root, m, &hm.title, title_size, 0.5, mid_x, margin)?;
     if let Some(note) = note {
-        let size = fit_size(m, &[note], note_size, f64::from(w - 2 * margin));
+        let size = fit_size(m, [note], note_size, f64::from(w - 2 * margin));
         let l = Label::new(note, size, Align::Start, Align::End).color(RGBColor(70, 70, 70));
         // Aligned with the row labels when it fits there.
         let x = if m.width(note, size) <= f64::from(w - margin - x0) {
@@ -1495,12 +1379,13 @@ pub(crate) mod tests {
             log_x: false,
             log_y: false,
         };
-        let xr = axis_range(&fig, false, false, true).unwrap();
-        let yr = axis_range(&fig, false, false, false).unwrap();
+        let xr = axis_range(&fig, true).unwrap();
+        let yr = axis_range(&fig, false).unwrap();
         assert!((xr.start + 0.5).abs() < 1e-12 && (xr.end - 10.5).abs() < 1e-12);
         assert!((yr.start - 0.9).abs() < 1e-12 && (yr.end - 3.1).abs() < 1e-12);
         // On a log x axis the x = 0 point goes too.
-        let yr = axis_range(&fig, true, false, false).unwrap();
+        let fig = Figure { log_x: true, ..fig };
+        let yr = axis_range(&fig, false).unwrap();
         assert!((yr.start - 2.7).abs() < 1e-12 && (yr.end - 3.3).abs() < 1e-12);
     }
 
