@@ -108,6 +108,41 @@ fn every_collision_step_keeps_momentum_and_energy_to_round_off() {
 }
 
 #[test]
+fn projection_keeps_momentum_and_energy_and_removes_the_stress() {
+    // The Euler cell of the switch: a redraw from the cell's Maxwellian,
+    // mapped back to the cell's momentum and energy.
+    let r = args(
+        Initial::TwoMaxwellians,
+        Collisions::Bgk,
+        Molecules::Maxwell,
+        10_000,
+    )
+    .validate()
+    .unwrap();
+    let mut e = r.initial_ensemble();
+    for v in &mut e.velocities {
+        v[2] -= 2.0;
+    }
+    let (m0, e0) = e.totals();
+    let phi0 = e.moments().phi();
+    let rho = e.rho();
+    kfvs::boltzmann::collide::project(
+        &mut e.velocities,
+        rho,
+        &mut cell_stream(2, 0, 0),
+        &mut vec![],
+    );
+    let (m, en) = e.totals();
+    for k in 0..3 {
+        assert!((m[k] - m0[k]).abs() < 1e-12, "{k}: {} {}", m[k], m0[k]);
+    }
+    assert!(((en - e0) / e0).abs() < 1e-13);
+    // From 0.74 to the noise floor of 10^4 particles (about sqrt(8 / N) = 0.03).
+    let phi = e.moments().phi();
+    assert!(phi0 > 0.7 && phi < 0.1, "{phi0} {phi}");
+}
+
+#[test]
 fn phi_of_known_ensembles() {
     // Two particles at +-a along x: T = a^2 / 3, tau = w a^2 diag(4, -2, -2) / 3,
     // q = 0, so ||phi|| = ||tau|| / (sqrt(2) rho T) = sqrt(3) (eq. 5.5.22).

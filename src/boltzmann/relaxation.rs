@@ -21,8 +21,10 @@
 //!   against `rho sigma <g>` of the final Maxwellian and the relaxation.
 //!
 //! The schemes are first order in `dt` (Nanbu–Babovsky, Bird) or exact in
-//! time (BGK's redraw probability); the bias of the default `nu dt = 0.02`
-//! in the rates above is about `nu dt / 6` relative.
+//! time (BGK's redraw probability). A step multiplies the mean stress by
+//! `1 - nu dt / 2` and the fourth-moment deviation by `1 - nu dt / 3`, so
+//! the default `nu dt = 0.02` makes those decay rates `nu dt / 4` and
+//! `nu dt / 6` (relative) faster than the exact ones.
 
 use std::path::PathBuf;
 use std::time::Instant;

@@ -110,7 +110,8 @@ pub struct TubeRun {
     pub steps: u64,
     /// The last step's map: true for a Boltzmann cell.
     pub boltzmann: Vec<bool>,
-    /// The fraction of cell steps that were Boltzmann cells.
+    /// The fraction of all cell steps that were Boltzmann cells (a cell with
+    /// fewer than two particles counts as neither kind).
     pub boltzmann_fraction: f64,
     pub stats: CollisionStats,
     pub seconds: f64,
@@ -296,6 +297,7 @@ impl Tube {
         let mut particles = self.initial();
         let mut sorted: Vec<Particle> = Vec::with_capacity(particles.len());
         let mut starts = vec![0usize; n + 1];
+        let mut next = vec![0usize; n + 1];
         let mut velocities: Vec<[f64; 3]> = vec![];
         let mut order = vec![];
         let mut stats = CollisionStats::default();
@@ -333,7 +335,7 @@ impl Tube {
             }
             sorted.clear();
             sorted.resize(particles.len(), (0.0, [0.0; 3]));
-            let mut next = starts.clone();
+            next.copy_from_slice(&starts);
             for p in &particles {
                 let c = cell_of(p.0);
                 sorted[next[c]] = *p;
