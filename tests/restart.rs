@@ -224,8 +224,15 @@ fn particle_and_hybrid_runs_stopped_and_restarted_are_the_uninterrupted_runs() {
 
 /// A real SIGTERM at a random moment of a 2D run with snapshots: every file
 /// left is complete, the exit code is 143, and the restart gives the
-/// uninterrupted run's files bit for bit. A run that finished before the
-/// signal (exit 0) is tried again with an earlier signal. SIGINT exits 130.
+/// uninterrupted run's files bit for bit. SIGINT exits 130.
+///
+/// The moment is a random fraction (0.3 to 0.7) of the uninterrupted run's
+/// measured wall time, so the test does not depend on the machine's speed
+/// (a fixed 60 to 460 ms missed a run of 70 ms on a fast machine). A run
+/// that finished before the signal (exit 0: the machine was less loaded than
+/// when the reference ran) is tried again with half the delay, at most four
+/// times; the handlers are installed after parsing the scene, a few
+/// milliseconds into a run of about 150 ms.
 #[test]
 fn a_real_signal_at_a_random_moment_stops_cleanly_and_the_restart_is_exact() {
     let dir = tempfile::tempdir().unwrap();
@@ -234,9 +241,9 @@ fn a_real_signal_at_a_random_moment_stops_cleanly_and_the_restart_is_exact() {
         "run",
         "runs/explosion.toml",
         "--nx",
-        "120",
+        "200",
         "--ny",
-        "120",
+        "200",
         "--every",
         "0.02",
         "--flux",
@@ -244,12 +251,15 @@ fn a_real_signal_at_a_random_moment_stops_cleanly_and_the_restart_is_exact() {
         "--order",
         "1",
     ];
+    let clock = std::time::Instant::now();
     assert!(run(&args, &out, None).status.success());
+    let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
     std::fs::rename(&out, &reference).unwrap();
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .unwrap();
-    let random_ms = 60 + u64::from(nanos.subsec_nanos()) % 400;
+    let fraction = 0.3 + 0.4 * f64::from(nanos.subsec_nanos() % 1000) / 1000.0;
+    let random_ms = (fraction * wall_ms) as u64;
     for (signal, code) in [("TERM", 143), ("INT", 130)] {
         let mut delay_ms = random_ms;
         let stopped = (0..4).any(|_| {
@@ -267,13 +277,17 @@ fn a_real_signal_at_a_random_moment_stops_cleanly_and_the_restart_is_exact() {
                     "SIG{signal} after {delay_ms} ms left {path:?} cut off"
                 );
             }
-            delay_ms /= 2;
-            exit != Some(0) && {
-                assert_eq!(exit, Some(code), "SIG{signal} after {delay_ms} ms");
-                true
+            if exit == Some(0) {
+                delay_ms /= 2;
+                return false;
             }
+            assert_eq!(exit, Some(code), "SIG{signal} after {delay_ms} ms");
+            true
         });
-        assert!(stopped, "the run always ended before SIG{signal}");
+        assert!(
+            stopped,
+            "the run ({wall_ms:.0} ms uninterrupted) always ended before SIG{signal}"
+        );
         let again = restart(&out, &["--threads", "2"]);
         assert!(again.status.success(), "{}", stderr(&again));
         assert_same(
