@@ -80,3 +80,43 @@ impl KfvsError {
 }
 
 pub type Result<T> = std::result::Result<T, KfvsError>;
+
+/// The name among `names` nearest to `value`, for a "did you mean" hint: the
+/// highest Jaro–Winkler similarity (case-insensitive, `_` read as `-`) if it
+/// is at least 0.8, clap's own threshold for its suggestions (clap_builder's
+/// `did_you_mean`). None when no name is that close or `value` is a name.
+pub fn nearest<'a>(value: &str, names: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let value = value.to_ascii_lowercase().replace('_', "-");
+    names
+        .into_iter()
+        .map(|name| (strsim::jaro_winkler(&value, name), name))
+        .filter(|&(similarity, name)| similarity >= 0.8 && name != value)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, name)| name)
+}
+
+/// `text` followed by "; did you mean NAME?" when [`nearest`] finds one.
+pub fn with_hint<'a>(
+    text: String,
+    value: &str,
+    names: impl IntoIterator<Item = &'a str>,
+) -> String {
+    match nearest(value, names) {
+        Some(name) => format!("{text}; did you mean {name}?"),
+        None => text,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_nearest_name_is_offered_only_when_close() {
+        let names = ["kaniel", "maxwell", "godunov", "hllc", "gks"];
+        assert_eq!(super::nearest("kanel", names), Some("kaniel"));
+        assert_eq!(super::nearest("Maxwel", names), Some("maxwell"));
+        assert_eq!(super::nearest("roe", names), None);
+        assert_eq!(super::nearest("kaniel", names), None);
+        let cases = ["toro1", "toro1-sonic", "toro2"];
+        assert_eq!(super::nearest("toro1_sonc", cases), Some("toro1-sonic"));
+    }
+}
