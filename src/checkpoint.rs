@@ -133,6 +133,9 @@ pub struct Checkpoint {
     pub series: Vec<Series>,
     /// The run's oscillation indicators so far ([`Oscillation`]).
     pub oscillation: Oscillation,
+    /// The rows of `history.csv` so far, every method's (the driver's).
+    #[serde(default)]
+    pub history: String,
 }
 
 impl Checkpoint {
@@ -153,6 +156,7 @@ impl Checkpoint {
             state: result.state.values(),
             series: Vec::new(),
             oscillation: Oscillation::default(),
+            history: String::new(),
         }
     }
 

@@ -218,16 +218,19 @@ mod tests {
             Boundaries::both(Side::Transmissive),
         );
         let (mut snapshots, mut last_progress, mut checks) = (Vec::new(), None, Vec::new());
+        let mut rows = Vec::new();
         let mut observe = |e: Event<'_, State>| {
             match e {
                 Event::Snapshot { index, t, state } => snapshots.push((index, t, state.n())),
                 Event::Progress { t, .. } => last_progress = Some(t),
                 Event::Check { steps, .. } => checks.push(steps),
+                Event::History { steps, t, dt, .. } => rows.push((steps, t, dt)),
             }
             Ok(())
         };
         let hooks = Hooks {
             every: Some(0.05),
+            history: Some(0.04),
             observer: Some(&mut observe),
             resume: None,
         };
@@ -242,6 +245,23 @@ mod tests {
             .map(|k| k * CHECK_EVERY)
             .collect();
         assert_eq!(checks, every, "a check every CHECK_EVERY steps");
+        // Rows: the initial state, the first step at or past each multiple
+        // of 0.04, and the last; each row's dt is its step's.
+        assert_eq!(rows[0], (0, 0.0, 0.0));
+        assert_eq!(rows.last().map(|r| (r.0, r.1)), Some((r.steps, 0.2)));
+        for k in 1..=4 {
+            let first = rows.iter().position(|row| row.1 >= 0.04 * k as f64);
+            let row = rows[first.expect("a row past each multiple")];
+            assert!(
+                row.1 - row.2 < 0.04 * k as f64,
+                "row {k} is the first step past"
+            );
+        }
+        assert_eq!(
+            rows.len(),
+            6,
+            "one row per multiple, the first and the last"
+        );
         let mut ignore = |_: Event<'_, State>| Ok(());
         let hooks = Hooks {
             observer: Some(&mut ignore),

@@ -30,6 +30,10 @@
 //! - a stage whose new state has a cell that is not finite with `rho > 0` and
 //!   `p > 0` stops the run: the result keeps the last good state and names the
 //!   step, the time it would have reached, the first bad cell and its state;
+//! - with a history interval `h` ([`Hooks::history`]), a time-series row
+//!   ([`Event::History`]) of the initial state, of the first step at or past
+//!   each multiple of `h`, and of the last state (of a run that ended, not of
+//!   one stopped on request: its restart goes on with the same rows);
 //! - a state in which nothing moves (speed measure 0, which only particle
 //!   cells can reach: vacuum, or cold gas at rest) ends the run cleanly;
 //! - a stop request (SIGINT, SIGTERM: [`crate::interrupt`]), read once before
@@ -214,6 +218,11 @@ pub struct Position {
     pub retaken_steps: u64,
     /// Index of the next snapshot ([`Schedule`]).
     pub next_snapshot: usize,
+    /// Index of the next time-series row, and the step of the last one.
+    #[serde(default)]
+    pub next_row: usize,
+    #[serde(default)]
+    pub last_row: Option<usize>,
     /// The speed measure the last step found: the next time step's.
     pub speed: f64,
     /// What the stepper carries between steps ([`Stepper::carried`]).
@@ -228,9 +237,11 @@ pub struct Resume<S> {
 }
 
 /// What the caller adds to a run beside its numerics: snapshots every
-/// `every` in time, an observer of its events, and a stopped run to continue.
+/// `every` in time, time-series rows at least `history` apart in time, an
+/// observer of its events, and a stopped run to continue.
 pub struct Hooks<'a, S> {
     pub every: Option<f64>,
+    pub history: Option<f64>,
     pub observer: Option<Observer<'a, S>>,
     /// Continue from this state and position instead of the initial state.
     pub resume: Option<Resume<S>>,
@@ -241,6 +252,7 @@ impl<S> Hooks<'_, S> {
     pub fn none() -> Self {
         Self {
             every: None,
+            history: None,
             observer: None,
             resume: None,
         }
@@ -330,7 +342,7 @@ pub fn run<St: Stepper, B>(
     params: &RunParams<B>,
     hooks: Hooks<'_, <St::Mesh as Mesh>::State>,
 ) -> Result<RunResult<St::Mesh>> {
-    let mut schedule = Schedule::new(hooks.every, params.t_end);
+    let mut schedule = Schedule::new(hooks.every, params.t_end).with_history(hooks.history);
     let mut observer = hooks.observer;
     let (mut old, resumed) = match hooks.resume {
         Some(Resume { state, at }) => (state, Some(at)),
@@ -353,12 +365,16 @@ pub fn run<St: Stepper, B>(
         Some(at) => {
             stepper.restore(&at.carried)?;
             schedule.next = at.next_snapshot;
+            (schedule.next_row, schedule.last_row) = (at.next_row, at.last_row);
             (fallbacks, corrected_faces, floored_cells) =
                 (at.fallbacks, at.corrected_faces, at.floored_cells);
             retaken_steps = at.retaken_steps;
             at.speed
         }
-        None => stepper.measure(&old),
+        None => {
+            schedule.history_row(steps, t, 0.0, 0, &old, &mut observer)?;
+            stepper.measure(&old)
+        }
     };
     let mut failure = (!admissible(speed)).then(|| stepper.non_physical(&old, steps, t));
     let max_steps = params.max_steps.unwrap_or(usize::MAX);
@@ -419,7 +435,11 @@ pub fn run<St: Stepper, B>(
         steps += 1;
         speed = last.speed;
         schedule.after_step(steps, t, &old, &mut observer)?;
+        schedule.history_row(steps, t, dt, fallbacks, &old, &mut observer)?;
         stop.stepped();
+    }
+    if !interrupted && schedule.last_row != Some(steps) {
+        schedule.row(steps, t, 0.0, fallbacks, &old, &mut observer)?;
     }
     let interrupted = interrupted.then(|| Position {
         t,
@@ -429,6 +449,8 @@ pub fn run<St: Stepper, B>(
         floored_cells,
         retaken_steps,
         next_snapshot: schedule.next,
+        next_row: schedule.next_row,
+        last_row: schedule.last_row,
         speed,
         carried: stepper.carried(),
     });
@@ -482,6 +504,16 @@ pub enum Event<'a, S> {
     Snapshot { index: usize, t: f64, state: &'a S },
     /// The state after every [`CHECK_EVERY`]-th step.
     Check { steps: usize, t: f64, state: &'a S },
+    /// A row of the time series: the state after step `steps` (0: the
+    /// initial state), reached with time step `dt` (0 for the initial
+    /// state and for a last row that is not a step's), and the fallbacks so far.
+    History {
+        steps: usize,
+        t: f64,
+        dt: f64,
+        fallbacks: u64,
+        state: &'a S,
+    },
 }
 
 /// The observer of a run: a callback that may fail (a snapshot that cannot be
@@ -499,6 +531,11 @@ pub struct Schedule {
     t_end: f64,
     /// Index of the next snapshot (from 1).
     next: usize,
+    /// The time-series interval, the index of the next row (due at the first
+    /// step at or past `next_row * history`) and the step of the last row.
+    history: Option<f64>,
+    next_row: usize,
+    last_row: Option<usize>,
     start: Instant,
     last_progress: f64,
 }
@@ -509,9 +546,64 @@ impl Schedule {
             every: every.filter(|e| *e > 0.0 && e.is_finite()),
             t_end,
             next: 1,
+            history: None,
+            next_row: 0,
+            last_row: None,
             start: Instant::now(),
             last_progress: 0.0,
         }
+    }
+
+    /// Time-series rows at least `history` apart (none: no rows).
+    pub fn with_history(self, history: Option<f64>) -> Self {
+        let history = history.filter(|h| *h > 0.0 && h.is_finite());
+        Self { history, ..self }
+    }
+
+    /// The row of the state after step `steps` at `t`, if one is due (see
+    /// [`Event::History`]; the last step's always is).
+    fn history_row<S>(
+        &mut self,
+        steps: usize,
+        t: f64,
+        dt: f64,
+        fallbacks: u64,
+        state: &S,
+        observer: &mut Option<Observer<'_, S>>,
+    ) -> Result<()> {
+        let Some(h) = self.history else {
+            return Ok(());
+        };
+        if t < self.next_row as f64 * h && t < self.t_end {
+            return Ok(());
+        }
+        self.next_row = ((t / h).floor() as usize + 1).max(self.next_row + 1);
+        self.row(steps, t, dt, fallbacks, state, observer)
+    }
+
+    /// The row of the state after step `steps` reached with `dt`, due or not
+    /// (with `dt = 0`: the last state of a run that ended between rows: a
+    /// failure, a step limit, nothing moving).
+    fn row<S>(
+        &mut self,
+        steps: usize,
+        t: f64,
+        dt: f64,
+        fallbacks: u64,
+        state: &S,
+        observer: &mut Option<Observer<'_, S>>,
+    ) -> Result<()> {
+        let (Some(_), Some(observe)) = (self.history, observer) else {
+            return Ok(());
+        };
+        self.last_row = Some(steps);
+        observe(Event::History {
+            steps,
+            t,
+            dt,
+            fallbacks,
+            state,
+        })
     }
 
     /// The time the next step must not pass: the next snapshot time, or `t_end`.

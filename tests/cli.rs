@@ -123,6 +123,10 @@ fn bad_input_exits_2_naming_the_value() {
         (vec!["riemann", "--every", "0", "--out", out], "every = 0"),
         (vec!["riemann", "--every", "-1", "--out", out], "every = -1"),
         (
+            vec!["riemann", "--history-every", "0", "--out", out],
+            "history-every = 0",
+        ),
+        (
             vec!["run", every.to_str().unwrap()],
             "every.toml:2: every = NaN",
         ),

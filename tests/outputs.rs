@@ -350,3 +350,136 @@ fn a_1d_run_takes_snapshots_every_dt() {
         "{now:?}"
     );
 }
+
+/// The rows of `history.csv` in `dir`: per method, each row's columns by name.
+fn history(dir: &Path) -> Vec<(String, Vec<std::collections::BTreeMap<String, f64>>)> {
+    let mut reader = csv::Reader::from_path(dir.join("history.csv")).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let mut methods: Vec<(String, Vec<_>)> = Vec::new();
+    for record in reader.records() {
+        let record = record.unwrap();
+        let row = header[1..]
+            .iter()
+            .zip(record.iter().skip(1))
+            .map(|(k, v)| (k.clone(), v.parse::<f64>().unwrap()))
+            .collect();
+        match methods.last_mut() {
+            Some((m, rows)) if m == &record[0] => rows.push(row),
+            _ => methods.push((record[0].to_string(), vec![row])),
+        }
+    }
+    methods
+}
+
+/// `history.csv` on periodic domains (1D Sod on a ring, every kinetic flux
+/// and Godunov at both orders; the 2D vortex): the totals of every row equal
+/// the first row's to round-off (1e-13 relative: about a thousand
+/// compensated sums of updates of size 1), and each method's rows run from
+/// step 0 at t = 0 to the step and time `summary.json` gives; with the
+/// default interval (t_end / 1000) every step of these short runs is a row,
+/// so the `dt` column adds up to t_end; `--history-every` keeps the first
+/// step at or past each multiple of it.
+#[test]
+fn history_of_a_periodic_run_keeps_the_totals_to_round_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let ring = dir.path().join("ring");
+    let sod = [
+        "riemann",
+        "--case",
+        "sod",
+        "--boundary",
+        "periodic",
+        "--n",
+        "100",
+    ];
+    let methods = ["--flux", "kaniel,maxwell,godunov", "--order", "1,2"];
+    run_ok(&[&sod[..], &methods, &["--out", ring.to_str().unwrap()]].concat());
+    let vortex = dir.path().join("vortex");
+    let v = vortex.to_str().unwrap();
+    let small = ["--nx", "24", "--ny", "24", "--flux", "kaniel", "--out", v];
+    run_ok(&[&["run", "runs/vortex.toml"][..], &small].concat());
+    for out in [&ring, &vortex] {
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        let t_end = summary["config"]["t_end"].as_f64().unwrap();
+        let methods = history(out);
+        assert_eq!(methods.len(), summary["runs"].as_array().unwrap().len());
+        for ((method, rows), run) in methods.iter().zip(summary["runs"].as_array().unwrap()) {
+            assert_eq!(method, run["method"].as_str().unwrap());
+            let (first, last) = (&rows[0], rows.last().unwrap());
+            assert_eq!((first["step"], first["t"], first["dt"]), (0.0, 0.0, 0.0));
+            assert_eq!(last["step"], run["steps"].as_f64().unwrap(), "{method}");
+            assert_eq!(last["t"], t_end, "{method}");
+            assert_eq!(rows.len(), run["steps"].as_u64().unwrap() as usize + 1);
+            let sum_dt: f64 = rows.iter().map(|r| r["dt"]).sum();
+            assert!((sum_dt - t_end).abs() < 1e-12 * t_end, "{method}: {sum_dt}");
+            for key in ["mass", "momentum_x", "momentum_y", "energy"] {
+                let Some(start) = first.get(key) else {
+                    continue;
+                };
+                for row in rows {
+                    let change = (row[key] - start).abs() / start.abs().max(1.0);
+                    assert!(
+                        change < 1e-13,
+                        "{method} {key} at step {}: {change:e}",
+                        row["step"]
+                    );
+                }
+            }
+        }
+    }
+    let thinned = dir.path().join("thinned");
+    let every = [
+        "--history-every",
+        "0.03",
+        "--flux",
+        "kaniel",
+        "--order",
+        "1",
+    ];
+    run_ok(&[&sod[..], &every, &["--out", thinned.to_str().unwrap()]].concat());
+    let rows = &history(&thinned)[0].1;
+    // Sod ends at 0.2: rows at 0, past 0.03, 0.06, ..., 0.18, and at 0.2.
+    assert_eq!(rows.len(), 8, "{rows:?}");
+    for (k, pair) in rows[1..rows.len() - 1].iter().enumerate() {
+        let due = 0.03 * (k + 1) as f64;
+        assert!(
+            pair["t"] >= due && pair["t"] - pair["dt"] < due,
+            "row {k}: {pair:?}"
+        );
+    }
+}
+
+/// The double Mach reflection's `history.csv` shows its inflow: the mass
+/// gained by each row is the exact plane shock's inflow through the domain's
+/// sides integrated to the row's time (post-shock gas `rho = 8` entering on
+/// the left at `u = 8.25 cos 30`, through the top for `x < x_s(t)` at
+/// `v = -8.25 sin 30` and leaving through the bottom for `x < 1/6`; nothing
+/// through the wall and the still air on the right):
+/// `dM/dt = 8 * 8.25 (cos 30 - sin 30 / 6 + sin 30 x_s(t))`,
+/// `x_s = 1/6 + (1 + 20 t)/sqrt 3`. Kaniel at first order on 120 x 30 is
+/// within 0.32% of it at every row (the smeared shock where it crosses the
+/// top is what differs); the bound is 1%.
+#[test]
+fn history_of_the_double_mach_run_shows_its_inflow() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("dmr");
+    let o = out.to_str().unwrap();
+    let flags = [
+        "--nx", "120", "--ny", "30", "--flux", "kaniel", "--order", "1",
+    ];
+    run_ok(&[&["run", "runs/double-mach.toml", "--out", o][..], &flags].concat());
+    let rows = &history(&out)[0].1;
+    let (sqrt3, q) = (3f64.sqrt(), 8.0 * 8.25);
+    let (cos30, sin30) = (sqrt3 / 2.0, 0.5);
+    let rate0 = q * (cos30 - sin30 / 6.0 + sin30 * (1.0 / 6.0 + 1.0 / sqrt3));
+    let growth = q * sin30 * 20.0 / sqrt3;
+    assert!(rows.len() > 100, "{} rows", rows.len());
+    for row in &rows[1..] {
+        let t = row["t"];
+        let exact = rate0 * t + growth * t * t / 2.0;
+        let gained = row["mass"] - rows[0]["mass"];
+        let error = (gained - exact).abs() / exact;
+        assert!(error < 0.01, "t = {t}: gained {gained}, inflow {exact}");
+    }
+}

@@ -164,7 +164,7 @@ pub(super) fn resolve(
             .unwrap_or_else(|| Boundaries::both(Side::Transmissive).spec()),
         out,
         particle_regions: merged.particle_boxes()?,
-        outputs: Outputs::of(merged),
+        outputs: Outputs::of(merged, merged.t_end.unwrap_or(base.t_end)),
         sources: layers.sources(format!("case {}", case.name)),
     };
     let origin_of = |key: &str| layers.name_of(key, case.name);

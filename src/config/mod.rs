@@ -270,6 +270,10 @@ layer! {
         /// Snapshot interval in time (state files at every multiple, in snapshots/).
         #[arg(allow_hyphen_values = true)]
         every: f64,
+        /// Time-series rows (history.csv) at least this far apart in time
+        /// (default t_end / 1000; the first and last states always).
+        #[arg(allow_hyphen_values = true)]
+        history_every: f64,
         /// Write VTK image data (.vti) of all fields: true (default) or false.
         #[arg(value_name = "true|false")]
         vtk: bool,
@@ -464,13 +468,20 @@ pub struct Outputs {
     pub vtk: bool,
     /// The snapshot interval in time (none: no snapshots).
     pub every: Option<f64>,
+    /// The interval of the time-series rows in `history.csv` (default
+    /// `t_end / 1000`, [`HISTORY_ROWS`]).
+    pub history_every: f64,
 }
 
+/// The time-series rows of a run by default (besides its first state).
+pub const HISTORY_ROWS: f64 = 1000.0;
+
 impl Outputs {
-    fn of(merged: &Layer) -> Self {
+    fn of(merged: &Layer, t_end: f64) -> Self {
         Outputs {
             vtk: merged.vtk.unwrap_or(true),
             every: merged.every,
+            history_every: merged.history_every.unwrap_or(t_end / HISTORY_ROWS),
         }
     }
 }
@@ -766,6 +777,13 @@ fn check(layer: &Layer, origin: &Origin, dim: u8) -> Result<()> {
     }
     let msg = "a snapshot interval, finite and > 0";
     require(name("every"), layer.every, finite_positive, msg)?;
+    let msg = "a time-series interval, finite and > 0";
+    require(
+        name("history_every"),
+        layer.history_every,
+        finite_positive,
+        msg,
+    )?;
     match dim {
         1 => line::check(layer, origin),
         _ => plane::check(layer, origin),

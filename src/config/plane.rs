@@ -166,6 +166,7 @@ pub(super) fn resolve(
         }
     }
     let case_name = case.map_or("custom", |c| c.name);
+    let t_end = merged.t_end.or(case.map(|c| c.t_end)).expect("checked");
     let mut s = Scene2d {
         kfvs_version: env!("CARGO_PKG_VERSION").to_string(),
         dim: 2,
@@ -182,7 +183,7 @@ pub(super) fn resolve(
         ny: merged.ny.unwrap_or(case.map_or(100, |c| c.ny)),
         x_range: merged.x_range.unwrap_or(case.map_or([0.0, 1.0], |c| c.x)),
         y_range: merged.y_range.unwrap_or(case.map_or([0.0, 1.0], |c| c.y)),
-        t_end: merged.t_end.or(case.map(|c| c.t_end)).expect("checked"),
+        t_end,
         numerics: Numerics::of(merged, case.and_then(|c| c.cfl).unwrap_or(DEFAULT_CFL)),
         boundary: BoundarySpec::Name(String::new()),
         out: merged.out_folder(default_out, case_name),
@@ -192,7 +193,7 @@ pub(super) fn resolve(
             .clone()
             .unwrap_or_else(|| Field::IMAGE_SET.to_vec()),
         cuts: merged.cuts.clone().unwrap_or_default(),
-        outputs: Outputs::of(merged),
+        outputs: Outputs::of(merged, t_end),
         background: merged.background,
         region: merged.region.clone().unwrap_or_default(),
         sources: layers.sources(match case {

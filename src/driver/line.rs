@@ -35,6 +35,24 @@ pub fn method_label(flux: FluxName, order: Order) -> String {
     }
 }
 
+/// The totals (mass, momentum, energy) and the smallest density and
+/// pressure of `s`, a row of `history.csv` (a particle cell left empty is
+/// vacuum: density and pressure 0).
+fn history_row(gas: Gas, grid: Grid, s: &State) -> Vec<f64> {
+    let totals = s.totals(grid.dx);
+    let mut min = [f64::INFINITY; 2];
+    for i in 0..s.n() {
+        let c = s.get(i);
+        let p = if c.rho == 0.0 {
+            0.0
+        } else {
+            gas.primitive(&c).p
+        };
+        min = [min[0].min(c.rho), min[1].min(p)];
+    }
+    vec![totals.rho, totals.mom, totals.e_total, min[0], min[1]]
+}
+
 /// What the methods of a 1D scene share.
 pub struct Line {
     gas: Gas,
@@ -198,7 +216,9 @@ impl Driven for RunConfig {
                 }
             };
             let watch = Watch::new(method.clone(), self.t_end, grid.n, &self.out, self.outputs);
-            let ((result, particle_stats), snapshots) = watch.run(resume, checked, write, run)?;
+            let history = (&mut runs.history, |s: &State| history_row(gas, grid, s));
+            let ((result, particle_stats), snapshots) =
+                watch.run(resume, checked, history, write, run)?;
             let cells = match particle_stats {
                 None => result.primitives(),
                 Some(_) => primitives_with_vacuum(&result.state, gas),

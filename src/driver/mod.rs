@@ -1,8 +1,9 @@
 //! One driver for every scene (`kfvs riemann`, `kfvs run`): [`execute`]
 //! prepares the output folder, writes `config.toml`, runs every method (flux x
 //! order) with a progress line on stderr and its snapshots ([`Watch`]),
-//! records each method's [`RunSummary`], rewrites `summary.json` after each
-//! method, and hands back a [`Report`]. What depends on the dimension is a
+//! records each method's [`RunSummary`] and time series, rewrites
+//! `summary.json` and `history.csv` after each method, and hands back a
+//! [`Report`]. What depends on the dimension is a
 //! [`Driven`] scene's: [`line`] for a 1D [`crate::config::RunConfig`] (exact
 //! solution, L1 errors, profiles and VTK, figures, particle twins), [`plane`]
 //! for a 2D [`crate::config::Scene2d`] (VTK, line cuts, images).
@@ -109,6 +110,8 @@ impl Report {
 #[derive(Debug, Default)]
 pub struct Runs {
     records: Vec<RunSummary>,
+    /// The rows of `history.csv` so far, every method's ([`Watch::run`]).
+    history: String,
     finished: Vec<RunSummary>,
     resume: Option<Checkpoint>,
     stopped: Option<Checkpoint>,
@@ -182,6 +185,7 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
         }) => {
             checkpoint.check(&scene.cells(), &scene.methods())?;
             S::restore(&mut setup, &checkpoint.series);
+            runs.history = checkpoint.history.clone();
             (runs.finished, runs.resume) = (finished, Some(checkpoint));
         }
         None => {
@@ -189,10 +193,13 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
             write_text(&out.join("config.toml"), &scene.config_toml())?;
         }
     }
+    let header = history_header(scene.cells().len());
     for (flux, order) in scene.methods() {
         scene.run_method(&mut setup, flux, order, &mut runs)?;
+        write_text(&out.join("history.csv"), &(header.clone() + &runs.history))?;
         if let Some(mut stopped) = runs.stopped.take() {
             stopped.series = S::carried(&setup);
+            stopped.history = runs.history.clone();
             stopped.write(out)?;
         }
         let summary = Summary {
@@ -217,8 +224,16 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
     Ok(report)
 }
 
+/// The header of `history.csv` in dimension `dim`: the method, step, time and
+/// time step of each row, the totals `sum U dV` (mass, momentum per axis,
+/// energy), the smallest density and pressure, and the fallbacks so far.
+fn history_header(dim: usize) -> String {
+    let momentum = ["momentum_x", "momentum_y", "momentum_z"][..dim].join(",");
+    format!("method,step,t,dt,mass,{momentum},energy,min_rho,min_p,fallbacks\n")
+}
+
 /// One method's run as the driver watches it, in every dimension: its
-/// progress line, the check of its states, and its snapshots, at each
+/// progress line, the check of its states, its time series, and its snapshots, at each
 /// multiple of `every` its state files `<method>-<index>` in `snapshots/`
 /// and, with VTK, the ParaView series `snapshots/<method>.pvd` of their
 /// `.vti` files, rewritten at each (so that ParaView can play a run that was
@@ -243,13 +258,17 @@ impl<'a> Watch<'a> {
     }
 
     /// `run` given the hooks that continue `resume`, show the progress line
-    /// (cleared after), hand the states to `check` and write each snapshot
-    /// with `write(folder, stem, t, state)`. Returns what `run` does and the
-    /// snapshot times, those of the run `resume` continues included.
+    /// (cleared after), hand the states to `check`, append a row of
+    /// `history.csv` to `history` for each [`Event::History`] (its totals and
+    /// minima from `row(state)`: the columns of [`history_header`] after
+    /// `dt`) and write each snapshot with `write(folder, stem, t, state)`.
+    /// Returns what `run` does and the snapshot times, those of the run
+    /// `resume` continues included.
     fn run<S, R>(
         &self,
         resume: Option<Resume<S>>,
         mut check: impl FnMut(usize, f64, &S) + Send,
+        (history, mut row): (&mut String, impl FnMut(&S) -> Vec<f64> + Send),
         mut write: impl FnMut(&Path, &str, f64, &S) -> Result<()> + Send,
         run: impl FnOnce(Hooks<S>) -> Result<R>,
     ) -> Result<(R, Vec<f64>)> {
@@ -291,6 +310,21 @@ impl<'a> Watch<'a> {
             if let Event::Check { steps, t, state } = e {
                 check(steps, t, state);
             }
+            if let Event::History {
+                steps,
+                t,
+                dt,
+                fallbacks,
+                state,
+            } = e
+            {
+                use std::fmt::Write;
+                let _ = write!(history, "{},{steps},{t:.15e},{dt:.15e}", self.method);
+                for value in row(state) {
+                    let _ = write!(history, ",{value:.15e}");
+                }
+                let _ = writeln!(history, ",{fallbacks}");
+            }
             if let Event::Snapshot { index, t, state } = e {
                 write(&dir, &stem(index), t, state)?;
                 snapshots.push(t);
@@ -303,6 +337,7 @@ impl<'a> Watch<'a> {
         };
         let result = run(Hooks {
             every,
+            history: Some(self.outputs.history_every),
             observer: Some(&mut on_event),
             resume,
         });

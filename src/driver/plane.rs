@@ -96,15 +96,17 @@ impl Driven for Scene2d {
             Mode::Particles => CellKinds::all(cells, true),
         };
         // Without a particle cell the run is the finite-volume solver itself.
-        let ((result, particle_stats), snapshots) = watch.run(resume, check, write, |hooks| {
-            if kinds.count() == 0 {
-                Ok((run2d_observed(gas, grid, initial, &params, hooks)?, None))
-            } else {
-                let pp = ParticleParams2d::from_parts(&params, &n.particles);
-                let p = run_particles2d_observed(gas, grid, initial, &pp, &kinds, hooks)?;
-                Ok((p.result, Some(p.stats)))
-            }
-        })?;
+        let history = (&mut runs.history, |s: &State2d| history_row(gas, &grid, s));
+        let ((result, particle_stats), snapshots) =
+            watch.run(resume, check, history, write, |hooks| {
+                if kinds.count() == 0 {
+                    Ok((run2d_observed(gas, grid, initial, &params, hooks)?, None))
+                } else {
+                    let pp = ParticleParams2d::from_parts(&params, &n.particles);
+                    let p = run_particles2d_observed(gas, grid, initial, &pp, &kinds, hooks)?;
+                    Ok((p.result, Some(p.stats)))
+                }
+            })?;
         let wall = start.elapsed().as_secs_f64();
         let state = &result.state;
         write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
@@ -164,6 +166,26 @@ impl Driven for Scene2d {
         }
         t
     }
+}
+
+/// The totals (mass, momentum along x and y, energy) and the smallest
+/// density and pressure of `state`, a row of `history.csv`.
+fn history_row(gas: Gas, grid: &Grid2d, state: &State2d) -> Vec<f64> {
+    let totals = state.totals(grid.dx, grid.dy);
+    let mut min = [f64::INFINITY; 2];
+    for j in 0..grid.ny {
+        for i in 0..grid.nx {
+            let c = state.get(i, j);
+            min = [min[0].min(c.rho), min[1].min(c.primitive(gas).p)];
+        }
+    }
+    let momentum = [totals.mom_x, totals.mom_y];
+    [
+        &[totals.rho][..],
+        &momentum,
+        &[totals.e_total, min[0], min[1]],
+    ]
+    .concat()
 }
 
 /// Write the state files of one method at one time: VTK and the cuts into
