@@ -29,6 +29,14 @@ use crate::study::scenario::STABILITY_CASES;
     about = "Kinetic flux-vector splitting for the Euler equations, judged by the exact Riemann solver"
 )]
 pub struct Cli {
+    /// Print no progress and no table (warnings and errors still go to
+    /// stderr; the files are written as always).
+    #[arg(long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Off a terminal, a progress line every 0.25 s of a run (every item of
+    /// a study) instead of one per tenth of the way.
+    #[arg(long, global = true)]
+    pub verbose: bool,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -334,6 +342,11 @@ pub struct Outcome {
 
 /// Run a parsed command. Errors carry their exit code ([`KfvsError::exit_code`]).
 pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
+    driver::set_verbosity(match (cli.quiet, cli.verbose) {
+        (true, _) => driver::Verbosity::Quiet,
+        (false, true) => driver::Verbosity::Verbose,
+        (false, false) => driver::Verbosity::Normal,
+    });
     let printed = |text: crate::error::Result<String>| {
         text.map(|stdout| Outcome {
             stdout,

@@ -10,21 +10,25 @@ fn main() {
     let cli = kfvs::cli::Cli::parse();
     let code = match kfvs::cli::execute(cli) {
         Ok(out) => {
-            for w in &out.warnings {
-                eprintln!("warning: {w}");
-            }
-            print!("{}", out.stdout);
+            show(&out);
             0
         }
         Err((e, out)) => {
-            for w in &out.warnings {
-                eprintln!("warning: {w}");
-            }
-            print!("{}", out.stdout);
+            show(&out);
             // Messages are complete in themselves (sources included).
             eprintln!("error: {e}");
             e.exit_code()
         }
     };
     std::process::exit(code);
+}
+
+/// The warnings (stderr) and, unless `--quiet`, the table (stdout).
+fn show(out: &kfvs::cli::Outcome) {
+    for w in &out.warnings {
+        eprintln!("warning: {w}");
+    }
+    if kfvs::driver::verbosity() != kfvs::driver::Verbosity::Quiet {
+        print!("{}", out.stdout);
+    }
 }

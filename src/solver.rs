@@ -235,9 +235,11 @@ mod tests {
             resume: None,
         };
         let r = run_observed(gas, grid, &initial, &params, hooks).unwrap();
+        let times = [0.0, 0.05, 0.1, 0.15000000000000002, 0.2];
+        let expected: Vec<_> = times.iter().enumerate().map(|(k, &t)| (k, t, 50)).collect();
         assert_eq!(
-            snapshots,
-            vec![(1, 0.05, 50), (2, 0.1, 50), (3, 0.15000000000000002, 50)]
+            snapshots, expected,
+            "the first state, each multiple, the last"
         );
         assert_eq!(last_progress, Some(0.2));
         assert_eq!(r.t, 0.2);

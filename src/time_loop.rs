@@ -373,6 +373,7 @@ pub fn run<St: Stepper, B>(
         }
         None => {
             schedule.history_row(steps, t, 0.0, 0, &old, &mut observer)?;
+            schedule.frame(0, t, &old, &mut observer)?;
             stepper.measure(&old)
         }
     };
@@ -441,6 +442,9 @@ pub fn run<St: Stepper, B>(
     if !interrupted && schedule.last_row != Some(steps) {
         schedule.row(steps, t, 0.0, fallbacks, &old, &mut observer)?;
     }
+    if !interrupted {
+        schedule.frame(schedule.next, t, &old, &mut observer)?;
+    }
     let interrupted = interrupted.then(|| Position {
         t,
         steps,
@@ -500,7 +504,9 @@ pub enum Event<'a, S> {
         t: f64,
         wall_seconds: f64,
     },
-    /// The state at `t = index * every` (`index` from 1).
+    /// The state at `t = index * every`: from index 0, the initial state, to
+    /// the last state (at `t_end`, the time reached, not a multiple) of a run
+    /// that ended (not of one stopped on request).
     Snapshot { index: usize, t: f64, state: &'a S },
     /// The state after every [`CHECK_EVERY`]-th step.
     Check { steps: usize, t: f64, state: &'a S },
@@ -523,7 +529,7 @@ pub type Observer<'a, S> = &'a mut (dyn FnMut(Event<'_, S>) -> Result<()> + Send
 /// Snapshot times and progress pacing of one run: the loop lands exactly on
 /// each snapshot time `k every` (the step before is cut, as the last step is
 /// cut to land on `t_end`), hands the state to the observer, and goes on; the
-/// final state at `t_end` is the caller's, not a snapshot. Every
+/// first state and the last are snapshots too ([`Event::Snapshot`]). Every
 /// [`CHECK_EVERY`] steps the state is handed over to be checked. Progress events come
 /// at most every [`PROGRESS_SECONDS`] of wall time (and after the last step).
 pub struct Schedule {
@@ -551,6 +557,22 @@ impl Schedule {
             last_row: None,
             start: Instant::now(),
             last_progress: 0.0,
+        }
+    }
+
+    /// The snapshot `index` of `state` at `t` with snapshots on: the first
+    /// (index 0) and the last, which are not multiples of `every` before
+    /// `t_end` ([`Self::snapshot_at`]).
+    fn frame<S>(
+        &self,
+        index: usize,
+        t: f64,
+        state: &S,
+        observer: &mut Option<Observer<'_, S>>,
+    ) -> Result<()> {
+        match (self.every, observer) {
+            (Some(_), Some(observe)) => observe(Event::Snapshot { index, t, state }),
+            _ => Ok(()),
         }
     }
 

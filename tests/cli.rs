@@ -341,3 +341,144 @@ fn bench_dim_2_prints_cells_per_second_and_bytes_per_cell() {
         .unwrap();
     assert!(rate > 0.0, "{line}");
 }
+
+/// A near miss gets the nearest valid name: a flux (flag and scene file),
+/// a 1D and a 2D case, a study case, a scene key and a limiter in a file
+/// (serde's unknown field and variant); a name far from every valid one gets
+/// no guess. Each still exits 2 with the list of valid names.
+#[test]
+fn near_misses_are_answered_with_the_nearest_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o = out.to_str().unwrap();
+    let file = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let key = file("key.toml", "case = \"sod\"\nfluxx = \"kaniel\"\n");
+    let limiter = file("limiter.toml", "order = 2\nlimiter = \"minmd\"\n");
+    let flux = file("flux.toml", "flux = \"maxwel\"\n");
+    let plane = file("plane.toml", "dim = 2\ncase = \"explosoin\"\n");
+    let cases: [(&[&str], &str); 8] = [
+        (
+            &["riemann", "--flux", "kanel", "--out", o],
+            "did you mean kaniel?",
+        ),
+        (
+            &["riemann", "--case", "toro1_sonc", "--out", o],
+            "did you mean toro1-sonic?",
+        ),
+        (&["run", &key, "--out", o], "did you mean flux?"),
+        (&["run", &limiter, "--out", o], "did you mean minmod?"),
+        (&["run", &flux, "--out", o], "did you mean maxwell?"),
+        (&["run", &plane, "--out", o], "did you mean explosion?"),
+        (
+            &["study", "order", "--case", "density-wav", "--out", o],
+            "did you mean density-wave?",
+        ),
+        (&["riemann", "--flux", "roe", "--out", o], "valid are"),
+    ];
+    for (args, hint) in cases {
+        let r = kfvs(args);
+        let err = stderr(&r);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(hint), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
+        assert!(!out.exists(), "{args:?} wrote {out:?}");
+    }
+    assert!(!stderr(&kfvs(&["riemann", "--flux", "roe", "--out", o])).contains("did you mean"));
+}
+
+/// `--quiet` prints nothing (the files are written as always); `--verbose`
+/// prints a progress line at every progress event (every 0.25 s) where the
+/// default prints one per tenth of the run: on a run of a few seconds it
+/// prints more lines, each with the ETA.
+#[test]
+fn quiet_prints_nothing_and_verbose_prints_more_progress() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, flag: &str| {
+        let out = dir.path().join(name);
+        let o = out.to_str().unwrap();
+        let args = [
+            "run",
+            "runs/explosion.toml",
+            "--nx",
+            "200",
+            "--ny",
+            "200",
+            "--flux",
+            "kaniel,maxwell",
+            "--out",
+            o,
+            flag,
+        ];
+        let r = kfvs(&args[..args.len() - usize::from(flag.is_empty())]);
+        assert!(r.status.success(), "{flag}: {}", stderr(&r));
+        assert!(out.join("summary.json").is_file() && out.join("history.csv").is_file());
+        (String::from_utf8_lossy(&r.stdout).into_owned(), stderr(&r))
+    };
+    let (stdout, stderr_quiet) = run("quiet", "--quiet");
+    assert_eq!((stdout.as_str(), stderr_quiet.as_str()), ("", ""));
+    let (normal_out, normal) = run("normal", "");
+    assert!(normal_out.contains("cells_per_s"), "{normal_out}");
+    let (_, verbose) = run("verbose", "--verbose");
+    let lines = |text: &str| text.lines().filter(|l| l.contains("ETA")).count();
+    assert!(lines(&normal) >= 2, "{normal}");
+    assert!(
+        lines(&verbose) > lines(&normal),
+        "verbose:\n{verbose}\nnormal:\n{normal}"
+    );
+    let r = kfvs(&["--quiet", "--verbose", "riemann"]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+}
+
+/// Every flag of `riemann`, `run`, `bench` and the studies says its default
+/// in `--help` (clap's `[default: ...]` or the help line's "default"), and
+/// the numbers the 1D/2D scene flags give are the library's own constants.
+#[test]
+fn every_help_gives_the_defaults() {
+    let help = |args: &[&str]| {
+        let r = kfvs(&[args, &["--help"]].concat());
+        assert!(r.status.success());
+        String::from_utf8_lossy(&r.stdout).into_owned()
+    };
+    let commands: [&[&str]; 6] = [
+        &["riemann"],
+        &["run"],
+        &["bench"],
+        &["study", "order"],
+        &["study", "precision"],
+        &["study", "robustness"],
+    ];
+    for command in commands {
+        let text = help(command);
+        // Each option's block: from its `--name` line to the next.
+        let blocks = text.split("\n  -").skip(1);
+        for block in blocks {
+            let name = block.split_whitespace().next().unwrap_or("");
+            if ["-help", "-restart", "-quiet", "-verbose", "h,", "V,"].contains(&name) {
+                continue;
+            }
+            assert!(
+                block.contains("default") || block.contains("Default"),
+                "{command:?} -{name} gives no default:\n{block}"
+            );
+        }
+    }
+    let riemann = help(&["riemann"]);
+    for expected in [
+        format!("(default {})", kfvs::config::DEFAULT_N),
+        format!("(default {};", kfvs::config::DEFAULT_CFL),
+        format!("(default {};", kfvs::config::DEFAULT_THREADS),
+        format!("default {})", kfvs::particles::DEFAULT_PPC),
+        format!("(default {})", kfvs::particles::DEFAULT_SEED),
+        format!("(default {})", kfvs::config::DEFAULT_MAX_STEPS),
+        format!("{} (default)", kfvs::config::DEFAULT_CASE),
+    ] {
+        assert!(
+            riemann.contains(&expected),
+            "riemann --help lacks {expected:?}:\n{riemann}"
+        );
+    }
+}

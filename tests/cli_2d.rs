@@ -67,21 +67,23 @@ fn a_2d_scene_writes_images_vtk_cuts_snapshots_and_summary() {
         assert!(header.contains(&"rho".to_string()), "{cut}: {header:?}");
         assert_eq!(r.records().count(), 40, "{cut}");
     }
-    // Snapshots at t = 0.02 and 0.04 (the end, 0.05, is the final output).
+    // Snapshots at t = 0, 0.02, 0.04 and the end, 0.05.
     let snaps: Vec<_> = std::fs::read_dir(out.join("snapshots"))
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .filter(|n| n.ends_with(".vti"))
         .collect();
-    assert_eq!(snaps.len(), 2, "{snaps:?}");
+    assert_eq!(snaps.len(), 4, "{snaps:?}");
     let pvd = std::fs::read_to_string(out.join("snapshots").join("kaniel.pvd")).unwrap();
-    assert_eq!(pvd.matches("<DataSet").count(), 2, "{pvd}");
+    assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
+    let last = std::fs::read(out.join("snapshots/kaniel-0003.vti")).unwrap();
+    assert_eq!(last, vti, "the last frame is the final state");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let run = &summary["runs"][0];
     assert_eq!(run["status"], "ok");
     assert_eq!(run["t"].as_f64(), Some(0.05));
-    assert_eq!(run["snapshots"].as_array().unwrap().len(), 2);
+    assert_eq!(run["snapshots"], serde_json::json!([0.0, 0.02, 0.04, 0.05]));
     let config = std::fs::read_to_string(out.join("config.toml")).unwrap();
     assert!(
         config.contains("nx = 40") && config.contains("dim = 2"),
@@ -355,8 +357,8 @@ fn a_scene_from_regions_alone_reproduces_the_built_in_case() {
     let (fa, fb) = (data_files(&a), data_files(&b));
     assert_eq!(
         fa.len(),
-        4,
-        "two methods, a VTK file and a cut each: {fa:?}"
+        5,
+        "two methods, a VTK file and a cut each, and history.csv: {fa:?}"
     );
     assert!(fa == fb, "the region scene differs from the case");
 }

@@ -304,10 +304,11 @@ fn a_1d_run_writes_the_values_of_its_csv_as_vtk() {
     }
 }
 
-/// `--every` in 1D as in 2D: the state files at t = every, 2 every, ... <
-/// t_end in `snapshots/`, the `.pvd` series of them and their times in
-/// `summary.json`; the snapshot at t = every is the run ended there, bit for
-/// bit. `--vtk false` writes no VTK file, at the end or in the snapshots.
+/// `--every` in 1D as in 2D: the state files at t = 0, every, 2 every, ... <
+/// t_end and at t_end in `snapshots/`, the `.pvd` series of them and their
+/// times in `summary.json`; the snapshot at t = every is the run ended there,
+/// bit for bit, and the first is the initial state, the last the final one.
+/// `--vtk false` writes no VTK file, at the end or in the snapshots.
 #[test]
 fn a_1d_run_takes_snapshots_every_dt() {
     let dir = tempfile::tempdir().unwrap();
@@ -318,26 +319,39 @@ fn a_1d_run_takes_snapshots_every_dt() {
         out
     };
     let snapshots = run("every", &["--every", "0.05"]);
-    // Sod ends at t = 0.2: 4 x 0.05 is the end, not a snapshot.
-    let times: Vec<f64> = (1..=3).map(|k| k as f64 * 0.05).collect();
+    // Sod ends at t = 0.2 = 4 x 0.05: frames 0 ... 4.
+    let times: Vec<f64> = (0..=4).map(|k| k as f64 * 0.05).collect();
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(snapshots.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["runs"][0]["snapshots"], serde_json::json!(times));
     let pvd = std::fs::read_to_string(snapshots.join("snapshots/kaniel.pvd")).unwrap();
-    assert_eq!(pvd.matches("<DataSet").count(), 3, "{pvd}");
+    assert_eq!(pvd.matches("<DataSet").count(), 5, "{pvd}");
     for (k, t) in times.iter().enumerate() {
-        let entry = format!(
-            "timestep=\"{t:?}\" group=\"\" part=\"0\" file=\"kaniel-{:04}.vti\"",
-            k + 1
-        );
+        let entry = format!("timestep=\"{t:?}\" group=\"\" part=\"0\" file=\"kaniel-{k:04}.vti\"");
         assert!(pvd.contains(&entry), "{pvd}");
     }
     let ended = run("ended", &["--t-end", "0.05"]);
     for ext in ["csv", "vti"] {
-        let snapshot = std::fs::read(snapshots.join(format!("snapshots/kaniel-0001.{ext}")));
+        let snapshot =
+            |k: usize| std::fs::read(snapshots.join(format!("snapshots/kaniel-{k:04}.{ext}")));
         let end = std::fs::read(ended.join(format!("kaniel.{ext}")));
-        assert_eq!(snapshot.unwrap(), end.unwrap(), "{ext}");
+        assert_eq!(snapshot(1).unwrap(), end.unwrap(), "{ext}");
+        let last = std::fs::read(snapshots.join(format!("kaniel.{ext}")));
+        assert_eq!(snapshot(4).unwrap(), last.unwrap(), "{ext}: the last frame");
     }
+    let profile = std::fs::read_to_string(snapshots.join("snapshots/kaniel-0000.csv")).unwrap();
+    let initial: Vec<f64> = profile
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let sod = |x: f64| if x < 0.5 { 1.0 } else { 0.125 };
+    let centres = (0..40).map(|i| (i as f64 + 0.5) / 40.0);
+    assert_eq!(
+        initial,
+        centres.map(sod).collect::<Vec<_>>(),
+        "the first frame is the initial state"
+    );
     let plain = run("no-vtk", &["--every", "0.05", "--vtk", "false"]);
     let now = files(&plain);
     assert!(
@@ -346,7 +360,7 @@ fn a_1d_run_takes_snapshots_every_dt() {
         "{now:?}"
     );
     assert!(
-        now.contains(&"snapshots/kaniel-0003.csv".to_string()),
+        now.contains(&"snapshots/kaniel-0004.csv".to_string()),
         "{now:?}"
     );
 }

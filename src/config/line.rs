@@ -9,7 +9,7 @@ use super::{boxes, check_numerics, finite_positive, require, Layer, Layers, Nume
 use super::{Outputs, DEFAULT_CASE, DEFAULT_CFL, DEFAULT_N};
 use crate::boundary::{Boundaries, BoundarySpec, Side};
 use crate::cases::{self, RiemannProblem};
-use crate::error::{KfvsError, Result};
+use crate::error::{with_hint, KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::Primitive;
 use crate::particles::{self, Mode};
@@ -77,7 +77,11 @@ pub(super) fn check(layer: &Layer, origin: &Origin) -> Result<()> {
             return Err(KfvsError::invalid(
                 format!("{} (unknown case)", name("case")),
                 case,
-                format!("valid cases are {}", cases::names()),
+                with_hint(
+                    format!("valid cases are {}", cases::names()),
+                    case,
+                    cases::CASES.iter().map(|c| c.name),
+                ),
             ));
         }
     }

@@ -199,50 +199,55 @@ macro_rules! layer {
 
 layer! {
     flags {
-        /// Built-in case: seed, sod, toro1 ... toro5, toro1-sonic, lax.
+        /// Built-in case: seed (default), sod, toro1 ... toro5, toro1-sonic, lax.
         // In a file also a 2D case (the 2D catalogue).
         case: String,
-        /// Left state, primitive RHO,U,P.
+        /// Left state, primitive RHO,U,P (default: the case's).
         // 1D: left of the diaphragm; in a file `[rho, u, p]`.
         #[arg(value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = |t: &str| numbers::<3>(t, "RHO,U,P"))]
         left: [f64; 3],
-        /// Right state, primitive RHO,U,P.
+        /// Right state, primitive RHO,U,P (default: the case's).
         #[arg(value_name = "RHO,U,P", allow_hyphen_values = true, value_parser = |t: &str| numbers::<3>(t, "RHO,U,P"))]
         right: [f64; 3],
-        /// Ratio of specific heats (1 < gamma <= 3 for the kinetic splittings).
+        /// Ratio of specific heats, 1 < gamma (<= 3 for the kinetic splittings;
+        /// default: the case's).
         #[arg(allow_hyphen_values = true)]
         gamma: f64,
-        /// Diaphragm position.
+        /// Diaphragm position (default: the case's).
         #[arg(allow_hyphen_values = true)]
         x0: f64,
-        /// Domain A,B.
+        /// Domain A,B (default: the case's).
         #[arg(value_name = "A,B", allow_hyphen_values = true, value_parser = |t: &str| numbers::<2>(t, "A,B"))]
         domain: [f64; 2],
-        /// End time.
+        /// End time (default: the case's).
         #[arg(allow_hyphen_values = true)]
         t_end: f64,
-        /// Number of cells.
+        /// Number of cells (default 100).
         // 1D only; a 2D scene has nx and ny.
         n: usize,
-        /// CFL number against each flux's own largest signal speed (see README).
+        /// CFL number against each flux's own largest signal speed (default 0.8;
+        /// see README).
         #[arg(allow_hyphen_values = true)]
         cfl: f64,
-        #[arg(value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes"))]
+        #[arg(value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes (default all)"))]
         #[arg(value_parser = StringValueParser::new().map(FluxList::One))]
         flux: FluxList,
-        /// Spatial order: 1 (three-point), 2 (MUSCL + SSP-RK2), or 1,2 for both.
+        /// Spatial order: 1 (three-point, the default), 2 (MUSCL + SSP-RK2), or
+        /// 1,2 for both.
         #[arg(value_name = "1|2|1,2", value_parser = StringValueParser::new().map(OrderList::Text))]
         order: OrderList,
-        /// Slope limiter at second order.
+        /// Slope limiter at second order (default van-leer).
         limiter: LimiterName,
-        /// Boundary: transmissive, reflective, periodic (every side), or LEFT,RIGHT in 1D.
+        /// Boundary: transmissive (default; 2D: the case's), reflective, periodic
+        /// (every side), or LEFT,RIGHT in 1D.
         // In a file also a table of sides, each a name or `{ inflow = [...] }`.
         #[arg(value_parser = StringValueParser::new().map(BoundarySpec::Name))]
         boundary: BoundarySpec,
-        /// Scheme preset file (schemes/*.toml).
+        /// Scheme preset file (schemes/*.toml; default none).
         // In a file, relative to that file's folder.
         scheme: PathBuf,
-        /// Threads for the update (1: serial).
+        /// Threads for the update (default 2; 1: serial; the same bits for any
+        /// count).
         threads: usize,
         /// Refuse a run whose step count, estimated from the initial data's
         /// fastest signal, is above this (default 10000000).
@@ -250,24 +255,26 @@ layer! {
         /// Output folder (default: out/CASE, git-ignored).
         // Relative to the working directory.
         out: PathBuf,
-        /// fv (finite volume; with --particle-regions the hybrid) or particles (every cell).
+        /// fv (finite volume, the default; with --particle-regions the hybrid) or
+        /// particles (every cell).
         mode: Mode,
-        /// Particles per cell and step (particle cells).
+        /// Particles per cell and step (particle cells; default 1000).
         ppc: usize,
-        /// Particle sampling.
+        /// Particle sampling (default random).
         sampling: Sampling,
-        /// Seed of the particle streams.
+        /// Seed of the particle streams (default 1).
         seed: u64,
         /// Moment matching of each cell's sample: true (default) or false.
         #[arg(value_name = "true|false")]
         conserve: bool,
         /// Particle shape at deposit: point (default) or cell (spread over the cell width).
         shape: Shape,
-        /// 2D scenes: cells along x.
+        /// 2D scenes: cells along x (default: the case's).
         nx: usize,
-        /// 2D scenes: cells along y.
+        /// 2D scenes: cells along y (default: the case's).
         ny: usize,
-        /// Snapshot interval in time (state files at every multiple, in snapshots/).
+        /// Snapshot interval in time (state files at every multiple, in
+        /// snapshots/; default none).
         #[arg(allow_hyphen_values = true)]
         every: f64,
         /// Time-series rows (history.csv) at least this far apart in time
@@ -278,7 +285,7 @@ layer! {
         #[arg(value_name = "true|false")]
         vtk: bool,
         /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
-        /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D.
+        /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D (default none).
         // In a file `[[a, b], ...]` or `[[x0, x1, y0, y1], ...]`. The full
         // path `std::vec::Vec` makes clap read the whole list from one value
         // (a bare `Vec` would be one value per occurrence of the flag).
@@ -591,8 +598,21 @@ fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, Origin)> {
         Err(e) => Err(KfvsError::Config {
             path: path.to_path_buf(),
             line: e.span().map(|s| line_of(&text, s.start)),
-            msg: e.message().trim().to_string(),
+            msg: hint_unknown(e.message().trim()),
         }),
+    }
+}
+
+/// serde's "unknown field `x`, expected one of `a`, `b`" (or "unknown
+/// variant", or "expected `a` or `b`") with "; did you mean NAME?" when one of
+/// the expected names is near `x` ([`crate::error::nearest`]).
+fn hint_unknown(msg: &str) -> String {
+    let quoted: Vec<&str> = msg.split('`').skip(1).step_by(2).collect();
+    match (msg.starts_with("unknown "), quoted.split_first()) {
+        (true, Some((value, expected))) => {
+            crate::error::with_hint(msg.to_string(), value, expected.iter().copied())
+        }
+        _ => msg.to_string(),
     }
 }
 

@@ -12,7 +12,7 @@ use super::{
     boxes, check_numerics, require, Layer, Layers, Numerics, Origin, Outputs, DEFAULT_CFL,
 };
 use crate::boundary::{BoundarySpec, Side};
-use crate::error::{KfvsError, Result};
+use crate::error::{with_hint, KfvsError, Result};
 use crate::gas::Gas;
 use crate::particles::Mode;
 use crate::two_d::cases::{self, Case2d};
@@ -99,7 +99,11 @@ pub(super) fn check(layer: &Layer, origin: &Origin) -> Result<()> {
             return Err(KfvsError::invalid(
                 name("case"),
                 format!("{c:?}"),
-                format!("valid 2D cases are {}", cases::CASES_2D.join(", ")),
+                with_hint(
+                    format!("valid 2D cases are {}", cases::CASES_2D.join(", ")),
+                    c,
+                    cases::CASES_2D.iter().copied(),
+                ),
             ));
         }
     }

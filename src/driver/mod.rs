@@ -23,7 +23,7 @@ pub mod plane;
 
 use std::io::IsTerminal;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
 
 use serde::Serialize;
 
@@ -233,9 +233,9 @@ fn history_header(dim: usize) -> String {
 }
 
 /// One method's run as the driver watches it, in every dimension: its
-/// progress line, the check of its states, its time series, and its snapshots, at each
-/// multiple of `every` its state files `<method>-<index>` in `snapshots/`
-/// and, with VTK, the ParaView series `snapshots/<method>.pvd` of their
+/// progress line, the check of its states, its time series, and its
+/// snapshots: at t = 0, at each multiple of `every` and at the end its state
+/// files `<method>-<index>` in `snapshots/` and, with VTK, the ParaView series `snapshots/<method>.pvd` of their
 /// `.vti` files, rewritten at each (so that ParaView can play a run that was
 /// stopped).
 struct Watch<'a> {
@@ -279,10 +279,14 @@ impl<'a> Watch<'a> {
             std::fs::create_dir_all(&dir)
                 .map_err(|e| KfvsError::io("create output folder", &dir, e))?;
         }
-        // A continued run's snapshots so far: one at each multiple of `every`.
+        // A continued run's snapshots so far: the first state and one at
+        // each multiple of `every`.
         let stem = |index: usize| format!("{}-{index:04}", self.method);
-        let written = resume.as_ref().map_or(1, |r| r.at.next_snapshot);
-        let times = (1..written).map(|k| (k, k as f64 * every.unwrap_or(0.0)));
+        let written = match (&resume, every) {
+            (Some(r), Some(_)) => r.at.next_snapshot,
+            _ => 0,
+        };
+        let times = (0..written).map(|k| (k, k as f64 * every.unwrap_or(0.0)));
         let mut snapshots: Vec<f64> = times.clone().map(|(_, t)| t).collect();
         let mut vti_files: Vec<(f64, String)> = times
             .map(|(k, t)| (t, format!("{}.vti", stem(k))))
@@ -297,8 +301,10 @@ impl<'a> Watch<'a> {
             } = e
             {
                 let rate = self.cells as f64 * steps as f64 / wall_seconds.max(1e-9);
+                // The time still to go at the pace so far (in simulated time).
+                let eta = wall_seconds * (self.t_end - t).max(0.0) / t.max(1e-300);
                 let msg = format!(
-                    "{}: step {steps} t = {t:.4e} / {:.4e}, {rate:.3e} cells/s",
+                    "{}: step {steps} t = {t:.4e} / {:.4e}, {rate:.3e} cells/s, {wall_seconds:.1} s, ETA {eta:.1} s",
                     self.method, self.t_end
                 );
                 let fraction = (t / self.t_end).clamp(0.0, 1.0);
@@ -346,8 +352,36 @@ impl<'a> Watch<'a> {
     }
 }
 
+/// How much the command line prints: `Quiet` no progress and no table (only
+/// warnings and errors), `Normal`, `Verbose` a progress line at every
+/// progress event off a terminal (every [`crate::time_loop::PROGRESS_SECONDS`]
+/// of a run; every item of a study) instead of one per tenth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Verbosity {
+    Quiet,
+    Normal,
+    Verbose,
+}
+
+/// The process's [`Verbosity`] (set once by the command line).
+static VERBOSITY: AtomicU8 = AtomicU8::new(Verbosity::Normal as u8);
+
+pub fn set_verbosity(v: Verbosity) {
+    VERBOSITY.store(v as u8, Ordering::Relaxed);
+}
+
+pub fn verbosity() -> Verbosity {
+    match VERBOSITY.load(Ordering::Relaxed) {
+        0 => Verbosity::Quiet,
+        2 => Verbosity::Verbose,
+        _ => Verbosity::Normal,
+    }
+}
+
 /// A progress display on stderr: a bar drawn with a template on a terminal,
-/// else a line at each new tenth of the way (the runs of a scene, the studies).
+/// else a line at each new tenth of the way (the runs of a scene, the
+/// studies), at every event with [`Verbosity::Verbose`], nothing with `Quiet`.
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
     /// The tenth whose line was printed last.
@@ -360,7 +394,7 @@ impl Progress {
     pub fn new(template: &str, shown: usize) -> Self {
         let style = indicatif::ProgressStyle::with_template(template)
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-        let terminal = std::io::stderr().is_terminal();
+        let terminal = std::io::stderr().is_terminal() && verbosity() != Verbosity::Quiet;
         Progress {
             bar: terminal.then(|| indicatif::ProgressBar::new(0).with_style(style)),
             last_tenth: AtomicUsize::new(shown),
@@ -382,10 +416,15 @@ impl Progress {
                 bar.set_position(done);
                 bar.set_message(msg.to_string());
             }
-            None if self.last_tenth.swap(tenth, Ordering::Relaxed) != tenth => {
-                eprintln!("{}", line())
-            }
-            None => {}
+            None => match verbosity() {
+                Verbosity::Quiet => {}
+                Verbosity::Verbose => eprintln!("{}", line()),
+                Verbosity::Normal => {
+                    if self.last_tenth.swap(tenth, Ordering::Relaxed) != tenth {
+                        eprintln!("{}", line())
+                    }
+                }
+            },
         }
     }
 

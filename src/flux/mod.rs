@@ -429,6 +429,16 @@ impl FluxName {
             .find(|f| f.as_str() == name || f.aliases().contains(&name.as_str()))
     }
 
+    /// The message for an unknown flux `name`: the valid names and aliases,
+    /// and the nearest one.
+    pub fn unknown(name: &str) -> String {
+        let text = format!("unknown flux {name:?}: valid are {}", Self::valid());
+        let names = Self::EVERY
+            .iter()
+            .flat_map(|f| std::iter::once(f.as_str()).chain(f.aliases().iter().copied()));
+        crate::error::with_hint(text, name, names.chain(["all"]))
+    }
+
     /// Parse a comma-separated list, or `all`.
     pub fn parse_list(list: &str) -> Result<Vec<FluxName>, String> {
         let mut out = Vec::new();
@@ -436,13 +446,7 @@ impl FluxName {
             let found: Vec<FluxName> = if name.trim().eq_ignore_ascii_case("all") {
                 Self::ALL.to_vec()
             } else {
-                vec![FluxName::parse(name).ok_or_else(|| {
-                    format!(
-                        "unknown flux {:?}: valid are {}",
-                        name.trim(),
-                        Self::valid()
-                    )
-                })?]
+                vec![FluxName::parse(name).ok_or_else(|| Self::unknown(name.trim()))?]
             };
             for f in found {
                 if !out.contains(&f) {
@@ -472,12 +476,7 @@ impl serde::Serialize for FluxName {
 impl<'de> serde::Deserialize<'de> for FluxName {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let name = String::deserialize(d)?;
-        FluxName::parse(&name).ok_or_else(|| {
-            serde::de::Error::custom(format!(
-                "unknown flux {name:?}: valid are {}",
-                FluxName::valid()
-            ))
-        })
+        FluxName::parse(&name).ok_or_else(|| serde::de::Error::custom(FluxName::unknown(&name)))
     }
 }
 

@@ -34,7 +34,10 @@ impl Common {
 }
 
 pub(super) fn scenario(name: &str) -> Result<Scenario> {
-    let valid = || format!("valid cases are {}", scenario::names());
+    let valid = || {
+        let text = format!("valid cases are {}", scenario::names());
+        crate::error::with_hint(text, name, scenario::all_names())
+    };
     scenario::find(name).ok_or_else(|| KfvsError::invalid("--case", name, valid()))
 }
 
