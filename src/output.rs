@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{L1Errors, Oscillation};
 use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
-use crate::plot::{draw_png, Figure, Series, Style};
+use crate::plot::{draw_panels_png, draw_png, is_second_order, Figure, Series, Style};
 use crate::scheme::{LimiterName, Order};
 use crate::time_loop::{Mesh, RunResult};
 use crate::two_d::{Field, Primitive2d};
@@ -537,61 +537,99 @@ pub fn write_summary<C: Serialize>(path: &Path, summary: &Summary<'_, C>) -> Res
     write_text(path, &(text + "\n"))
 }
 
+/// One quantity of the profile figures: its axis label, the exact curve
+/// (empty without one) and each profile's (legend, values).
+struct Curves {
+    label: String,
+    exact: Vec<f64>,
+    profiles: Vec<(String, Vec<f64>)>,
+}
+
+impl Curves {
+    /// The figure of the curves over the cell centres `x` (the exact one
+    /// over `exact_x`), the profiles drawn in `style`.
+    fn figure<'a>(
+        &'a self,
+        (x, exact_x): (&'a [f64], &'a [f64]),
+        style: Style,
+        (title, subtitle): (String, &str),
+    ) -> Figure<'a> {
+        let exact = (!self.exact.is_empty()).then(|| Series {
+            label: "exact".into(),
+            x: exact_x,
+            y: &self.exact,
+            style: Style::Line,
+        });
+        let profiles = (self.profiles.iter()).map(|(label, y)| Series {
+            label: label.clone(),
+            x,
+            y,
+            style,
+        });
+        Figure {
+            title,
+            subtitle: subtitle.into(),
+            x_label: "x".into(),
+            y_label: self.label.clone(),
+            series: exact.into_iter().chain(profiles).collect(),
+            ..Figure::default()
+        }
+    }
+}
+
 /// A quantity of the figures: file stem, axis label, and how to get it.
 type Quantity = (&'static str, &'static str, fn(&Primitive) -> f64);
 
-/// `density.png`, `velocity.png`, `temperature.png`: every profile `(legend,
-/// cells)` (with markers on coarse grids) over the exact solution (a finely
-/// sampled line), as the seed's figures 3.1-3.3.
+/// `density.png`, `velocity.png`, `pressure.png`, `temperature.png`: every
+/// profile `(legend, cells)` (with markers on coarse grids) over the exact
+/// solution (a finely sampled line), as the seed's figures 3.1-3.3, titled
+/// `title` with `subtitle` (end time, n, CFL, gamma) under it; and, when the
+/// profiles have both orders, `compare.png`: the density with one panel per
+/// order.
 pub fn write_figures(
     dir: &Path,
-    title: &str,
+    (title, subtitle): (&str, &str),
     x: &[f64],
     profiles: &[(String, Vec<Primitive>)],
-    exact_x: &[f64],
-    exact: Option<&[Primitive]>,
+    (exact_x, exact): (&[f64], Option<&[Primitive]>),
     markers: bool,
 ) -> Result<()> {
-    let quantities: [Quantity; 3] = [
+    let quantities: [Quantity; 4] = [
         ("density", "density rho", |w| w.rho),
         ("velocity", "velocity u", |w| w.u),
+        ("pressure", "pressure p", |w| w.p),
         ("temperature", "temperature T = p/rho", |w| w.temperature()),
     ];
+    let style = if markers {
+        Style::LineMarkers
+    } else {
+        Style::Line
+    };
+    // The curves of `get` over the profiles `keep` picks (by legend).
+    let curves =
+        |(label, get): (&str, fn(&Primitive) -> f64), keep: &dyn Fn(&str) -> bool| Curves {
+            label: label.to_string(),
+            exact: exact.map_or_else(Vec::new, |e| e.iter().map(get).collect()),
+            profiles: (profiles.iter())
+                .filter(|(legend, _)| keep(legend))
+                .map(|(legend, cells)| (legend.clone(), cells.iter().map(get).collect()))
+                .collect(),
+        };
+    let xs = (x, exact_x);
     for (file, label, get) in quantities {
-        let exact_y: Vec<f64> = exact
-            .map(|e| e.iter().map(get).collect())
-            .unwrap_or_default();
-        let ys: Vec<Vec<f64>> = profiles
-            .iter()
-            .map(|(_, cells)| cells.iter().map(get).collect())
-            .collect();
-        let mut series = Vec::new();
-        if exact.is_some() {
-            series.push(Series {
-                label: "exact".into(),
-                x: exact_x,
-                y: &exact_y,
-                style: Style::Line,
-            });
-        }
-        let style = if markers {
-            Style::LineMarkers
-        } else {
-            Style::Line
-        };
-        for ((label, _), y) in profiles.iter().zip(&ys) {
-            let label = label.clone();
-            series.push(Series { label, x, y, style });
-        }
-        let fig = Figure {
-            title: format!("{title}: {label}"),
-            x_label: "x".into(),
-            y_label: label.into(),
-            series,
-            log_x: false,
-            log_y: false,
-        };
+        let c = curves((label, get), &|_| true);
+        let fig = c.figure(xs, style, (format!("{title}: {label}"), subtitle));
         draw_png(&fig, &dir.join(format!("{file}.png")), 1000, 700)?;
+    }
+    let second = |legend: &str| is_second_order(legend);
+    let density = (quantities[0].1, quantities[0].2);
+    if profiles.iter().any(|p| second(&p.0)) && profiles.iter().any(|p| !second(&p.0)) {
+        let (first, both) = (curves(density, &|l| !second(l)), curves(density, &second));
+        let panels = [
+            first.figure(xs, style, (format!("{title}: first order"), subtitle)),
+            both.figure(xs, style, (format!("{title}: second order"), subtitle)),
+        ];
+        draw_panels_png(&panels, &dir.join("compare.png"), 1600, 700)?;
     }
     Ok(())
 }

@@ -49,16 +49,157 @@ pub struct Series<'a> {
     pub style: Style,
 }
 
-/// A 2-D plot. The first series is drawn in black with a thicker line
-/// (typically the exact solution), the others in tab10 colours; series with
-/// markers get distinct shapes in turn (circle, triangle, cross, square).
+/// A 2-D plot. Each series' look (colour, line pattern, marker) comes from
+/// its label, see [`looks`].
+#[derive(Default)]
 pub struct Figure<'a> {
     pub title: String,
+    /// A smaller line under the title: what the run was (end time, n, CFL,
+    /// gamma); empty for none.
+    pub subtitle: String,
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series<'a>>,
     pub log_x: bool,
     pub log_y: bool,
+    /// Reference lines `y = c x^(-p)` for each order `p`, through the
+    /// highest first point of the data, grey, in the legend as "slope -p".
+    pub slopes: Vec<f64>,
+    /// When not empty, the labelled x ticks are these values (a grid
+    /// ladder's n) instead of round numbers.
+    pub x_ticks: Vec<f64>,
+}
+
+/// The line pattern of a series: solid for first order, dashed for second,
+/// dotted for particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dash {
+    Solid,
+    Dashed,
+    Dotted,
+}
+
+impl Dash {
+    /// Drawn and skipped lengths (in units of the line width); `None` for solid.
+    fn pattern(self) -> Option<(f64, f64)> {
+        match self {
+            Dash::Solid => None,
+            Dash::Dashed => Some((5.0, 3.0)),
+            Dash::Dotted => Some((1.0, 2.0)),
+        }
+    }
+}
+
+/// How one series is drawn: colour (the flux), line pattern (the order, or
+/// particles), and a marker shape (0 to 3: circle, triangle, cross, square)
+/// where the style asks for markers or they are needed to tell two series
+/// of one colour and pattern apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Look {
+    pub colour: RGBColor,
+    pub dash: Dash,
+    pub marker: Option<usize>,
+    /// The reference (exact) solution: a thicker line.
+    pub thick: bool,
+}
+
+/// Grey of the reference slopes.
+const SLOPE_GREY: RGBColor = RGBColor(120, 120, 120);
+
+/// The flux (index in [`crate::flux::FluxName::EVERY`]) and line pattern a
+/// method's label names: `kaniel`, `kaniel-o2`, `kaniel (2nd order, van-leer)`,
+/// `kaniel-particles ppc=100`, `kaniel (hybrid)`; `None` for another label.
+fn method_of(label: &str) -> Option<(usize, Dash)> {
+    let names = crate::flux::FluxName::EVERY.iter().map(ToString::to_string);
+    let named = names
+        .enumerate()
+        .filter(|(_, n)| label.starts_with(n.as_str()));
+    let (flux, name) = named.max_by_key(|(_, n)| n.len())?;
+    let rest = &label[name.len()..];
+    let dash = if rest.contains("particles") || rest.contains("hybrid") {
+        Dash::Dotted
+    } else if rest.starts_with("-o2") || rest.contains("2nd order") {
+        Dash::Dashed
+    } else {
+        Dash::Solid
+    };
+    Some((flux, dash))
+}
+
+/// The look of every series: `exact` in thick black; a method's label
+/// (see [`method_of`]) in its flux's colour with its order's pattern; any
+/// other label in the palette colour of its place. A series gets a marker
+/// when its style has markers or another shares its colour and pattern;
+/// the shape is its rank among the series of its colour, so no two series
+/// look alike (up to four of one colour).
+pub fn looks(fig: &Figure) -> Vec<Look> {
+    let base: Vec<(RGBColor, Dash, bool)> = (fig.series.iter().enumerate())
+        .map(|(i, s)| match method_of(&s.label) {
+            _ if s.label == "exact" => (PALETTE[0], Dash::Solid, true),
+            Some((flux, dash)) => (PALETTE[1 + flux % (PALETTE.len() - 1)], dash, false),
+            None => (PALETTE[i % PALETTE.len()], Dash::Solid, i == 0),
+        })
+        .collect();
+    let count = |f: &dyn Fn(&(RGBColor, Dash, bool)) -> bool, upto: usize| {
+        base[..upto].iter().filter(|b| f(b)).count()
+    };
+    (fig.series.iter().zip(&base).enumerate())
+        .map(|(i, (s, &(colour, dash, thick)))| {
+            let twin = |b: &(RGBColor, Dash, bool)| b.0 == colour && b.1 == dash;
+            let shared = count(&twin, base.len()) > 1;
+            let rank = count(&|b| b.0 == colour, i);
+            let marker = (s.style != Style::Line || shared).then_some(rank % 4);
+            Look {
+                colour,
+                dash,
+                marker,
+                thick,
+            }
+        })
+        .collect()
+}
+
+/// The reference slopes' looks, in the order of [`Figure::slopes`].
+fn slope_looks(fig: &Figure) -> Vec<Look> {
+    let dashes = [Dash::Solid, Dash::Dashed, Dash::Dotted];
+    (0..fig.slopes.len())
+        .map(|k| Look {
+            colour: SLOPE_GREY,
+            dash: dashes[k % 3],
+            marker: (k >= 3).then_some(k / 3 - 1),
+            thick: false,
+        })
+        .collect()
+}
+
+/// Whether a method's label (see [`method_of`]) names second order.
+pub fn is_second_order(label: &str) -> bool {
+    method_of(label).is_some_and(|(_, dash)| dash == Dash::Dashed)
+}
+
+/// Label of a reference slope of order `p`: `slope −2`.
+fn slope_label(p: f64) -> String {
+    minus(&format!("slope -{}", shortest(p)))
+}
+
+/// The two ends `(x, y)` of the reference line of order `p` in data
+/// coordinates: from the smallest x of the data, through the highest
+/// first point there, to the largest x or to the bottom of the y axis.
+fn slope_line(fig: &Figure, p: f64, y_lo: f64) -> Option<[(f64, f64); 2]> {
+    let points: Vec<(f64, f64)> = (fig.series.iter())
+        .flat_map(|s| segments(s, fig.log_x, fig.log_y))
+        .flatten()
+        .collect();
+    let (x0, x1) = min_max(points.iter().map(|p| p.0))?;
+    let firsts = points.iter().filter(|q| q.0 == x0).map(|q| q.1);
+    let y0 = firsts.fold(f64::NEG_INFINITY, f64::max);
+    let end = |x: f64| y0 * (x / x0).powf(-p);
+    let x_end = if end(x1) < y_lo {
+        x0 * (y0 / y_lo).powf(1.0 / p)
+    } else {
+        x1
+    };
+    (x_end > x0 && p > 0.0).then_some([(x0, y0), (x_end, end(x_end))])
 }
 
 /// Failure to draw a figure.
@@ -107,7 +248,12 @@ pub fn draw_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<()
         });
     };
     paint(path, width, height, |root, m, scale| {
-        render(fig, root, m, xr, yr, scale)
+        let size = (width as i32, height as i32);
+        match layout(fig, m, size, (xr, yr), scale) {
+            Some(l) => render(fig, root, m, &l, scale),
+            // Too little room for a plot: leave the image blank.
+            None => root.fill(&WHITE),
+        }
     })
 }
 
@@ -146,10 +292,7 @@ pub(crate) fn paint(
     let io = |e: std::io::Error| draw_error(path, e.to_string());
     crate::output::atomically(path, io, |partial| {
         let root = BitMapBackend::new(partial, (width, height)).into_drawing_area();
-        let scale = (f64::from(width) / 1000.0)
-            .min(f64::from(height) / 700.0)
-            .clamp(0.4, 4.0);
-        draw(&root, metrics, scale)
+        draw(&root, metrics, scale_of(width, height))
             .and_then(|()| root.present())
             .map_err(|e| draw_error(path, e.to_string()))
     })
@@ -350,6 +493,7 @@ fn power_label(v: f64) -> String {
 
 /// A linear or logarithmic axis with precomputed ticks, ours rather than
 /// plotters' coordinates so that tick choice and labels are ours.
+#[derive(Clone)]
 struct Axis {
     log: bool,
     lo: f64,
@@ -672,151 +816,302 @@ fn draw_marker(
     }
 }
 
-/// Top-left corner (in plot-area pixels) for a legend box of `size`: the
-/// candidate place that covers the fewest data points and line samples,
-/// upper right first among equals.
-fn legend_corner(
-    fig: &Figure,
-    xa: &Axis,
-    ya: &Axis,
-    area: (i32, i32),
-    size: (i32, i32),
-    inset: i32,
-) -> (i32, i32) {
-    let (aw, ah) = area;
-    let (bw, bh) = size;
+/// Pixel points of everything drawn in the plot of `l` (markers, and
+/// lines sampled every 4 pixels, reference slopes included), in image pixels.
+pub fn drawn_samples(fig: &Figure, l: &ChartLayout) -> Vec<(f64, f64)> {
     let to_px = |(x, y): (f64, f64)| {
-        (
-            xa.frac(x) * f64::from(aw),
-            (1.0 - ya.frac(y)) * f64::from(ah),
-        )
+        let (fl, ft, fr, fb) = l.frame;
+        let fx = f64::from(fl) + l.xa.frac(x) * f64::from(fr - fl);
+        (fx, f64::from(fb) - l.ya.frac(y) * f64::from(fb - ft))
     };
-    let mut samples = Vec::new();
+    let mut lines: Vec<(Vec<(f64, f64)>, bool)> = Vec::new();
     for s in &fig.series {
         for seg in segments(s, fig.log_x, fig.log_y) {
-            let pts: Vec<(f64, f64)> = seg.into_iter().map(to_px).collect();
-            samples.extend(pts.iter().copied());
-            if s.style != Style::Markers {
-                for w in pts.windows(2) {
-                    let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
-                    let n = ((dx * dx + dy * dy).sqrt() / 4.0).ceil().min(500.0) as usize;
-                    samples.extend((1..n).map(|k| {
-                        let t = k as f64 / n as f64;
-                        (w[0].0 + t * dx, w[0].1 + t * dy)
-                    }));
-                }
-            }
+            lines.push((
+                seg.into_iter().map(to_px).collect(),
+                s.style != Style::Markers,
+            ));
         }
     }
-    let right = aw - bw - inset;
-    let bottom = ah - bh - inset;
-    let middle = (ah - bh) / 2;
-    let candidates = [inset, bottom, middle].map(|y| [(right, y), (inset, y)]);
-    let hidden = |&(x0, y0): &(i32, i32)| {
-        let pad = 4.0;
-        let (x0, y0) = (f64::from(x0) - pad, f64::from(y0) - pad);
-        let (x1, y1) = (
-            x0 + f64::from(bw) + 2.0 * pad,
-            y0 + f64::from(bh) + 2.0 * pad,
-        );
-        samples
-            .iter()
-            .filter(|(x, y)| (x0..=x1).contains(x) && (y0..=y1).contains(y))
-            .count()
-    };
-    // The first of the least hidden.
-    let candidates = candidates.into_iter().flatten();
-    candidates.min_by_key(hidden).unwrap_or((right, inset))
+    for &p in &fig.slopes {
+        if let Some(ends) = slope_line(fig, p, l.ya.lo) {
+            lines.push((ends.map(to_px).to_vec(), true));
+        }
+    }
+    let mut samples = Vec::new();
+    for (pts, joined) in lines {
+        samples.extend(pts.iter().copied());
+        if !joined {
+            continue;
+        }
+        for w in pts.windows(2) {
+            let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+            let n = ((dx * dx + dy * dy).sqrt() / 4.0).ceil().min(500.0) as usize;
+            samples.extend((1..n).map(|k| {
+                let t = k as f64 / n as f64;
+                (w[0].0 + t * dx, w[0].1 + t * dy)
+            }));
+        }
+    }
+    samples
 }
 
-// ---------------------------------------------------------------------------
-// The figure.
+/// Where the parts of a chart go, in image pixels: what [`draw_png`] draws
+/// and what a test can check (the legend box against the data).
+pub struct ChartLayout {
+    /// The plot's frame: left, top, right, bottom pixel.
+    pub frame: (i32, i32, i32, i32),
+    /// The legend box `(x0, y0, x1, y1)`, `None` without labels.
+    pub legend: Option<(i32, i32, i32, i32)>,
+    /// Whether the legend is outside the frame (no corner was free).
+    pub outside: bool,
+    /// The look of each series, then of each reference slope.
+    pub looks: Vec<Look>,
+    /// Legend entries: text and look.
+    pub entries: Vec<(String, Look)>,
+    xa: Axis,
+    ya: Axis,
+    /// Labelled sizes: title, subtitle, ticks, axis labels, legend.
+    sizes: [f64; 5],
+    margin: i32,
+}
 
-fn render(
+/// The scale of an image against 1000 x 700.
+fn scale_of(width: u32, height: u32) -> f64 {
+    (f64::from(width) / 1000.0)
+        .min(f64::from(height) / 700.0)
+        .clamp(0.4, 4.0)
+}
+
+/// The layout [`draw_png`] uses for `fig` at `width x height`; `None` when
+/// the figure has no finite data or the image is too small for a plot.
+pub fn chart_layout(fig: &Figure, width: u32, height: u32) -> Option<ChartLayout> {
+    let (xr, yr) = (axis_range(fig, true)?, axis_range(fig, false)?);
+    layout(
+        fig,
+        font()?,
+        (width as i32, height as i32),
+        (xr, yr),
+        scale_of(width, height),
+    )
+}
+
+/// See [`chart_layout`]: the plot's frame, then the legend in the corner
+/// that hides no data, or outside at the right when every corner does.
+fn layout(
     fig: &Figure,
-    root: &Area,
     m: &Metrics,
-    xr: Range<f64>,
-    yr: Range<f64>,
+    (w, h): (i32, i32),
+    (xr, yr): (Range<f64>, Range<f64>),
     scale: f64,
-) -> DrawResult {
+) -> Option<ChartLayout> {
     let sz = move |v: f64| v * scale;
     let px = move |v: f64| (v * scale).round().max(1.0) as i32;
-    let (title_size, tick_size, desc_size, legend_size) = (sz(26.0), sz(15.0), sz(19.0), sz(16.0));
-
-    root.fill(&WHITE)?;
-    let (w, h) = root.dim_in_pixel();
-    let (w, h) = (w as i32, h as i32);
+    let sizes = [sz(26.0), sz(17.0), sz(15.0), sz(19.0), sz(16.0)];
+    let [title_size, sub_size, tick_size, desc_size, legend_size] = sizes;
     let n_x = (f64::from(w) / sz(110.0)).clamp(3.0, 10.0) as usize;
     let n_y = (f64::from(h) / sz(80.0)).clamp(3.0, 10.0) as usize;
-    let xa = Axis::new(xr, fig.log_x, n_x);
+    let mut xa = Axis::new(xr, fig.log_x, n_x);
+    if !fig.x_ticks.is_empty() {
+        let inside = fig
+            .x_ticks
+            .iter()
+            .filter(|&&v| xa.frac(v).abs() <= 1.0 && xa.frac(v) >= 0.0);
+        xa.major = inside.map(|&v| (v, minus(&shortest(v)))).collect();
+        xa.minor.clear();
+    }
     let ya = Axis::new(yr, fig.log_y, n_y);
-
-    // Layout, from the outside in.
     let margin = px(16.0);
-    let (major_len, minor_len, tick_gap) = (px(6.0), px(3.0), px(4.0));
+    let (major_len, tick_gap) = (px(6.0), px(4.0));
     let y_label_w = ticks_width(m, &ya.major, tick_size);
     let x_label_half = ticks_width(m, &xa.major, tick_size) / 2;
-    // Without a title, a gap.
-    let top = margin + band(&fig.title, title_size, px(14.0)).max(px(8.0));
+    let title_band = band(&fig.title, title_size, px(14.0)).max(px(8.0));
+    let top = margin + title_band + band(&fig.subtitle, sub_size, px(10.0));
     let x_desc_h = band(&fig.x_label, desc_size, px(8.0));
     let y_desc_w = band(&fig.y_label, desc_size, px(12.0));
     let bottom = h - margin - x_desc_h - tick_size.ceil() as i32 - major_len - tick_gap;
     let left = margin + y_desc_w + y_label_w + major_len + tick_gap;
     let right = w - margin.max(x_label_half + px(4.0));
-    if right - left < 20 || bottom - top < 20 {
-        // Too little room for a plot: leave the image blank.
-        return Ok(());
-    }
+    let series_looks = looks(fig);
+    let mut all_looks = series_looks.clone();
+    all_looks.extend(slope_looks(fig));
+    let labelled = (fig.series.iter().zip(&series_looks)).filter(|(s, _)| !s.label.is_empty());
+    let mut entries: Vec<(String, Look)> = labelled.map(|(s, l)| (s.label.clone(), *l)).collect();
+    entries.extend(
+        fig.slopes
+            .iter()
+            .map(|&p| slope_label(p))
+            .zip(slope_looks(fig)),
+    );
+    let (pad, sample_w, gap) = (px(9.0), px(30.0), px(10.0));
+    let row_h = (legend_size * 1.4).round() as i32;
+    let text_w = m
+        .widest(entries.iter().map(|e| e.0.as_str()), legend_size)
+        .ceil() as i32;
+    let size = (
+        2 * pad + sample_w + gap + text_w,
+        2 * pad + row_h * entries.len() as i32 - (row_h - legend_size.round() as i32) / 2,
+    );
     // Pixels as plotters' chart on the plot area maps them: x from `left`
     // to `right - 1`, y from `bottom - 1` up to `top`.
-    let to_px = |x: f64, y: f64| (xa.pixel(x, left, right - 1), ya.pixel(y, bottom - 1, top));
+    let framed = |right: i32| {
+        let frame = (
+            xa.pixel(xa.lo, left, right - 1),
+            ya.pixel(ya.hi, bottom - 1, top),
+            xa.pixel(xa.hi, left, right - 1),
+            ya.pixel(ya.lo, bottom - 1, top),
+        );
+        ChartLayout {
+            frame,
+            legend: None,
+            outside: false,
+            looks: all_looks.clone(),
+            entries: entries.clone(),
+            xa: xa.clone(),
+            ya: ya.clone(),
+            sizes,
+            margin,
+        }
+    };
+    if right - left < 20 || bottom - top < 20 {
+        return None;
+    }
+    let mut l = framed(right);
+    if entries.is_empty() {
+        return Some(l);
+    }
+    let samples = drawn_samples(fig, &l);
+    let (fl, ft, fr, fb) = l.frame;
+    let inset = px(10.0);
+    let (x_right, y_bottom) = (fr - size.0 - inset, fb - size.1 - inset);
+    let ys = [ft + inset, y_bottom, (ft + fb - size.1) / 2];
+    let corners = ys.into_iter().flat_map(|y| [(x_right, y), (fl + inset, y)]);
+    let hidden = |&(x0, y0): &(i32, i32)| {
+        let (x0, y0) = (f64::from(x0 - 4), f64::from(y0 - 4));
+        let (x1, y1) = (x0 + f64::from(size.0 + 8), y0 + f64::from(size.1 + 8));
+        let inside = |&&(x, y): &&(f64, f64)| (x0..=x1).contains(&x) && (y0..=y1).contains(&y);
+        samples.iter().filter(inside).count()
+    };
+    // The first of the least hidden, upper right first among equals.
+    let (best, hides) = corners.map(|c| (c, hidden(&c))).min_by_key(|c| c.1)?;
+    let fits_inside = size.0 + 2 * inset <= fr - fl && size.1 + 2 * inset <= fb - ft;
+    let room_right = right - size.0 - gap - left;
+    if (hides == 0 && fits_inside) || room_right < (right - left) / 2 {
+        l.legend = Some((best.0, best.1, best.0 + size.0, best.1 + size.1));
+        return Some(l);
+    }
+    // Outside: the plot narrows, the legend sits at the right of its top.
+    let mut l = framed(right - size.0 - gap);
+    let x0 = w - margin - size.0;
+    l.legend = Some((x0, l.frame.1, x0 + size.0, l.frame.1 + size.1));
+    l.outside = true;
+    Some(l)
+}
+
+/// Draws `points` (pixels) as a line in `look`'s colour and pattern, `width` wide.
+fn draw_line(root: &Area, points: &[(f64, f64)], look: Look, width: u32) -> DrawResult {
+    let style = look.colour.stroke_width(width);
+    let to_i = |p: &(f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+    let Some((on, off)) = look.dash.pattern() else {
+        return root.draw(&PathElement::new(
+            points.iter().map(to_i).collect::<Vec<_>>(),
+            style,
+        ));
+    };
+    let (on, off) = (on * f64::from(width.max(1)), off * f64::from(width.max(1)));
+    // Walk the polyline, drawing the `on` stretches of the pattern.
+    let mut run: Vec<(i32, i32)> = Vec::new();
+    let mut phase = 0.0; // distance into the current on + off period
+    for w in points.windows(2) {
+        let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+        let len = (dx * dx + dy * dy).sqrt();
+        let mut done = 0.0;
+        while done < len {
+            let drawing = phase < on;
+            let step = (if drawing {
+                on - phase
+            } else {
+                on + off - phase
+            })
+            .min(len - done);
+            let at = |t: f64| (w[0].0 + t / len * dx, w[0].1 + t / len * dy);
+            if drawing {
+                if run.is_empty() {
+                    run.push(to_i(&at(done)));
+                }
+                run.push(to_i(&at(done + step)));
+            } else if !run.is_empty() {
+                root.draw(&PathElement::new(std::mem::take(&mut run), style))?;
+            }
+            done += step;
+            phase = (phase + step) % (on + off);
+        }
+    }
+    if run.len() > 1 {
+        root.draw(&PathElement::new(run, style))?;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// The figure.
+
+fn render(fig: &Figure, root: &Area, m: &Metrics, l: &ChartLayout, scale: f64) -> DrawResult {
+    let px = move |v: f64| (v * scale).round().max(1.0) as i32;
+    let [title_size, sub_size, tick_size, desc_size, legend_size] = l.sizes;
+    root.fill(&WHITE)?;
+    let h = root.dim_in_pixel().1 as i32;
+    let (xa, ya) = (&l.xa, &l.ya);
+    let (frame_l, frame_t, frame_r, frame_b) = l.frame;
+    let to_px = |x: f64, y: f64| {
+        let fx = f64::from(frame_l) + xa.frac(x) * f64::from(frame_r - frame_l);
+        (
+            fx,
+            f64::from(frame_b) - ya.frac(y) * f64::from(frame_b - frame_t),
+        )
+    };
+    let to_i = |(x, y): (f64, f64)| (x.round() as i32, y.round() as i32);
     let (x_lo, x_hi, y_lo, y_hi) = (xa.lo, xa.hi, ya.lo, ya.hi);
-    let (frame_l, frame_b) = to_px(x_lo, y_lo);
-    let (frame_r, frame_t) = to_px(x_hi, y_hi);
+    let (major_len, minor_len, tick_gap) = (px(6.0), px(3.0), px(4.0));
 
     // Grid: light minor lines, then major ones.
     let minor_style = RGBColor(236, 236, 236).stroke_width(1);
     let major_style = RGBColor(210, 210, 210).stroke_width(1);
-    for (axis, vertical) in [(&xa, true), (&ya, false)] {
+    for (axis, vertical) in [(xa, true), (ya, false)] {
         for (major, style) in [(false, minor_style), (true, major_style)] {
             for (t, _) in axis.ticks().filter(|t| t.1.is_some() == major) {
                 let ends = if vertical {
-                    vec![to_px(t, y_lo), to_px(t, y_hi)]
+                    [to_px(t, y_lo), to_px(t, y_hi)]
                 } else {
-                    vec![to_px(x_lo, t), to_px(x_hi, t)]
+                    [to_px(x_lo, t), to_px(x_hi, t)]
                 };
-                root.draw(&PathElement::new(ends, style))?;
+                root.draw(&PathElement::new(ends.map(to_i).to_vec(), style))?;
             }
         }
     }
 
-    // Data; each legend entry: label, colour, line and marker shape.
-    let mut legend = Vec::new();
-    let mut n_marked = 0usize;
+    // Reference slopes, then the data.
     let mark = (px(3.0), px(2.0) as u32);
-    for (i, s) in fig.series.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
-        let line_w = if i == 0 { px(3.0) } else { px(2.0) } as u32;
-        let line = (s.style != Style::Markers).then(|| color.stroke_width(line_w));
-        let marker = (s.style != Style::Line).then(|| {
-            n_marked += 1;
-            n_marked - 1
-        });
+    let width = |look: &Look| if look.thick { px(3.0) } else { px(2.0) } as u32;
+    let slope_lines = fig.slopes.iter().map(|&p| slope_line(fig, p, y_lo));
+    for (ends, look) in slope_lines.zip(&l.looks[fig.series.len()..]) {
+        if let Some(ends) = ends {
+            let points = ends.map(|(x, y)| to_px(x, y));
+            draw_line(root, &points, *look, px(1.5) as u32)?;
+        }
+    }
+    for (s, look) in fig.series.iter().zip(&l.looks) {
         let segments = segments(s, fig.log_x, fig.log_y);
-        if let Some(style) = line {
+        if s.style != Style::Markers {
             for seg in &segments {
                 let points: Vec<_> = seg.iter().map(|&(x, y)| to_px(x, y)).collect();
-                root.draw(&PathElement::new(points, style))?;
+                draw_line(root, &points, *look, width(look))?;
             }
         }
-        if let Some(shape) = marker {
+        if let Some(shape) = look.marker {
             for &(x, y) in segments.iter().flatten() {
-                draw_marker(root, color, shape, mark, to_px(x, y))?;
+                draw_marker(root, look.colour, shape, mark, to_i(to_px(x, y)))?;
             }
-        }
-        if !s.label.is_empty() {
-            legend.push((s.label.as_str(), color, line, marker));
         }
     }
 
@@ -825,52 +1120,92 @@ fn render(
     let frame = [(frame_l, frame_t), (frame_r, frame_b)];
     root.draw(&Rectangle::new(frame, axis_style))?;
     let tick_style = (major_len, minor_len, tick_gap, tick_size);
-    let x_ticks: Vec<_> = xa.ticks().map(|(t, l)| (to_px(t, y_lo).0, l)).collect();
+    let x_ticks: Vec<_> = xa
+        .ticks()
+        .map(|(t, s)| (to_i(to_px(t, y_lo)).0, s))
+        .collect();
     draw_ticks(root, m, (true, frame_b), &x_ticks, tick_style)?;
-    let y_ticks: Vec<_> = ya.ticks().map(|(t, l)| (to_px(x_lo, t).1, l)).collect();
+    let y_ticks: Vec<_> = ya
+        .ticks()
+        .map(|(t, s)| (to_i(to_px(x_lo, t)).1, s))
+        .collect();
     draw_ticks(root, m, (false, frame_l), &y_ticks, tick_style)?;
 
-    // Title and axis labels, centred on the plot.
-    let mid_x = (frame_l + frame_r) / 2;
-    let mid_y = (frame_t + frame_b) / 2;
-    draw_title(root, m, &fig.title, title_size, 0.5, mid_x, margin)?;
-    let l = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
-    l.draw(root, m, (mid_x, h - margin))?;
-    let l = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
-    l.upward().draw(root, m, (margin, mid_y))?;
+    // Title, subtitle and axis labels, centred on the plot.
+    let (mid_x, mid_y) = ((frame_l + frame_r) / 2, (frame_t + frame_b) / 2);
+    draw_title(root, m, &fig.title, title_size, 0.5, mid_x, l.margin)?;
+    if !fig.subtitle.is_empty() {
+        let w = f64::from(root.dim_in_pixel().0 as i32 - 2 * l.margin);
+        let size = fit_size(m, [&fig.subtitle], sub_size, w);
+        let y = l.margin + band(&fig.title, title_size, px(14.0)).max(px(8.0));
+        let x = mid_x.clamp(
+            l.margin + (m.width(&fig.subtitle, size) / 2.0) as i32,
+            i32::MAX,
+        );
+        let text = Label::new(&fig.subtitle, size, Align::Middle, Align::Start);
+        text.color(RGBColor(70, 70, 70)).draw(root, m, (x, y))?;
+    }
+    let text = Label::new(&fig.x_label, desc_size, Align::Middle, Align::End);
+    text.draw(root, m, (mid_x, h - l.margin))?;
+    let text = Label::new(&fig.y_label, desc_size, Align::Middle, Align::Start);
+    text.upward().draw(root, m, (l.margin, mid_y))?;
 
     // Legend.
-    if !legend.is_empty() {
-        let pad = px(9.0);
-        let sample_w = px(30.0);
-        let gap = px(10.0);
-        let row_h = (legend_size * 1.4).round() as i32;
-        let text_w = m.widest(legend.iter().map(|l| l.0), legend_size).ceil() as i32;
-        let size = (
-            2 * pad + sample_w + gap + text_w,
-            2 * pad + row_h * legend.len() as i32 - (row_h - legend_size.round() as i32) / 2,
-        );
-        let area = (frame_r - frame_l, frame_b - frame_t);
-        let (cx, cy) = legend_corner(fig, &xa, &ya, area, size, px(10.0));
-        let (bx, by) = (frame_l + cx, frame_t + cy);
-        let box_corners = [(bx, by), (bx + size.0, by + size.1)];
-        root.draw(&Rectangle::new(box_corners, WHITE.mix(0.85).filled()))?;
-        let outline = RGBColor(160, 160, 160).stroke_width(1);
-        root.draw(&Rectangle::new(box_corners, outline))?;
-        for (k, &(text, color, line, marker)) in legend.iter().enumerate() {
-            let y = by + pad + row_h * k as i32 + legend_size.round() as i32 / 2 + 1;
-            let x = bx + pad;
-            if let Some(style) = line {
-                root.draw(&PathElement::new(vec![(x, y), (x + sample_w, y)], style))?;
-            }
-            if let Some(shape) = marker {
-                draw_marker(root, color, shape, mark, (x + sample_w / 2, y))?;
-            }
-            let l = Label::new(text, legend_size, Align::Start, Align::Middle);
-            l.draw(root, m, (x + sample_w + gap, y))?;
+    let Some((bx, by, bx1, by1)) = l.legend else {
+        return Ok(());
+    };
+    let (pad, sample_w, gap) = (px(9.0), px(30.0), px(10.0));
+    let row_h = (legend_size * 1.4).round() as i32;
+    let box_corners = [(bx, by), (bx1, by1)];
+    root.draw(&Rectangle::new(box_corners, WHITE.mix(0.85).filled()))?;
+    let outline = RGBColor(160, 160, 160).stroke_width(1);
+    root.draw(&Rectangle::new(box_corners, outline))?;
+    for (k, (text, look)) in l.entries.iter().enumerate() {
+        let y = by + pad + row_h * k as i32 + legend_size.round() as i32 / 2 + 1;
+        let x = bx + pad;
+        let ends = [
+            (f64::from(x), f64::from(y)),
+            (f64::from(x + sample_w), f64::from(y)),
+        ];
+        draw_line(root, &ends, *look, width(look))?;
+        if let Some(shape) = look.marker {
+            draw_marker(root, look.colour, shape, mark, (x + sample_w / 2, y))?;
         }
+        let text = Label::new(text, legend_size, Align::Start, Align::Middle);
+        text.draw(root, m, (x + sample_w + gap, y))?;
     }
     Ok(())
+}
+
+/// Draw `panels` side by side as one PNG of width x height pixels (each
+/// panel a [`Figure`] with its own axes and legend), as [`draw_png`] draws one.
+pub fn draw_panels_png(
+    panels: &[Figure],
+    path: &Path,
+    width: u32,
+    height: u32,
+) -> Result<(), PlotError> {
+    check_target(path, width, height)?;
+    let k = panels.len().max(1) as u32;
+    let ranges = (panels.iter())
+        .map(|f| Some((axis_range(f, true)?, axis_range(f, false)?)))
+        .collect::<Option<Vec<_>>>();
+    let Some(ranges) = ranges.filter(|r| !r.is_empty()) else {
+        return Err(PlotError::NoData {
+            title: panels.first().map_or_else(String::new, |f| f.title.clone()),
+        });
+    };
+    let scale = scale_of(width / k, height);
+    paint(path, width, height, |root, m, _| {
+        let areas = root.split_evenly((1, k as usize));
+        for ((fig, range), area) in panels.iter().zip(ranges).zip(&areas) {
+            let (w, h) = area.dim_in_pixel();
+            if let Some(l) = layout(fig, m, (w as i32, h as i32), range, scale) {
+                render(fig, area, m, &l, scale)?;
+            }
+        }
+        Ok(())
+    })
 }
 
 // ---------------------------------------------------------------------------
@@ -1275,6 +1610,7 @@ pub(crate) mod tests {
             ],
             log_x: false,
             log_y: false,
+            ..Default::default()
         }
     }
 
@@ -1318,6 +1654,7 @@ pub(crate) mod tests {
             ],
             log_x: true,
             log_y: true,
+            ..Default::default()
         }
     }
 
@@ -1355,6 +1692,7 @@ pub(crate) mod tests {
                 }],
                 log_x: log,
                 log_y: log,
+                ..Default::default()
             };
             let path = dir.path().join(format!("c{log}{}.png", xs.len()));
             draw_png(&fig, &path, 300, 200).expect("draw");
@@ -1378,6 +1716,7 @@ pub(crate) mod tests {
             }],
             log_x: false,
             log_y: false,
+            ..Default::default()
         };
         let xr = axis_range(&fig, true).unwrap();
         let yr = axis_range(&fig, false).unwrap();
@@ -1422,6 +1761,7 @@ pub(crate) mod tests {
             }],
             log_x: false,
             log_y: false,
+            ..Default::default()
         };
         let dir = scratch_dir();
         let path = dir.path().join("nan.png");
@@ -1492,6 +1832,7 @@ pub(crate) mod tests {
                 }],
                 log_x: log,
                 log_y: log,
+                ..Default::default()
             };
             for (w, h) in [(100, 100), (1000, 700)] {
                 let path = dir.path().join(format!("e{i}_{w}.png"));

@@ -504,6 +504,7 @@ fn write_outputs(r: &Relaxation, run: &RelaxRun, out: &std::path::Path) -> Resul
             series,
             log_x: false,
             log_y,
+            ..Default::default()
         };
         draw_png(&fig, &out.join(format!("{stem}.png")), 1000, 700)
     };

@@ -541,6 +541,7 @@ impl Tube {
             ],
             log_x: false,
             log_y: false,
+            ..Default::default()
         };
         draw_png(&fig, &out.join("density.png"), 1000, 700)?;
         Ok(format!(

@@ -72,6 +72,8 @@ pub const KEYS_2D: &[&str] = &[
     "nx",
     "ny",
     "images",
+    "contours",
+    "schlieren",
     "cuts",
 ];
 
@@ -267,6 +269,13 @@ layer! {
         nx: usize,
         /// 2D scenes: cells along y.
         ny: usize,
+        /// 2D scenes: contour lines drawn over each image, at this many
+        /// evenly spaced levels (1 to 64; default none).
+        contours: usize,
+        /// 2D scenes: also draw a schlieren image of the density,
+        /// exp(-K |grad rho| / max |grad rho|), with this K > 0 (e.g. 15; default none).
+        #[arg(value_name = "K")]
+        schlieren: f64,
         /// Snapshot interval in time (state files at every multiple, in snapshots/).
         #[arg(allow_hyphen_values = true)]
         every: f64,

@@ -42,6 +42,12 @@ pub struct Scene2d {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub particle_regions: Vec<[f64; 4]>,
     pub images: Vec<Field>,
+    /// Contour levels over each image (none when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contours: Option<usize>,
+    /// The K of the schlieren image (none when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub schlieren: Option<f64>,
     pub cuts: Vec<String>,
     #[serde(flatten)]
     pub outputs: Outputs,
@@ -123,6 +129,20 @@ pub(super) fn check(layer: &Layer, origin: &Origin) -> Result<()> {
     for (key, n) in [("nx", layer.nx), ("ny", layer.ny)] {
         require(name(key), n, |n| n > 0, "at least 1 cell")?;
     }
+    let levels = "1 to 64 contour levels";
+    require(
+        name("contours"),
+        layer.contours,
+        |n| (1..=64).contains(&n),
+        levels,
+    )?;
+    let k = "a finite K > 0, e.g. 15";
+    require(
+        name("schlieren"),
+        layer.schlieren,
+        super::finite_positive,
+        k,
+    )?;
     if let Some(b) = &layer.boundary {
         Boundaries2d::of_spec(b, &name("boundary"))?;
     }
@@ -191,6 +211,8 @@ pub(super) fn resolve(
             .images
             .clone()
             .unwrap_or_else(|| Field::IMAGE_SET.to_vec()),
+        contours: merged.contours,
+        schlieren: merged.schlieren,
         cuts: merged.cuts.clone().unwrap_or_default(),
         outputs: Outputs::of(merged),
         background: merged.background,

@@ -282,13 +282,23 @@ impl Driven for RunConfig {
         let exact_x = fine.centres();
         let exact_fine = l.exact.sample_at(&exact_x, self.x0, self.t_end);
         let case = self.case.as_deref().unwrap_or("custom");
+        let (cfl, gamma) = (self.numerics.cfl, self.gamma);
+        let subtitle = format!(
+            "t_end = {}, n = {}, CFL = {cfl}, gamma = {gamma}",
+            self.t_end, self.n
+        );
         output::write_figures(
             &self.out,
-            &format!("{case}, n = {}, t = {}", self.n, self.t_end),
+            (
+                &format!("{case}, n = {}, t = {}", self.n, self.t_end),
+                &subtitle,
+            ),
             &l.x,
             &l.drawn,
-            &exact_x,
-            l.exact_is_reference.then_some(exact_fine.as_slice()),
+            (
+                &exact_x,
+                l.exact_is_reference.then_some(exact_fine.as_slice()),
+            ),
             self.n <= 200,
         )
     }

@@ -110,7 +110,11 @@ impl Driven for Scene2d {
         write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
         let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
         let names = (method.as_str(), scene.as_str(), result.t);
-        image::write_field_pngs(&self.out, names, &self.images, gas, &grid, state)?;
+        let options = image::ImageOptions {
+            contours: self.contours,
+            schlieren: self.schlieren,
+        };
+        image::write_field_pngs(&self.out, names, (&self.images, options), gas, &grid, state)?;
         let totals = state.totals(grid.dx, grid.dy);
         let min = [Field::Rho, Field::P].map(|f| {
             f.values(gas, state)

@@ -141,8 +141,16 @@ pub fn cheapest_at(rows: &[PrecisionRow], target: f64) -> Option<&PrecisionRow> 
 }
 
 /// `precision.png` (L1(rho) against seconds) and `precision-n.png` (against n),
-/// one line per method and particle count, log-log; failed points are left out.
-pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
+/// one line per method and particle count, log-log, with reference slopes 1
+/// and 2 and a tick at each n of the `ladder` against n; failed points are
+/// left out.
+pub fn figures(
+    dir: &Path,
+    s: &Scenario,
+    (ladder, cfl): (&[usize], f64),
+    rows: &[PrecisionRow],
+) -> Result<()> {
+    let case = &s.name;
     let lines = by_key(rows, |r| match r.ppc {
         Some(p) => format!("{} ppc={p}", r.method),
         None => r.method.clone(),
@@ -151,11 +159,26 @@ pub fn figures(dir: &Path, case: &str, rows: &[PrecisionRow]) -> Result<()> {
     let y = "L1 error of density";
     let (by_time, by_n) = (title("time"), title("n"));
     let (time, n) = ((SECONDS, y), ("cells n", y));
+    let ticks: Vec<f64> = ladder.iter().map(|&n| n as f64).collect();
     let charts: [Chart<PrecisionRow>; 2] = [
-        ("precision.png", by_time, time, |r| (r.seconds, r.l1_rho)),
-        ("precision-n.png", by_n, n, |r| (r.n as f64, r.l1_rho)),
+        (
+            "precision.png",
+            by_time,
+            time,
+            |r| (r.seconds, r.l1_rho),
+            (&[], &[]),
+        ),
+        (
+            "precision-n.png",
+            by_n,
+            n,
+            |r| (r.n as f64, r.l1_rho),
+            (&[1.0, 2.0], &ticks),
+        ),
     ];
-    draw_charts(dir, (true, true), &lines, &charts)
+    let (t, gamma) = (s.t_end, s.gamma);
+    let subtitle = format!("t_end = {t}, n = {ladder:?}, CFL = {cfl}, gamma = {gamma}");
+    draw_charts(dir, &subtitle, (true, true), &lines, &charts)
 }
 
 /// `kfvs study precision`: validate, run (with the particle lines of `ppcs`
@@ -179,7 +202,7 @@ pub fn precision_study(
     let particles = (ppcs, max_n);
     let rows = run(&s, &methods, ladder, particles, cfl, repeats, progress);
     write_csv(&common.out.join("precision.csv"), &rows)?;
-    figures(&common.out, case, &rows)?;
+    figures(&common.out, &s, (ladder, cfl), &rows)?;
     let widths = [-30, 6, 6, 12, 12, 0];
     let header = ["method", "n", "ppc", "seconds", "L1_rho", "status"];
     let mut text = format!("work-precision, {case}, cfl {cfl}\n") + &aligned(&widths, header);

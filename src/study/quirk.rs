@@ -191,7 +191,12 @@ pub fn table(runs: &[QuirkRun], (nx, ny): (usize, usize), samples: usize, t_end:
 
 /// `quirk.png` (`max_rel_rho` against t) and `quirk-v.png` (`max |v|`), one
 /// line per method, log y (zeros, such as `max |v|` at `t = 0`, are left out).
-pub fn figures(dir: &Path, rows: &[QuirkRow], (nx, ny): (usize, usize)) -> Result<()> {
+pub fn figures(
+    dir: &Path,
+    rows: &[QuirkRow],
+    (nx, ny): (usize, usize),
+    (case, cfl): (&Case2d, f64),
+) -> Result<()> {
     let lines = by_key(rows, |r| r.method.clone());
     if lines.is_empty() {
         let why = "every method of the Quirk study failed: nothing to draw";
@@ -201,11 +206,20 @@ pub fn figures(dir: &Path, rows: &[QuirkRow], (nx, ny): (usize, usize)) -> Resul
     let rho = ("t", "max |rho - column mean| / column mean (log scale)");
     let v = ("t", "max |v| (log scale)");
     let (departure, speed) = (title("odd-even density departure"), title("max |v|"));
+    let none = (&[][..], &[][..]);
     let charts: [Chart<QuirkRow>; 2] = [
-        ("quirk.png", departure, rho, |r| (r.t, Some(r.max_rel_rho))),
-        ("quirk-v.png", speed, v, |r| (r.t, Some(r.max_abs_v))),
+        (
+            "quirk.png",
+            departure,
+            rho,
+            |r| (r.t, Some(r.max_rel_rho)),
+            none,
+        ),
+        ("quirk-v.png", speed, v, |r| (r.t, Some(r.max_abs_v)), none),
     ];
-    draw_charts(dir, (false, true), &lines, &charts)
+    let (t, gamma) = (case.t_end, case.gamma);
+    let subtitle = format!("t_end = {t}, n = {nx} x {ny}, CFL = {cfl}, gamma = {gamma}");
+    draw_charts(dir, &subtitle, (false, true), &lines, &charts)
 }
 
 /// Largest number of samples of a history.
@@ -235,7 +249,7 @@ pub fn quirk_study(
     let runs = run(&case, &common.methods(), (nx, ny), samples, cfl, progress);
     let rows = rows(&runs);
     write_csv(&dir.join("quirk.csv"), &rows)?;
-    figures(dir, &rows, (nx, ny))?;
+    figures(dir, &rows, (nx, ny), (&case, cfl))?;
     let text = table(&runs, (nx, ny), samples, case.t_end);
     write_text(&dir.join("quirk.txt"), &text)?;
     Ok(text + &format!("wrote {}\n", dir.display()))

@@ -70,14 +70,20 @@ pub fn rates_text(rates: &Rates) -> String {
         .collect()
 }
 
-/// One chart of [`draw_charts`]: its file, title, axis labels `(x, y)`, and
-/// the point `(x, y)` of a row (a row whose `y` is None is left out).
+/// One chart of [`draw_charts`]: its file, title, axis labels `(x, y)`, the
+/// point `(x, y)` of a row (a row whose `y` is None is left out), and its
+/// [`Marks`].
 pub type Chart<'a, R> = (
     &'a str,
     String,
     (&'a str, &'a str),
     fn(&R) -> (f64, Option<f64>),
+    Marks<'a>,
 );
+
+/// The orders of a chart's reference slopes and the x values of its
+/// labelled ticks (a grid ladder); both empty for neither.
+pub type Marks<'a> = (&'a [f64], &'a [f64]);
 
 /// The point `(x, y)` of a row whose `y` is known.
 fn drawn((x, y): (f64, Option<f64>)) -> Option<(f64, f64)> {
@@ -85,15 +91,17 @@ fn drawn((x, y): (f64, Option<f64>)) -> Option<(f64, f64)> {
 }
 
 /// Draw each chart into `dir` as a 1000 x 700 line chart with markers, axes
-/// logarithmic as `(log_x, log_y)`: one line per group of rows (its key in
-/// the legend) through the points of the rows that have one.
+/// logarithmic as `(log_x, log_y)`, `subtitle` under the title: one line per
+/// group of rows (its key in the legend) through the points of the rows that
+/// have one.
 pub fn draw_charts<R>(
     dir: &Path,
+    subtitle: &str,
     (log_x, log_y): (bool, bool),
     groups: &[(String, Vec<&R>)],
     charts: &[Chart<'_, R>],
 ) -> Result<()> {
-    for (file, title, (x_label, y_label), point) in charts {
+    for (file, title, (x_label, y_label), point, (slopes, x_ticks)) in charts {
         let points: Vec<(Vec<f64>, Vec<f64>)> = groups
             .iter()
             .map(|(_, rows)| rows.iter().map(|r| point(r)).filter_map(drawn).unzip())
@@ -110,11 +118,14 @@ pub fn draw_charts<R>(
             .collect();
         let fig = Figure {
             title: title.clone(),
+            subtitle: subtitle.into(),
             x_label: x_label.to_string(),
             y_label: y_label.to_string(),
             series,
             log_x,
             log_y,
+            slopes: slopes.to_vec(),
+            x_ticks: x_ticks.to_vec(),
         };
         draw_png(&fig, &dir.join(file), 1000, 700)?;
     }

@@ -191,6 +191,8 @@ struct MapStyle<'a> {
     value_range: (f64, f64),
     note: String,
     theory: &'a [&'a str],
+    /// The last point of the sweep: an entry there is a lower bound (`≥`).
+    top: f64,
 }
 
 impl MapStyle<'_> {
@@ -209,7 +211,10 @@ fn per_entry<T>(grid: &[Vec<Option<f64>>], f: impl Fn(&Option<f64>) -> T) -> Vec
 
 /// Draw the method x case `map` of largest `ok` values as a PNG.
 fn figure(path: &Path, style: &MapStyle, (methods, cases, grid): &StabilityMap) -> Result<()> {
-    let cell_text = per_entry(grid, |v| style.entry(v));
+    let cell_text = per_entry(grid, |v| match v {
+        Some(v) if *v >= style.top => format!("≥ {}", (style.text)(*v)),
+        _ => style.entry(v),
+    });
     let bottom = style.value_range.0;
     let values = per_entry(grid, |v| Some(v.map_or(bottom, style.value)));
     let h = Heatmap {
@@ -278,6 +283,7 @@ pub fn stability_study(
     require(!scenarios.is_empty(), "--cases", "(empty)", valid)?;
     prepare_dir(&common.out)?;
     let methods = common.methods();
+    let cfl_points: Vec<(usize, f64)> = sweep(min, max, step).into_iter().map(|c| (n, c)).collect();
     let not_ok = "not ok = new extrema beyond 5% of the exact range or an odd-even mode beyond 5% of the range, negative rho or p, or non-finite";
     let cfl_style = MapStyle {
         title: format!("stability map: largest CFL that stays ok (n = {n})"),
@@ -286,8 +292,9 @@ pub fn stability_study(
         text: |c| format!("{c:.2}"),
         value: |c| c,
         value_range: (0.0, max),
-        note: format!("CFL swept {min} ... {max} in steps of {step}, measured against each flux's largest signal speed; {not_ok}"),
+        note: format!("CFL swept {min} ... {max} in steps of {step}, measured against each flux's largest signal speed; each case at its own t_end and gamma; ≥: ok to the end of the sweep; {not_ok}"),
         theory: &["min", "theory"],
+        top: cfl_points.last().map_or(max, |p| p.1),
     };
     let (smallest, largest) = (ladder.iter().min(), ladder.iter().max());
     let (smallest, largest) = (*smallest.unwrap_or(&2), *largest.unwrap_or(&2));
@@ -298,10 +305,10 @@ pub fn stability_study(
         text: |n| format!("{n}"),
         value: f64::log2,
         value_range: ((smallest as f64).log2() - 1.0, (largest as f64).log2()),
-        note: format!("n swept over {ladder:?} (colour: log2 n); {not_ok}"),
+        note: format!("n swept over {ladder:?} (colour: log2 n); each case at its own t_end and gamma; ≥: ok to the end of the sweep; {not_ok}"),
         theory: &[],
+        top: largest as f64,
     };
-    let cfl_points = sweep(min, max, step).into_iter().map(|c| (n, c)).collect();
     let n_points = ladder.iter().map(|&n| (n, ladder_cfl)).collect();
     let sweeps: [(_, Vec<(usize, f64)>, _, Swept); 2] = [
         (cfl_style, cfl_points, "stability", |r| r.cfl),

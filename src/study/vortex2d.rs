@@ -142,24 +142,43 @@ pub fn table(rows: &[VortexRow], rates: &Rates, cfl: f64) -> String {
 
 /// `vortex.png` (L1(rho) against n) and `vortex-time.png` (against wall
 /// seconds: the 2D work-precision chart), one line per method, log-log;
-/// failed points are left out.
-pub fn figures(dir: &Path, rows: &[VortexRow]) -> Result<()> {
+/// failed points are left out; against n with reference slopes 1 and 2 and a
+/// tick at each n of the `ladder`. Each line's legend says its end time (the
+/// orders' default end times differ).
+pub fn figures(
+    dir: &Path,
+    rows: &[VortexRow],
+    (ladder, cfl, gamma): (&[usize], f64, f64),
+) -> Result<()> {
     if rows.iter().all(|r| r.l1_rho.is_none()) {
         let why = "every run of the vortex study failed: nothing to draw";
         return Err(KfvsError::RunFailed(why.into()));
     }
-    let lines = by_key(rows, |r| r.method.clone());
+    let lines = by_key(rows, |r| format!("{} (t_end = {})", r.method, r.t_end));
     let title = |against| format!("isentropic vortex: L1(rho) against {against}");
     let y = "mean absolute density error";
     let (by_n, by_time) = (title("n"), title("wall time"));
     let (n, time) = (("cells per side n", y), (SECONDS, y));
+    let ticks: Vec<f64> = ladder.iter().map(|&n| n as f64).collect();
     let charts: [Chart<VortexRow>; 2] = [
-        ("vortex.png", by_n, n, |r| (r.n as f64, r.l1_rho)),
-        ("vortex-time.png", by_time, time, |r| {
-            (r.wall_seconds, r.l1_rho)
-        }),
+        (
+            "vortex.png",
+            by_n,
+            n,
+            |r| (r.n as f64, r.l1_rho),
+            (&[1.0, 2.0], &ticks),
+        ),
+        (
+            "vortex-time.png",
+            by_time,
+            time,
+            |r| (r.wall_seconds, r.l1_rho),
+            (&[], &[]),
+        ),
     ];
-    draw_charts(dir, (true, true), &lines, &charts)
+    let subtitle =
+        format!("t_end in the legend, n x n for n = {ladder:?}, CFL = {cfl}, gamma = {gamma}");
+    draw_charts(dir, &subtitle, (true, true), &lines, &charts)
 }
 
 /// `kfvs study vortex`: validate, run every method of `common` on the
@@ -194,7 +213,7 @@ pub fn vortex_study(
     let methods = common.methods();
     let (rows, rates) = run(&case, &methods, ladder, t_end, cfl, repeats, progress)?;
     write_csv(&dir.join("vortex.csv"), &rows)?;
-    figures(dir, &rows)?;
+    figures(dir, &rows, (ladder, cfl, case.gamma))?;
     let text = table(&rows, &rates, cfl);
     write_text(&dir.join("vortex.txt"), &text)?;
     Ok(text + &format!("wrote {}\n", dir.display()))

@@ -51,14 +51,24 @@ pub struct ColourScale {
 impl ColourScale {
     /// The scale over `[lo, hi]`; `None` unless both are finite and `lo < hi`.
     pub fn new(lo: f64, hi: f64) -> Option<Self> {
+        Self::with_colours(lo, hi, |f| {
+            let c = ViridisRGB::get_color(f);
+            [c.0, c.1, c.2]
+        })
+    }
+
+    /// The scale over `[lo, hi]` from black to white (a schlieren image).
+    pub fn grey(lo: f64, hi: f64) -> Option<Self> {
+        Self::with_colours(lo, hi, |f| [(255.0 * f).round() as u8; 3])
+    }
+
+    /// The scale over `[lo, hi]` with `colour(f)` at level `f` in `[0, 1]`.
+    fn with_colours(lo: f64, hi: f64, colour: impl Fn(f64) -> [u8; 3]) -> Option<Self> {
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
             return None;
         }
         let table = (0..LEVELS)
-            .map(|k| {
-                let c = ViridisRGB::get_color(k as f64 / (LEVELS - 1) as f64);
-                [c.0, c.1, c.2]
-            })
+            .map(|k| colour(k as f64 / (LEVELS - 1) as f64))
             .collect();
         Some(Self { lo, hi, table })
     }
@@ -151,6 +161,15 @@ pub fn raster(
     out
 }
 
+/// What the images of a 2D run show beyond the fields: contour lines at
+/// this many evenly spaced levels over each image, and a schlieren image of
+/// the density with this K (see [`schlieren`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ImageOptions {
+    pub contours: Option<usize>,
+    pub schlieren: Option<f64>,
+}
+
 /// Draw `field` of `state` as a PNG at `path` (ending in `.png`), titled
 /// `title` (e.g. `"dmr: density rho, t = 0.2"`, see [`field_title`]); the
 /// colour bar is labelled with [`Field::label`]. The image is the plot area of
@@ -165,14 +184,32 @@ pub fn draw_field_png(
     field: Field,
     title: &str,
 ) -> Result<(), PlotError> {
+    let image = (field.values(gas, state), field.label(), None);
+    draw_values_png(path, grid, state, image, title)
+}
+
+/// Draw `values` (one per cell of `state`), labelled `colour_label`, as
+/// [`draw_field_png`] draws a field, with `contours` levels drawn over it.
+pub fn draw_values_png(
+    path: &Path,
+    grid: &Grid2d,
+    state: &State2d,
+    (values, colour_label, contours): (Vec<f64>, &str, Option<usize>),
+    title: &str,
+) -> Result<(), PlotError> {
     if let Err(e) = super::field::check_shape(grid, state) {
         return Err(PlotError::Shape {
             title: title.into(),
             what: e.to_string(),
         });
     }
-    let values = field.values(gas, state);
-    let Some(scale) = ColourScale::of_values(&values) else {
+    let grey = colour_label.starts_with("schlieren");
+    let scale = if grey {
+        ColourScale::grey(0.0, 1.0)
+    } else {
+        ColourScale::of_values(&values)
+    };
+    let Some(scale) = scale else {
         return Err(PlotError::NoData {
             title: title.into(),
         });
@@ -182,7 +219,8 @@ pub fn draw_field_png(
         values: &values,
         scale,
         title,
-        colour_label: field.label(),
+        colour_label,
+        contours,
     };
     let layout = image.layout(font_for(path)?);
     check_target(path, layout.width, layout.height)?;
@@ -191,28 +229,129 @@ pub fn draw_field_png(
     })
 }
 
+/// Schlieren values of the density `rho` (row-major, `nx x ny`, spacings
+/// `dx`, `dy`): `exp(-k |grad rho| / max |grad rho|)` per cell (Quirk's
+/// numerical schlieren), the gradient by central differences (one-sided at
+/// the edges); 1 everywhere for a constant field, NaN where rho is not finite.
+pub fn schlieren(rho: &[f64], (nx, ny): (usize, usize), (dx, dy): (f64, f64), k: f64) -> Vec<f64> {
+    let at = |i: usize, j: usize| rho[j * nx + i];
+    // The centred (or one-sided) difference quotient along one direction.
+    let diff = |lo: f64, hi: f64, span: usize, h: f64| (hi - lo) / (span.max(1) as f64 * h);
+    let grad: Vec<f64> = (0..nx * ny)
+        .map(|c| {
+            let (i, j) = (c % nx, c / nx);
+            let (il, ir) = (i.saturating_sub(1), (i + 1).min(nx - 1));
+            let (jl, jr) = (j.saturating_sub(1), (j + 1).min(ny - 1));
+            let gx = diff(at(il, j), at(ir, j), ir - il, dx);
+            let gy = diff(at(i, jl), at(i, jr), jr - jl, dy);
+            gx.hypot(gy)
+        })
+        .collect();
+    let max = grad
+        .iter()
+        .copied()
+        .filter(|g| g.is_finite())
+        .fold(0.0, f64::max);
+    let scale = if max > 0.0 { k / max } else { 0.0 };
+    grad.iter().map(|g| (-scale * g).exp()).collect()
+}
+
+/// The segments, in pixels of a `(width, height)` plot, where `values`
+/// (row-major `nx x ny`, `j = 0` at the bottom) cross each of `levels`
+/// (marching squares over the cell centres; a saddle is split as the
+/// corners pair up in order).
+pub fn contour_segments(
+    values: &[f64],
+    (nx, ny): (usize, usize),
+    levels: &[f64],
+    (width, height): (f64, f64),
+) -> Vec<[(f64, f64); 2]> {
+    let centre = |i: f64, j: f64| {
+        (
+            (i + 0.5) * width / nx as f64,
+            height - (j + 0.5) * height / ny as f64,
+        )
+    };
+    let mut out = Vec::new();
+    for j in 0..ny.saturating_sub(1) {
+        for i in 0..nx.saturating_sub(1) {
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let v = corners.map(|(a, b)| values[b * nx + a]);
+            if v.iter().any(|v| !v.is_finite()) {
+                continue;
+            }
+            for &level in levels {
+                let mut cross = Vec::with_capacity(4);
+                for e in 0..4 {
+                    let (a, b) = (v[e], v[(e + 1) % 4]);
+                    if (a < level) != (b < level) {
+                        let t = (level - a) / (b - a);
+                        let (p, q) = (corners[e], corners[(e + 1) % 4]);
+                        let lerp = |p: usize, q: usize| p as f64 + t * (q as f64 - p as f64);
+                        cross.push(centre(lerp(p.0, q.0), lerp(p.1, q.1)));
+                    }
+                }
+                out.extend(cross.chunks_exact(2).map(|c| [c[0], c[1]]));
+            }
+        }
+    }
+    out
+}
+
 /// The title [`write_field_pngs`] gives: `"<scene>: <label>, t = <t>"`.
 pub fn field_title(scene: &str, field: Field, t: f64) -> String {
     format!("{scene}: {}, t = {}", field.label(), shortest(t))
 }
 
 /// Draw `fields` of `state` at time `t` into `dir` (which must exist) as
-/// `<prefix>-<name>.png`, titled by [`field_title`] with `scene`; returns
-/// the files written.
+/// `<prefix>-<name>.png`, titled by [`field_title`] with `scene`, with the
+/// contours of `options`, and its schlieren image as `<prefix>-schlieren.png`;
+/// returns the files written.
 pub fn write_field_pngs(
     dir: &Path,
     (prefix, scene, t): (&str, &str, f64),
-    fields: &[Field],
+    (fields, options): (&[Field], ImageOptions),
     gas: Gas,
     grid: &Grid2d,
     state: &State2d,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    fields
-        .iter()
-        .map(|&field| {
-            let path = dir.join(format!("{prefix}-{}.png", field.name()));
-            let title = field_title(scene, field, t);
-            draw_field_png(&path, gas, grid, state, field, &title)?;
+    let mut images: Vec<(String, Vec<f64>, String, Option<usize>)> = (fields.iter())
+        .map(|&f| {
+            let title = field_title(scene, f, t);
+            (
+                f.name().to_string(),
+                f.values(gas, state),
+                title,
+                options.contours,
+            )
+        })
+        .collect();
+    if let Some(k) = options.schlieren {
+        let rho = Field::Rho.values(gas, state);
+        let values = schlieren(&rho, (grid.nx, grid.ny), (grid.dx, grid.dy), k);
+        let title = format!(
+            "{scene}: schlieren of density, K = {k}, t = {}",
+            shortest(t)
+        );
+        images.push(("schlieren".into(), values, title, None));
+    }
+    let label = |name: &str, k: Option<f64>| match (name, k) {
+        ("schlieren", Some(k)) => format!("schlieren exp(-{k} |grad rho| / max |grad rho|)"),
+        _ => String::new(),
+    };
+    (images.into_iter())
+        .map(|(name, values, title, contours)| {
+            let path = dir.join(format!("{prefix}-{name}.png"));
+            let field = fields.iter().find(|f| f.name() == name);
+            let colour_label =
+                field.map_or_else(|| label(&name, options.schlieren), |f| f.label().into());
+            draw_values_png(
+                &path,
+                grid,
+                state,
+                (values, &colour_label, contours),
+                &title,
+            )?;
             Ok(path)
         })
         .collect()
@@ -225,6 +364,8 @@ struct FieldImage<'a> {
     scale: ColourScale,
     title: &'a str,
     colour_label: &'a str,
+    /// Contour levels over the image.
+    contours: Option<usize>,
 }
 
 /// Pixel positions of the parts of an image.
@@ -295,6 +436,19 @@ impl FieldImage<'_> {
         // The cells.
         let pixels = raster(self.values, self.grid.nx, self.grid.ny, &self.scale, l.plot);
         blit(root, (x0, y0), l.plot, pixels)?;
+        if let Some(n) = self.contours {
+            let (lo, hi) = (self.scale.lo, self.scale.hi);
+            let levels: Vec<f64> = (1..=n)
+                .map(|k| lo + (hi - lo) * k as f64 / (n + 1) as f64)
+                .collect();
+            let cells = (self.grid.nx, self.grid.ny);
+            let size = (f64::from(pw), f64::from(ph));
+            let line = BLACK.mix(0.6).stroke_width(1);
+            for [a, b] in contour_segments(self.values, cells, &levels, size) {
+                let to_px = |p: (f64, f64)| (x0 + p.0.round() as i32, y0 + p.1.round() as i32);
+                root.draw(&PathElement::new(vec![to_px(a), to_px(b)], line))?;
+            }
+        }
         let frame = BLACK.stroke_width(1);
         root.draw(&Rectangle::new([(x0 - 1, y0 - 1), (x1, y1)], frame))?;
 
@@ -445,6 +599,7 @@ mod tests {
             scale: ColourScale::of_values(values).unwrap(),
             title,
             colour_label: Field::Rho.label(),
+            contours: None,
         }
     }
 
@@ -496,7 +651,8 @@ mod tests {
         s.rho[k] = f64::NAN;
         let names = ("snap", "test", 0.25);
         let fields = Field::IMAGE_SET;
-        let files = write_field_pngs(dir.path(), names, &fields, gas(), &grid, &s).unwrap();
+        let images = (&fields[..], ImageOptions::default());
+        let files = write_field_pngs(dir.path(), names, images, gas(), &grid, &s).unwrap();
         let names: Vec<String> = files
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
