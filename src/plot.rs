@@ -819,11 +819,7 @@ fn draw_marker(
 /// Pixel points of everything drawn in the plot of `l` (markers, and
 /// lines sampled every 4 pixels, reference slopes included), in image pixels.
 pub fn drawn_samples(fig: &Figure, l: &ChartLayout) -> Vec<(f64, f64)> {
-    let to_px = |(x, y): (f64, f64)| {
-        let (fl, ft, fr, fb) = l.frame;
-        let fx = f64::from(fl) + l.xa.frac(x) * f64::from(fr - fl);
-        (fx, f64::from(fb) - l.ya.frac(y) * f64::from(fb - ft))
-    };
+    let to_px = |(x, y): (f64, f64)| l.pixel(x, y);
     let mut lines: Vec<(Vec<(f64, f64)>, bool)> = Vec::new();
     for s in &fig.series {
         for seg in segments(s, fig.log_x, fig.log_y) {
@@ -874,6 +870,20 @@ pub struct ChartLayout {
     /// Labelled sizes: title, subtitle, ticks, axis labels, legend.
     sizes: [f64; 5],
     margin: i32,
+}
+
+impl ChartLayout {
+    /// The image pixel of the data point `(x, y)` (not rounded).
+    pub fn pixel(&self, x: f64, y: f64) -> (f64, f64) {
+        let (fl, ft, fr, fb) = self.frame;
+        let fx = f64::from(fl) + self.xa.frac(x) * f64::from(fr - fl);
+        (fx, f64::from(fb) - self.ya.frac(y) * f64::from(fb - ft))
+    }
+
+    /// The labelled x ticks.
+    pub fn x_ticks(&self) -> Vec<f64> {
+        self.xa.major.iter().map(|t| t.0).collect()
+    }
 }
 
 /// The scale of an image against 1000 x 700.

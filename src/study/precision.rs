@@ -15,7 +15,7 @@ use crate::particles::{self, ParticleParams, Sampling, Shape};
 use crate::scheme::Order;
 use crate::time_loop::RunResult;
 
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PrecisionRow {
     pub method: String,
     pub flux: String,

@@ -40,7 +40,7 @@ pub fn default_t_end(order: Order) -> f64 {
 }
 
 /// One method on one grid: a row of `vortex.csv`.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct VortexRow {
     pub method: String,
     pub order: u8,

@@ -184,17 +184,22 @@ pub fn draw_field_png(
     field: Field,
     title: &str,
 ) -> Result<(), PlotError> {
-    let image = (field.values(gas, state), field.label(), None);
+    let image = (field.values(gas, state), field.label(), None, None);
     draw_values_png(path, grid, state, image, title)
 }
 
-/// Draw `values` (one per cell of `state`), labelled `colour_label`, as
-/// [`draw_field_png`] draws a field, with `contours` levels drawn over it.
+/// What an image shows: the value of each cell, the colour bar's label,
+/// the number of contour levels, and the colour scale (`None`: viridis over
+/// the finite values).
+pub type Shown<'a> = (Vec<f64>, &'a str, Option<usize>, Option<ColourScale>);
+
+/// Draw an image of `state`'s cells (see [`Shown`]) as [`draw_field_png`]
+/// draws a field, with the contour levels drawn over it.
 pub fn draw_values_png(
     path: &Path,
     grid: &Grid2d,
     state: &State2d,
-    (values, colour_label, contours): (Vec<f64>, &str, Option<usize>),
+    (values, colour_label, contours, scale): Shown,
     title: &str,
 ) -> Result<(), PlotError> {
     if let Err(e) = super::field::check_shape(grid, state) {
@@ -203,13 +208,7 @@ pub fn draw_values_png(
             what: e.to_string(),
         });
     }
-    let grey = colour_label.starts_with("schlieren");
-    let scale = if grey {
-        ColourScale::grey(0.0, 1.0)
-    } else {
-        ColourScale::of_values(&values)
-    };
-    let Some(scale) = scale else {
+    let Some(scale) = scale.or_else(|| ColourScale::of_values(&values)) else {
         return Err(PlotError::NoData {
             title: title.into(),
         });
@@ -315,46 +314,32 @@ pub fn write_field_pngs(
     grid: &Grid2d,
     state: &State2d,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let mut images: Vec<(String, Vec<f64>, String, Option<usize>)> = (fields.iter())
-        .map(|&f| {
-            let title = field_title(scene, f, t);
-            (
-                f.name().to_string(),
-                f.values(gas, state),
-                title,
-                options.contours,
-            )
-        })
-        .collect();
+    let mut written = Vec::new();
+    for &field in fields {
+        let path = dir.join(format!("{prefix}-{}.png", field.name()));
+        let image = (
+            field.values(gas, state),
+            field.label(),
+            options.contours,
+            None,
+        );
+        draw_values_png(&path, grid, state, image, &field_title(scene, field, t))?;
+        written.push(path);
+    }
     if let Some(k) = options.schlieren {
         let rho = Field::Rho.values(gas, state);
         let values = schlieren(&rho, (grid.nx, grid.ny), (grid.dx, grid.dy), k);
+        let label = format!("schlieren exp(-{k} |grad rho| / max |grad rho|)");
         let title = format!(
-            "{scene}: schlieren of density, K = {k}, t = {}",
+            "{scene}: schlieren of density rho, K = {k}, t = {}",
             shortest(t)
         );
-        images.push(("schlieren".into(), values, title, None));
+        let path = dir.join(format!("{prefix}-schlieren.png"));
+        let image = (values, label.as_str(), None, ColourScale::grey(0.0, 1.0));
+        draw_values_png(&path, grid, state, image, &title)?;
+        written.push(path);
     }
-    let label = |name: &str, k: Option<f64>| match (name, k) {
-        ("schlieren", Some(k)) => format!("schlieren exp(-{k} |grad rho| / max |grad rho|)"),
-        _ => String::new(),
-    };
-    (images.into_iter())
-        .map(|(name, values, title, contours)| {
-            let path = dir.join(format!("{prefix}-{name}.png"));
-            let field = fields.iter().find(|f| f.name() == name);
-            let colour_label =
-                field.map_or_else(|| label(&name, options.schlieren), |f| f.label().into());
-            draw_values_png(
-                &path,
-                grid,
-                state,
-                (values, &colour_label, contours),
-                &title,
-            )?;
-            Ok(path)
-        })
-        .collect()
+    Ok(written)
 }
 
 /// Everything one image shows.
