@@ -296,7 +296,7 @@ fn contours_cross_their_levels_and_schlieren_is_in_range() {
         (darkest - (-15f64).exp()).abs() < 1e-12,
         "the steepest cell is exp(-k)"
     );
-    assert!(schlieren(&vec![2.0; 12], (4, 3), (1.0, 1.0), 15.0)
+    assert!(schlieren(&[2.0; 12], (4, 3), (1.0, 1.0), 15.0)
         .iter()
         .all(|&v| v == 1.0));
 }
