@@ -639,3 +639,51 @@ fn gks_at_second_order_in_2d_warns_of_its_first_order_in_time() {
         assert_eq!(said, warns, "order {order}: {}", stderr(&o));
     }
 }
+
+/// `--frames true` draws each image at every snapshot (a PNG frame series
+/// beside the VTK files): one PNG per field and snapshot, the first frame
+/// drawn from the initial state (the frames differ as the state changes) and
+/// the last frame the final image byte for byte. Without `--every` it is
+/// refused (it would draw nothing), and a 1D run refuses it as a 2D key.
+#[test]
+fn frames_draw_the_images_at_every_snapshot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("frames");
+    let small = [
+        "run",
+        "runs/explosion.toml",
+        "--nx",
+        "32",
+        "--ny",
+        "32",
+        "--flux",
+        "kaniel",
+    ];
+    let flags = ["--order", "1", "--every", "0.1", "--frames", "true"];
+    run_into(&[&small[..], &flags].concat(), &out);
+    let frames = |field: &str| -> Vec<Vec<u8>> {
+        (0..4)
+            .map(|k| {
+                std::fs::read(out.join(format!("snapshots/kaniel-{k:04}-{field}.png"))).unwrap()
+            })
+            .collect()
+    };
+    for field in ["rho", "p", "T", "mach"] {
+        let series = frames(field);
+        assert!(!out
+            .join(format!("snapshots/kaniel-0004-{field}.png"))
+            .exists());
+        assert_ne!(series[0], series[1], "{field}: the state moved");
+        let last = std::fs::read(out.join(format!("kaniel-{field}.png"))).unwrap();
+        assert_eq!(
+            series[3], last,
+            "{field}: the last frame is the final image"
+        );
+    }
+    let o = out.to_str().unwrap();
+    refused(
+        &[&small[..], &["--frames", "true", "--out", o]].concat(),
+        &["--frames = true", "--every"],
+    );
+    refused(&["riemann", "--frames", "true", "--out", o], &["frames"]);
+}

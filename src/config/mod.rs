@@ -74,6 +74,7 @@ pub const KEYS_2D: &[&str] = &[
     "images",
     "contours",
     "schlieren",
+    "frames",
     "cuts",
 ];
 
@@ -282,6 +283,10 @@ layer! {
         /// exp(-K |grad rho| / max |grad rho|), with this K > 0 (e.g. 15; default none).
         #[arg(value_name = "K")]
         schlieren: f64,
+        /// 2D scenes: draw the images at every snapshot too (a PNG frame
+        /// series in snapshots/; needs --every): true or false (default).
+        #[arg(value_name = "true|false")]
+        frames: bool,
         /// Snapshot interval in time (state files at every multiple, in
         /// snapshots/; default none).
         #[arg(allow_hyphen_values = true)]

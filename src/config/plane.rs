@@ -48,6 +48,9 @@ pub struct Scene2d {
     /// The K of the schlieren image (none when absent).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub schlieren: Option<f64>,
+    /// The images at every snapshot too (`snapshots/<method>-<k>-<field>.png`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub frames: bool,
     pub cuts: Vec<String>,
     #[serde(flatten)]
     pub outputs: Outputs,
@@ -218,6 +221,7 @@ pub(super) fn resolve(
             .unwrap_or_else(|| Field::IMAGE_SET.to_vec()),
         contours: merged.contours,
         schlieren: merged.schlieren,
+        frames: merged.frames.unwrap_or(false),
         cuts: merged.cuts.clone().unwrap_or_default(),
         outputs: Outputs::of(merged, t_end),
         background: merged.background,
@@ -235,6 +239,10 @@ pub(super) fn resolve(
     };
     s.boundary = s.boundaries.spec();
     let what = |key: &str| layers.name_of(key, case_name);
+    if s.frames && s.outputs.every.is_none() {
+        let msg = "frames draws the images at every snapshot: give the snapshot interval too (every = DT, --every DT)";
+        return Err(KfvsError::invalid(what("frames"), true, msg));
+    }
     let grid = Grid2d::new(s.nx, s.ny, s.x_range, s.y_range);
     if s.case.is_none() {
         regions::check_coverage(&what("region"), &grid, s.background.as_ref(), &s.region)?;

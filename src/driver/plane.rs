@@ -87,8 +87,18 @@ impl Driven for Scene2d {
         let cells = grid.nx * grid.ny;
         let watch = Watch::new(method.clone(), self.t_end, cells, &self.out, self.outputs);
         let check = |steps, t, state: &State2d| oscillation.check(steps, t, &fields(state), &shape);
+        let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
+        let options = image::ImageOptions {
+            contours: self.contours,
+            schlieren: self.schlieren,
+        };
+        let images = (self.images.as_slice(), options);
         let write = |dir: &Path, stem: &str, t, state: &State2d| {
-            write_state(self, dir, stem, gas, &grid, state, t)
+            write_state(self, dir, stem, gas, &grid, state, t)?;
+            if self.frames {
+                image::write_field_pngs(dir, (stem, &scene, t), images, gas, &grid, state)?;
+            }
+            Ok(())
         };
         let start = Instant::now();
         let kinds = match n.mode {
@@ -110,13 +120,8 @@ impl Driven for Scene2d {
         let wall = start.elapsed().as_secs_f64();
         let state = &result.state;
         write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
-        let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
         let names = (method.as_str(), scene.as_str(), result.t);
-        let options = image::ImageOptions {
-            contours: self.contours,
-            schlieren: self.schlieren,
-        };
-        image::write_field_pngs(&self.out, names, (&self.images, options), gas, &grid, state)?;
+        image::write_field_pngs(&self.out, names, images, gas, &grid, state)?;
         let totals = state.totals(grid.dx, grid.dy);
         let min = [Field::Rho, Field::P].map(|f| {
             f.values(gas, state)
