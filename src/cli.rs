@@ -9,7 +9,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::bench::{self, BenchParams};
 use crate::checkpoint::{self, Restart};
@@ -37,9 +37,9 @@ pub struct Cli {
 pub enum Command {
     /// Solve a shock-tube (Riemann) problem with each flux and compare with the exact solution.
     Riemann(Layer),
-    /// Run a scene file (runs/*.toml); flags override the file's values.
+    /// Run a scene file (runs/*.toml) or a built-in scene by name; flags override its values.
     Run {
-        /// Scene file.
+        /// Scene file, or the name of a built-in scene (kfvs scenes; an existing file comes first).
         #[arg(required_unless_present = "restart")]
         scene: Option<PathBuf>,
         /// Continue the run that a signal stopped in folder OUT, from its
@@ -61,6 +61,16 @@ pub enum Command {
     Study {
         #[command(subcommand)]
         study: StudyCommand,
+    },
+    /// List the built-in scenes (kfvs run NAME), one line each, and the scheme presets.
+    Scenes,
+    /// Print the shell completion script for SHELL (e.g. kfvs completions bash > ~/.local/share/bash-completion/completions/kfvs).
+    Completions { shell: clap_complete::Shell },
+    /// Print the man page kfvs(1) as roff (kfvs man > kfvs.1; man ./kfvs.1), or with --dir
+    /// write it and one page per subcommand (kfvs-run.1, ...) into DIR.
+    Man {
+        #[arg(long)]
+        dir: Option<PathBuf>,
     },
 }
 
@@ -376,7 +386,29 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
         Command::Bench(args) => {
             printed(args.params().and_then(|p| bench::run(&p)).map(|l| l + "\n"))
         }
+        Command::Scenes => printed(crate::scenes::list()),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "kfvs", &mut script);
+            printed(Ok(String::from_utf8_lossy(&script).into_owned()))
+        }
+        Command::Man { dir } => printed(man_page(dir)),
     }
+}
+
+/// The man page kfvs(1) as roff; with `dir`, every page (kfvs.1 and one
+/// per subcommand) written there instead, and their folder named.
+fn man_page(dir: Option<PathBuf>) -> crate::error::Result<String> {
+    let Some(dir) = dir else {
+        let mut roff = Vec::new();
+        let page = clap_mangen::Man::new(Cli::command()).render(&mut roff);
+        page.map_err(|e| KfvsError::io("render", "kfvs.1", e))?;
+        return Ok(String::from_utf8_lossy(&roff).into_owned());
+    };
+    std::fs::create_dir_all(&dir)
+        .and_then(|()| clap_mangen::generate_to(Cli::command(), &dir))
+        .map_err(|e| KfvsError::io("write man pages into", &dir, e))?;
+    Ok(format!("wrote {}\n", dir.display()))
 }
 
 impl BenchArgs {

@@ -41,6 +41,7 @@ pub mod output;
 pub mod particles;
 pub mod plot;
 pub mod riemann;
+pub mod scenes;
 pub mod scheme;
 pub mod simd;
 pub mod solver;

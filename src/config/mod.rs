@@ -30,6 +30,7 @@ use crate::boundary::BoundarySpec;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::particles::{self, Mode, ParticleParams, Sampling, Shape};
+use crate::scenes::{BuiltIn, Catalogue, PRESETS, SCENES};
 use crate::scheme::{LimiterName, Order};
 use crate::time_loop::RunParams;
 use crate::two_d::field::Field;
@@ -239,8 +240,8 @@ layer! {
         // In a file also a table of sides, each a name or `{ inflow = [...] }`.
         #[arg(value_parser = StringValueParser::new().map(BoundarySpec::Name))]
         boundary: BoundarySpec,
-        /// Scheme preset file (schemes/*.toml).
-        // In a file, relative to that file's folder.
+        /// Scheme preset: a file (schemes/*.toml) or a built-in preset's name (kfvs scenes).
+        // In a file, relative to that file's folder (see `read_toml`).
         scheme: PathBuf,
         /// Threads for the update (1: serial).
         threads: usize,
@@ -511,7 +512,7 @@ impl Scene {
 pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Result<Scene> {
     let mut layers = Vec::new();
     if let Some(path) = scene {
-        let (layer, origin) = read_toml(path)?;
+        let (layer, origin) = read_toml(path, None, &SCENES, "scene")?;
         Sourced { layer, origin }.push_onto(&mut layers)?;
     }
     Sourced {
@@ -536,7 +537,7 @@ pub fn read(scene: Option<&Path>, cli: Layer, default_out: Option<&Path>) -> Res
 
 /// Dimension of a scene file: `dim = 2` makes it 2D; otherwise 1D.
 pub fn scene_dim(path: &Path) -> Result<u8> {
-    let (layer, origin) = read_toml(path)?;
+    let (layer, origin) = read_toml(path, None, &SCENES, "scene")?;
     dim_of(&[Sourced { layer, origin }])
 }
 
@@ -561,25 +562,65 @@ fn dim_of(layers: &[Sourced]) -> Result<u8> {
     Ok(dim)
 }
 
-/// Read and parse a TOML file into `T`, with file and line in every error;
-/// the file is the origin of the keys it gives.
-fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<(T, Origin)> {
-    let text = std::fs::read_to_string(path).map_err(|e| KfvsError::Config {
-        path: path.to_path_buf(),
-        line: None,
-        msg: format!("cannot read: {e}"),
+/// Read and parse a scene file or preset (`catalogue` says which) into
+/// `T`, with file and line in every error: the file `written`, relative to
+/// `folder` if given; or, when there is none and `written` is a bare name
+/// (no folder, no extension), the built-in file of that name (`what` names
+/// the flag or key in an error). The file is the origin of the keys it gives.
+fn read_toml<T: for<'de> Deserialize<'de>>(
+    written: &Path,
+    folder: Option<&Path>,
+    catalogue: &Catalogue,
+    what: impl Into<String>,
+) -> Result<(T, Origin)> {
+    let path = folder.map_or_else(|| written.to_path_buf(), |f| f.join(written));
+    let bare = written.components().count() == 1 && written.extension().is_none();
+    if bare && !path.is_file() {
+        return parse_built_in(catalogue.find(what, &written.to_string_lossy())?, catalogue);
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        let stem = written.file_stem().unwrap_or_default().to_string_lossy();
+        let hint = match catalogue.names().find(|&name| name == stem) {
+            Some(name) => format!(" (`{name}` alone names the built-in {})", catalogue.what),
+            None => String::new(),
+        };
+        KfvsError::Config {
+            path: path.clone(),
+            line: None,
+            msg: format!("cannot read: {e}{hint}"),
+        }
     })?;
+    parse_toml(text, path, false)
+}
+
+/// Parse the built-in `file` of `catalogue`: its origin is
+/// `built-in FOLDER/NAME.toml`.
+fn parse_built_in<T: for<'de> Deserialize<'de>>(
+    file: &BuiltIn,
+    catalogue: &Catalogue,
+) -> Result<(T, Origin)> {
+    let path = format!("built-in {}/{}.toml", catalogue.folder, file.name);
+    parse_toml(file.text.to_string(), path.into(), true)
+}
+
+/// Parse the `text` of the file `path` into `T` (errors name its line).
+fn parse_toml<T: for<'de> Deserialize<'de>>(
+    text: String,
+    path: PathBuf,
+    built_in: bool,
+) -> Result<(T, Origin)> {
     match toml::from_str::<T>(&text) {
         Ok(v) => Ok((
             v,
             Origin::File {
-                path: path.to_path_buf(),
+                path,
                 text,
+                built_in,
             },
         )),
         Err(e) => Err(KfvsError::Config {
-            path: path.to_path_buf(),
             line: e.span().map(|s| line_of(&text, s.start)),
+            path,
             msg: e.message().trim().to_string(),
         }),
     }
@@ -607,7 +648,12 @@ pub(crate) fn line_of_key(text: &str, key: &str) -> Option<usize> {
 #[derive(Debug, Clone)]
 pub(crate) enum Origin {
     CommandLine,
-    File { path: PathBuf, text: String },
+    /// A file on disk, or built into the binary ([`crate::scenes`]).
+    File {
+        path: PathBuf,
+        text: String,
+        built_in: bool,
+    },
 }
 
 impl Origin {
@@ -615,7 +661,7 @@ impl Origin {
     pub(crate) fn name(&self, key: &str) -> String {
         match self {
             Origin::CommandLine => format!("--{}", key.replace('_', "-")),
-            Origin::File { path, text } => match line_of_key(text, key) {
+            Origin::File { path, text, .. } => match line_of_key(text, key) {
                 Some(line) => format!("{}:{line}: {key}", path.display()),
                 None => format!("{}: {key}", path.display()),
             },
@@ -634,7 +680,7 @@ impl Origin {
     fn error(&self, key: &str, value: impl ToString, msg: String) -> KfvsError {
         match self {
             Origin::CommandLine => KfvsError::invalid(self.name(key), value, msg),
-            Origin::File { path, text } => KfvsError::Config {
+            Origin::File { path, text, .. } => KfvsError::Config {
                 path: path.clone(),
                 line: line_of_key(text, key),
                 msg,
@@ -652,17 +698,19 @@ pub(crate) struct Sourced {
 
 impl Sourced {
     /// Push this layer, after the scheme preset it names (resolved against
-    /// its own file's folder), which it overrides.
+    /// its own file's folder; in a built-in scene, the built-in preset of
+    /// that file stem), which it overrides.
     fn push_onto(self, layers: &mut Vec<Sourced>) -> Result<()> {
         if let Some(scheme) = &self.layer.scheme {
-            let path = match &self.origin {
-                Origin::File { path, .. } if scheme.is_relative() => path
-                    .parent()
-                    .map(|d| d.join(scheme))
-                    .unwrap_or_else(|| scheme.clone()),
-                _ => scheme.clone(),
+            let what = self.origin.name("scheme");
+            let (preset, origin): (SchemeFile, Origin) = match &self.origin {
+                Origin::File { built_in: true, .. } => {
+                    let stem = scheme.file_stem().unwrap_or_default().to_string_lossy();
+                    parse_built_in(PRESETS.find(what, &stem)?, &PRESETS)?
+                }
+                Origin::File { path, .. } => read_toml(scheme, path.parent(), &PRESETS, what)?,
+                Origin::CommandLine => read_toml(scheme, None, &PRESETS, what)?,
             };
-            let (preset, origin): (SchemeFile, Origin) = read_toml(&path)?;
             let layer = Layer {
                 flux: preset.flux,
                 cfl: preset.cfl,
