@@ -64,11 +64,15 @@ pub enum Command {
     },
     /// List the built-in scenes (kfvs run NAME), one line each, and the scheme presets.
     Scenes,
-    /// Print the shell completion script for SHELL (e.g. kfvs completions bash > ~/.local/share/bash-completion/completions/kfvs).
+    /// Print the shell completion script for SHELL.
+    ///
+    /// For example kfvs completions bash > ~/.local/share/bash-completion/completions/kfvs
     Completions { shell: clap_complete::Shell },
-    /// Print the man page kfvs(1) as roff (kfvs man > kfvs.1; man ./kfvs.1), or with --dir
-    /// write it and one page per subcommand (kfvs-run.1, ...) into DIR.
+    /// Print the man page kfvs(1) as roff, or write every page into a folder.
+    ///
+    /// kfvs man > kfvs.1 && man ./kfvs.1
     Man {
+        /// Write kfvs.1 and one page per subcommand (kfvs-run.1, kfvs-study-vortex.1, ...) into DIR.
         #[arg(long)]
         dir: Option<PathBuf>,
     },
