@@ -361,13 +361,7 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             solve(scene, Some(restart))
         }
         Command::Run { scene, args, .. } => {
-            let scene = scene.unwrap_or_default();
-            let stem = scene
-                .file_stem()
-                .map(PathBuf::from)
-                .unwrap_or_else(|| "scene".into());
-            let default_out = PathBuf::from("out").join(stem);
-            let scene = config::read(Some(&scene), args, Some(&default_out));
+            let scene = read_run(&scene.unwrap_or_default(), args);
             solve(scene.map_err(no_output)?, None)
         }
         Command::Relax(args) => printed(args.run()),
@@ -377,6 +371,17 @@ pub fn execute(cli: Cli) -> std::result::Result<Outcome, (KfvsError, Outcome)> {
             printed(args.params().and_then(|p| bench::run(&p)).map(|l| l + "\n"))
         }
     }
+}
+
+/// The scene of `kfvs run SCENE` with the flags `args`; its output folder
+/// is `out/<SCENE's stem>` unless a layer names one.
+pub fn read_run(scene: &std::path::Path, args: Layer) -> crate::error::Result<Scene> {
+    let stem = scene
+        .file_stem()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| "scene".into());
+    let default_out = PathBuf::from("out").join(stem);
+    config::read(Some(scene), args, Some(&default_out))
 }
 
 impl BenchArgs {

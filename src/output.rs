@@ -530,11 +530,11 @@ pub struct Summary<'a, C> {
     pub runs: &'a [RunSummary],
 }
 
-/// Write `summary` as pretty JSON with a final newline.
-pub fn write_summary<C: Serialize>(path: &Path, summary: &Summary<'_, C>) -> Result<()> {
+/// `summary` as pretty JSON with a final newline: the text of `summary.json`.
+pub fn summary_text<C: Serialize>(summary: &Summary<'_, C>) -> Result<String> {
     let text = serde_json::to_string_pretty(summary)
-        .map_err(|e| KfvsError::io("write", path, e.into()))?;
-    write_text(path, &(text + "\n"))
+        .map_err(|e| KfvsError::io("write", "summary.json", e.into()))?;
+    Ok(text + "\n")
 }
 
 /// A quantity of the figures: file stem, axis label, and how to get it.

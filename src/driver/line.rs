@@ -70,6 +70,28 @@ impl Line {
     }
 }
 
+/// A profile as named fields: `x, rho, u, p, T` (`T = p/rho`).
+pub fn profile_fields(x: &[f64], cells: &[Primitive]) -> Vec<(&'static str, Vec<f64>)> {
+    let field = |f: fn(&Primitive) -> f64| cells.iter().map(f).collect();
+    vec![
+        ("x", x.to_vec()),
+        ("rho", field(|w| w.rho)),
+        ("u", field(|w| w.u)),
+        ("p", field(|w| w.p)),
+        ("T", field(Primitive::temperature)),
+    ]
+}
+
+impl RunConfig {
+    /// The exact solution of the run's Riemann problem, or why there is none.
+    pub fn exact(&self) -> Result<ExactRiemann> {
+        let problem = self.problem();
+        ExactRiemann::new(Gas::new(problem.gamma), problem.left, problem.right).map_err(|e| {
+            KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string())
+        })
+    }
+}
+
 impl Driven for RunConfig {
     type Setup = Line;
 
@@ -93,9 +115,7 @@ impl Driven for RunConfig {
             .map(|w| w.u.abs() + k * w.temperature().sqrt());
         let rate = speed.fold(0.0, f64::max) / grid.dx;
         self.numerics.check_steps(problem.t_end, rate)?;
-        let exact = ExactRiemann::new(gas, problem.left, problem.right).map_err(|e| {
-            KfvsError::invalid("Riemann problem", format!("{problem:?}"), e.to_string())
-        })?;
+        let exact = self.exact()?;
         let exact_cells = exact.sample_at(&x, problem.x0, problem.t_end);
         let boundaries = self.boundaries();
         let (s_min, s_max) = exact.wave_speeds();
@@ -197,13 +217,17 @@ impl Driven for RunConfig {
                     Ok((p.result, Some(p.stats)))
                 }
             };
-            let watch = Watch::new(method.clone(), self.t_end, grid.n, &self.out, self.outputs);
+            let outputs = runs.outputs(self.outputs);
+            let watch = Watch::new(method.clone(), self.t_end, grid.n, &self.out, outputs);
             let ((result, particle_stats), snapshots) = watch.run(resume, checked, write, run)?;
             let cells = match particle_stats {
                 None => result.primitives(),
                 Some(_) => primitives_with_vacuum(&result.state, gas),
             };
-            l.write_state(&self.out, &method, result.t, &cells)?;
+            if runs.files {
+                l.write_state(&self.out, &method, result.t, &cells)?;
+            }
+            runs.keep(&method, || profile_fields(&l.x, &cells));
             // The indicators of the last state; a stopped run's checkpoint
             // keeps them as they were before it.
             let mut oscillation = watched.clone();

@@ -15,7 +15,9 @@
 //! do not run (they are absent from `summary.json`), and the closing files
 //! wait for the restart, which keeps the finished runs as they are, continues
 //! the stopped one and runs the rest ([`Runs`], [`crate::checkpoint`]).
-//! Prints only the progress line (stderr).
+//! Prints only the progress line (stderr). [`execute_in_memory`] runs the
+//! same without a file: the report keeps the text `summary.json` would have
+//! and the last state of every method (for the Python module).
 
 pub mod line;
 pub mod plane;
@@ -32,7 +34,7 @@ use crate::config::Outputs;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::output::{
-    prepare_dir, write_pvd, write_summary, write_text, RunSummary, Summary, INTERRUPTED,
+    prepare_dir, summary_text, write_pvd, write_text, RunSummary, Summary, INTERRUPTED,
 };
 use crate::scheme::Order;
 use crate::time_loop::{Event, Hooks, Mesh, Resume, RunResult};
@@ -86,6 +88,18 @@ pub struct Report {
     pub runs: Vec<RunSummary>,
     /// The table of the methods, as the command line prints it.
     pub table: String,
+    /// The text of `summary.json`.
+    pub summary: String,
+    /// The last state of every method of a run in memory (none otherwise).
+    pub states: Vec<LastState>,
+}
+
+/// The last state of one method, as named fields of its cells: 1D `x, rho,
+/// u, p, T`; 2D `rho, u, v, p, T`, `nx * ny` values each, x fastest.
+#[derive(Debug, Clone)]
+pub struct LastState {
+    pub method: String,
+    pub fields: Vec<(&'static str, Vec<f64>)>,
 }
 
 impl Report {
@@ -105,16 +119,33 @@ impl Report {
 
 /// The runs of a scene as the driver records them: the records so far, a
 /// restart's records of the runs that had finished and checkpoint to continue
-/// from, and the checkpoint of a run stopped here.
+/// from, and the checkpoint of a run stopped here; in memory (`files`
+/// false), the last states instead of files.
 #[derive(Debug, Default)]
 pub struct Runs {
     records: Vec<RunSummary>,
     finished: Vec<RunSummary>,
     resume: Option<Checkpoint>,
     stopped: Option<Checkpoint>,
+    files: bool,
+    states: Vec<LastState>,
 }
 
 impl Runs {
+    /// The outputs of a method: no snapshots in memory.
+    fn outputs(&self, outputs: Outputs) -> Outputs {
+        let every = outputs.every.filter(|_| self.files);
+        Outputs { every, ..outputs }
+    }
+
+    /// Keep the last state of `method` (`fields()`) when running in memory.
+    fn keep(&mut self, method: &str, fields: impl FnOnce() -> Vec<(&'static str, Vec<f64>)>) {
+        if !self.files {
+            let method = method.to_string();
+            self.states.push(LastState { method, fields: fields() });
+        }
+    }
+
     /// How `method` starts: `None` when it is a run that had finished
     /// before the interruption a restart continues (its record is kept as it
     /// was, and its files); else the checkpoint's state (shaped as `like`)
@@ -169,12 +200,26 @@ pub fn execute<S: Driven>(scene: &S) -> Result<Report> {
 /// [`execute`], or with `restart` continue the stopped run in the scene's
 /// folder (see the module doc).
 pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Report> {
+    run_scene(scene, restart, true)
+}
+
+/// [`execute`] without writing a file (nor snapshots): the report holds the
+/// summary and the last state of every method.
+pub fn execute_in_memory<S: Driven>(scene: &S) -> Result<Report> {
+    run_scene(scene, None, false)
+}
+
+fn run_scene<S: Driven>(scene: &S, restart: Option<Restart>, files: bool) -> Result<Report> {
     let out = scene.out();
     // Set up first: what it refuses (an exact solution that cannot be
     // found, a checkpoint of another grid) leaves the folder and an earlier
     // run in it untouched.
     let mut setup = scene.setup()?;
-    let mut runs = Runs::default();
+    let mut runs = Runs {
+        files,
+        ..Runs::default()
+    };
+    let mut summary_json = String::new();
     match restart {
         Some(Restart {
             finished,
@@ -184,6 +229,7 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
             S::restore(&mut setup, &checkpoint.series);
             (runs.finished, runs.resume) = (finished, Some(checkpoint));
         }
+        None if !files => {}
         None => {
             prepare_dir(out)?;
             write_text(&out.join("config.toml"), &scene.config_toml())?;
@@ -191,7 +237,7 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
     }
     for (flux, order) in scene.methods() {
         scene.run_method(&mut setup, flux, order, &mut runs)?;
-        if let Some(mut stopped) = runs.stopped.take() {
+        if let Some(mut stopped) = runs.stopped.take().filter(|_| files) {
             stopped.series = S::carried(&setup);
             stopped.write(out)?;
         }
@@ -201,7 +247,10 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
             exact_is_reference: S::exact_is_reference(&setup),
             runs: &runs.records,
         };
-        write_summary(&out.join("summary.json"), &summary)?;
+        summary_json = summary_text(&summary)?;
+        if files {
+            write_text(&out.join("summary.json"), &summary_json)?;
+        }
         if summary.runs.iter().any(|r| r.status == INTERRUPTED) {
             break;
         }
@@ -209,8 +258,10 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
     let report = Report {
         table: scene.table(&setup, &runs.records),
         runs: runs.records,
+        summary: summary_json,
+        states: runs.states,
     };
-    if report.interrupted().is_none() {
+    if files && report.interrupted().is_none() {
         scene.finish(&setup)?;
         let _ = std::fs::remove_file(out.join(checkpoint::FILE));
     }

@@ -85,7 +85,8 @@ impl Driven for Scene2d {
         let fields =
             |state: &State2d| [Field::Rho, Field::P].map(|f| (f.name(), f.values(gas, state)));
         let cells = grid.nx * grid.ny;
-        let watch = Watch::new(method.clone(), self.t_end, cells, &self.out, self.outputs);
+        let outputs = runs.outputs(self.outputs);
+        let watch = Watch::new(method.clone(), self.t_end, cells, &self.out, outputs);
         let check = |steps, t, state: &State2d| oscillation.check(steps, t, &fields(state), &shape);
         let write = |dir: &Path, stem: &str, t, state: &State2d| {
             write_state(self, dir, stem, gas, &grid, state, t)
@@ -107,10 +108,14 @@ impl Driven for Scene2d {
         })?;
         let wall = start.elapsed().as_secs_f64();
         let state = &result.state;
-        write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
-        let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
-        let names = (method.as_str(), scene.as_str(), result.t);
-        image::write_field_pngs(&self.out, names, &self.images, gas, &grid, state)?;
+        if runs.files {
+            write_state(self, &self.out, &method, gas, &grid, state, result.t)?;
+            let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
+            let names = (method.as_str(), scene.as_str(), result.t);
+            image::write_field_pngs(&self.out, names, &self.images, gas, &grid, state)?;
+        }
+        let kept = [Field::Rho, Field::U, Field::V, Field::P, Field::Temperature];
+        runs.keep(&method, || kept.map(|f| (f.name(), f.values(gas, state))).into());
         let totals = state.totals(grid.dx, grid.dy);
         let min = [Field::Rho, Field::P].map(|f| {
             f.values(gas, state)
