@@ -15,9 +15,9 @@
 //! do not run (they are absent from `summary.json`), and the closing files
 //! wait for the restart, which keeps the finished runs as they are, continues
 //! the stopped one and runs the rest ([`Runs`], [`crate::checkpoint`]).
-//! Prints only the progress line (stderr). [`execute_in_memory`] runs the
-//! same without a file: the report keeps the text `summary.json` would have
-//! and the last state of every method (for the Python module).
+//! Prints only the progress line (stderr). [`execute_kept`] keeps the last
+//! state of every method in the report too, and may write no file (the
+//! Python module).
 
 pub mod line;
 pub mod plane;
@@ -90,7 +90,7 @@ pub struct Report {
     pub table: String,
     /// The text of `summary.json`.
     pub summary: String,
-    /// The last state of every method of a run in memory (none otherwise).
+    /// The last state of every method ([`execute_kept`]; none otherwise).
     pub states: Vec<LastState>,
 }
 
@@ -119,8 +119,8 @@ impl Report {
 
 /// The runs of a scene as the driver records them: the records so far, a
 /// restart's records of the runs that had finished and checkpoint to continue
-/// from, and the checkpoint of a run stopped here; in memory (`files`
-/// false), the last states instead of files.
+/// from, and the checkpoint of a run stopped here; whether the runs write
+/// their files, and whether they keep their last states.
 #[derive(Debug, Default)]
 pub struct Runs {
     records: Vec<RunSummary>,
@@ -128,6 +128,7 @@ pub struct Runs {
     resume: Option<Checkpoint>,
     stopped: Option<Checkpoint>,
     files: bool,
+    keep: bool,
     states: Vec<LastState>,
 }
 
@@ -138,9 +139,9 @@ impl Runs {
         Outputs { every, ..outputs }
     }
 
-    /// Keep the last state of `method` (`fields()`) when running in memory.
+    /// Keep the last state of `method` (`fields()`) when asked to.
     fn keep(&mut self, method: &str, fields: impl FnOnce() -> Vec<(&'static str, Vec<f64>)>) {
-        if !self.files {
+        if self.keep {
             let method = method.to_string();
             self.states.push(LastState { method, fields: fields() });
         }
@@ -200,16 +201,20 @@ pub fn execute<S: Driven>(scene: &S) -> Result<Report> {
 /// [`execute`], or with `restart` continue the stopped run in the scene's
 /// folder (see the module doc).
 pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Report> {
-    run_scene(scene, restart, true)
+    run_scene(scene, restart, (true, false))
 }
 
-/// [`execute`] without writing a file (nor snapshots): the report holds the
-/// summary and the last state of every method.
-pub fn execute_in_memory<S: Driven>(scene: &S) -> Result<Report> {
-    run_scene(scene, None, false)
+/// [`execute`] keeping the last state of every method in the report; with
+/// `files` false it writes no file (nor snapshots).
+pub fn execute_kept<S: Driven>(scene: &S, files: bool) -> Result<Report> {
+    run_scene(scene, None, (files, true))
 }
 
-fn run_scene<S: Driven>(scene: &S, restart: Option<Restart>, files: bool) -> Result<Report> {
+fn run_scene<S: Driven>(
+    scene: &S,
+    restart: Option<Restart>,
+    (files, keep): (bool, bool),
+) -> Result<Report> {
     let out = scene.out();
     // Set up first: what it refuses (an exact solution that cannot be
     // found, a checkpoint of another grid) leaves the folder and an earlier
@@ -217,6 +222,7 @@ fn run_scene<S: Driven>(scene: &S, restart: Option<Restart>, files: bool) -> Res
     let mut setup = scene.setup()?;
     let mut runs = Runs {
         files,
+        keep,
         ..Runs::default()
     };
     let mut summary_json = String::new();
