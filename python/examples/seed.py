@@ -33,7 +33,7 @@ except ImportError:
 
 fig, ax = plt.subplots(figsize=(8, 5))
 ax.plot(fine, exact["rho"], color="black", label="exact")
-ax.plot(r["x"], r["rho"], "o-", color="tab:blue", markersize=3, label="kaniel")
+ax.plot(r["x"], r["rho"], "o-", color="tab:blue", markersize=3, label=f"kaniel (L1 = {r['l1']['rho']:.4f})")
 ax.set(
     xlabel="x",
     ylabel="density rho",

@@ -26,7 +26,9 @@ use kfvs::two_d::Grid2d;
 /// A kfvs error as the Python exception of its kind, with the CLI's message.
 fn raise(e: KfvsError) -> PyErr {
     match e {
-        KfvsError::Invalid { .. } | KfvsError::Config { .. } => PyValueError::new_err(e.to_string()),
+        KfvsError::Invalid { .. } | KfvsError::Config { .. } => {
+            PyValueError::new_err(e.to_string())
+        }
         KfvsError::Io { .. } => PyOSError::new_err(e.to_string()),
         _ => PyRuntimeError::new_err(e.to_string()),
     }
