@@ -128,8 +128,7 @@ pub struct Runs {
     resume: Option<Checkpoint>,
     stopped: Option<Checkpoint>,
     files: bool,
-    keep: bool,
-    states: Vec<LastState>,
+    states: Option<Vec<LastState>>,
 }
 
 impl Runs {
@@ -141,9 +140,9 @@ impl Runs {
 
     /// Keep the last state of `method` (`fields()`) when asked to.
     fn keep(&mut self, method: &str, fields: impl FnOnce() -> Vec<(&'static str, Vec<f64>)>) {
-        if self.keep {
-            let method = method.to_string();
-            self.states.push(LastState { method, fields: fields() });
+        if let Some(states) = &mut self.states {
+            let (method, fields) = (method.to_string(), fields());
+            states.push(LastState { method, fields });
         }
     }
 
@@ -220,9 +219,10 @@ fn run_scene<S: Driven>(
     // found, a checkpoint of another grid) leaves the folder and an earlier
     // run in it untouched.
     let mut setup = scene.setup()?;
+    let states = keep.then(Vec::new);
     let mut runs = Runs {
         files,
-        keep,
+        states,
         ..Runs::default()
     };
     let mut summary_json = String::new();
@@ -265,7 +265,7 @@ fn run_scene<S: Driven>(
         table: scene.table(&setup, &runs.records),
         runs: runs.records,
         summary: summary_json,
-        states: runs.states,
+        states: runs.states.unwrap_or_default(),
     };
     if files && report.interrupted().is_none() {
         scene.finish(&setup)?;

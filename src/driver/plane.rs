@@ -115,7 +115,9 @@ impl Driven for Scene2d {
             image::write_field_pngs(&self.out, names, &self.images, gas, &grid, state)?;
         }
         let kept = [Field::Rho, Field::U, Field::V, Field::P, Field::Temperature];
-        runs.keep(&method, || kept.map(|f| (f.name(), f.values(gas, state))).into());
+        runs.keep(&method, || {
+            kept.map(|f| (f.name(), f.values(gas, state))).into()
+        });
         let totals = state.totals(grid.dx, grid.dy);
         let min = [Field::Rho, Field::P].map(|f| {
             f.values(gas, state)
