@@ -16,7 +16,9 @@
 //! do not run (they are absent from `summary.json`), and the closing files
 //! wait for the restart, which keeps the finished runs as they are, continues
 //! the stopped one and runs the rest ([`Runs`], [`crate::checkpoint`]).
-//! Prints only the progress line (stderr).
+//! Prints only the progress line (stderr). [`execute_kept`] keeps the last
+//! state of every method in the report too, and may write no file (the
+//! Python module).
 
 pub mod line;
 pub mod plane;
@@ -33,7 +35,7 @@ use crate::config::Outputs;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::output::{
-    prepare_dir, write_pvd, write_summary, write_text, RunSummary, Summary, INTERRUPTED,
+    prepare_dir, summary_text, write_pvd, write_text, RunSummary, Summary, INTERRUPTED,
 };
 use crate::scheme::Order;
 use crate::time_loop::{Event, Hooks, Mesh, Resume, RunResult};
@@ -87,6 +89,18 @@ pub struct Report {
     pub runs: Vec<RunSummary>,
     /// The table of the methods, as the command line prints it.
     pub table: String,
+    /// The text of `summary.json`.
+    pub summary: String,
+    /// The last state of every method ([`execute_kept`]; none otherwise).
+    pub states: Vec<LastState>,
+}
+
+/// The last state of one method, as named fields of its cells: 1D `x, rho,
+/// u, p, T`; 2D `rho, u, v, p, T`, `nx * ny` values each, x fastest.
+#[derive(Debug, Clone)]
+pub struct LastState {
+    pub method: String,
+    pub fields: Vec<(&'static str, Vec<f64>)>,
 }
 
 impl Report {
@@ -106,7 +120,8 @@ impl Report {
 
 /// The runs of a scene as the driver records them: the records so far, a
 /// restart's records of the runs that had finished and checkpoint to continue
-/// from, and the checkpoint of a run stopped here.
+/// from, and the checkpoint of a run stopped here; whether the runs write
+/// their files, and whether they keep their last states.
 #[derive(Debug, Default)]
 pub struct Runs {
     records: Vec<RunSummary>,
@@ -115,9 +130,25 @@ pub struct Runs {
     finished: Vec<RunSummary>,
     resume: Option<Checkpoint>,
     stopped: Option<Checkpoint>,
+    files: bool,
+    states: Option<Vec<LastState>>,
 }
 
 impl Runs {
+    /// The outputs of a method: no snapshots in memory.
+    fn outputs(&self, outputs: Outputs) -> Outputs {
+        let every = outputs.every.filter(|_| self.files);
+        Outputs { every, ..outputs }
+    }
+
+    /// Keep the last state of `method` (`fields()`) when asked to.
+    fn keep(&mut self, method: &str, fields: impl FnOnce() -> Vec<(&'static str, Vec<f64>)>) {
+        if let Some(states) = &mut self.states {
+            let (method, fields) = (method.to_string(), fields());
+            states.push(LastState { method, fields });
+        }
+    }
+
     /// How `method` starts: `None` when it is a run that had finished
     /// before the interruption a restart continues (its record is kept as it
     /// was, and its files); else the checkpoint's state (shaped as `like`)
@@ -172,12 +203,32 @@ pub fn execute<S: Driven>(scene: &S) -> Result<Report> {
 /// [`execute`], or with `restart` continue the stopped run in the scene's
 /// folder (see the module doc).
 pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Report> {
+    run_scene(scene, restart, (true, false))
+}
+
+/// [`execute`] keeping the last state of every method in the report; with
+/// `files` false it writes no file (nor snapshots).
+pub fn execute_kept<S: Driven>(scene: &S, files: bool) -> Result<Report> {
+    run_scene(scene, None, (files, true))
+}
+
+fn run_scene<S: Driven>(
+    scene: &S,
+    restart: Option<Restart>,
+    (files, keep): (bool, bool),
+) -> Result<Report> {
     let out = scene.out();
     // Set up first: what it refuses (an exact solution that cannot be
     // found, a checkpoint of another grid) leaves the folder and an earlier
     // run in it untouched.
     let mut setup = scene.setup()?;
-    let mut runs = Runs::default();
+    let states = keep.then(Vec::new);
+    let mut runs = Runs {
+        files,
+        states,
+        ..Runs::default()
+    };
+    let mut summary_json = String::new();
     match restart {
         Some(Restart {
             finished,
@@ -188,6 +239,7 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
             runs.history = checkpoint.history.clone();
             (runs.finished, runs.resume) = (finished, Some(checkpoint));
         }
+        None if !files => {}
         None => {
             prepare_dir(out)?;
             write_text(&out.join("config.toml"), &scene.config_toml())?;
@@ -196,8 +248,10 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
     let header = history_header(scene.cells().len());
     for (flux, order) in scene.methods() {
         scene.run_method(&mut setup, flux, order, &mut runs)?;
-        write_text(&out.join("history.csv"), &(header.clone() + &runs.history))?;
-        if let Some(mut stopped) = runs.stopped.take() {
+        if files {
+            write_text(&out.join("history.csv"), &(header.clone() + &runs.history))?;
+        }
+        if let Some(mut stopped) = runs.stopped.take().filter(|_| files) {
             stopped.series = S::carried(&setup);
             stopped.history = runs.history.clone();
             stopped.write(out)?;
@@ -208,7 +262,10 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
             exact_is_reference: S::exact_is_reference(&setup),
             runs: &runs.records,
         };
-        write_summary(&out.join("summary.json"), &summary)?;
+        summary_json = summary_text(&summary)?;
+        if files {
+            write_text(&out.join("summary.json"), &summary_json)?;
+        }
         if summary.runs.iter().any(|r| r.status == INTERRUPTED) {
             break;
         }
@@ -216,8 +273,10 @@ pub fn execute_from<S: Driven>(scene: &S, restart: Option<Restart>) -> Result<Re
     let report = Report {
         table: scene.table(&setup, &runs.records),
         runs: runs.records,
+        summary: summary_json,
+        states: runs.states.unwrap_or_default(),
     };
-    if report.interrupted().is_none() {
+    if files && report.interrupted().is_none() {
         scene.finish(&setup)?;
         let _ = std::fs::remove_file(out.join(checkpoint::FILE));
     }
