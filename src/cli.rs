@@ -33,8 +33,9 @@ pub struct Cli {
     /// stderr; the files are written as always).
     #[arg(long, global = true, conflicts_with = "verbose")]
     pub quiet: bool,
-    /// Off a terminal, a progress line every 0.25 s of a run (every item of
-    /// a study) instead of one per tenth of the way.
+    /// Print each run's time-series rows (step, t, dt, mass, min rho, min p:
+    /// history.csv) as they come, and off a terminal a progress line every
+    /// 0.25 s (every item of a study) instead of one per tenth.
     #[arg(long, global = true)]
     pub verbose: bool,
     #[command(subcommand)]

@@ -391,28 +391,17 @@ fn near_misses_are_answered_with_the_nearest_name() {
 }
 
 /// `--quiet` prints nothing (the files are written as always); `--verbose`
-/// prints a progress line at every progress event (every 0.25 s) where the
-/// default prints one per tenth of the run: on a run of a few seconds it
-/// prints more lines, each with the ETA.
+/// also prints each row of `history.csv` as it comes (one line per row, its
+/// method, step, time, time step and mass those of the file), which the
+/// default does not; both print a progress line (with the ETA) per method.
 #[test]
-fn quiet_prints_nothing_and_verbose_prints_more_progress() {
+fn quiet_prints_nothing_and_verbose_echoes_the_history() {
     let dir = tempfile::tempdir().unwrap();
     let run = |name: &str, flag: &str| {
         let out = dir.path().join(name);
         let o = out.to_str().unwrap();
-        let args = [
-            "run",
-            "runs/explosion.toml",
-            "--nx",
-            "200",
-            "--ny",
-            "200",
-            "--flux",
-            "kaniel,maxwell",
-            "--out",
-            o,
-            flag,
-        ];
+        let scene = ["run", "runs/explosion.toml", "--nx", "64", "--ny", "64"];
+        let args = [&scene[..], &["--flux", "kaniel,maxwell", "--out", o, flag]].concat();
         let r = kfvs(&args[..args.len() - usize::from(flag.is_empty())]);
         assert!(r.status.success(), "{flag}: {}", stderr(&r));
         assert!(out.join("summary.json").is_file() && out.join("history.csv").is_file());
@@ -423,12 +412,30 @@ fn quiet_prints_nothing_and_verbose_prints_more_progress() {
     let (normal_out, normal) = run("normal", "");
     assert!(normal_out.contains("cells_per_s"), "{normal_out}");
     let (_, verbose) = run("verbose", "--verbose");
-    let lines = |text: &str| text.lines().filter(|l| l.contains("ETA")).count();
-    assert!(lines(&normal) >= 2, "{normal}");
+    let progress = |text: &str| text.lines().filter(|l| l.contains("ETA")).count();
     assert!(
-        lines(&verbose) > lines(&normal),
-        "verbose:\n{verbose}\nnormal:\n{normal}"
+        progress(&normal) >= 4 && progress(&verbose) >= 4,
+        "{normal}"
     );
+    let rows = |text: &str| -> Vec<String> {
+        let echoed = text.lines().filter(|l| l.contains(" dt = "));
+        echoed.map(String::from).collect()
+    };
+    assert!(rows(&normal).is_empty(), "{normal}");
+    let history = std::fs::read_to_string(dir.path().join("verbose/history.csv")).unwrap();
+    let file: Vec<&str> = history.lines().skip(1).collect();
+    let echoed = rows(&verbose);
+    assert_eq!(echoed.len(), file.len(), "one line per row");
+    for (line, row) in echoed.iter().zip(&file) {
+        let cols: Vec<&str> = row.split(',').collect();
+        let number = |k: usize| cols[k].parse::<f64>().unwrap();
+        let (t, dt, mass) = (number(2), number(3), number(4));
+        let expected = format!(
+            "{}: step {} t = {t:.6e} dt = {dt:.6e} mass = {mass:.12e}",
+            cols[0], cols[1]
+        );
+        assert!(line.starts_with(&expected), "{line} against {expected}");
+    }
     let r = kfvs(&["--quiet", "--verbose", "riemann"]);
     assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
 }

@@ -385,10 +385,19 @@ impl<'a> Watch<'a> {
             {
                 use std::fmt::Write;
                 let _ = write!(history, "{},{steps},{t:.15e},{dt:.15e}", self.method);
-                for value in row(state) {
+                let values = row(state);
+                for value in &values {
                     let _ = write!(history, ",{value:.15e}");
                 }
                 let _ = writeln!(history, ",{fallbacks}");
+                if let ([mass, ..], [.., min_rho, min_p]) = (&values[..], &values[..]) {
+                    if verbosity() == Verbosity::Verbose {
+                        progress.println(&format!(
+                            "{}: step {steps} t = {t:.6e} dt = {dt:.6e} mass = {mass:.12e} min_rho = {min_rho:.6e} min_p = {min_p:.6e}",
+                            self.method
+                        ));
+                    }
+                }
             }
             if let Event::Snapshot { index, t, state } = e {
                 write(&dir, &stem(index), t, state)?;
@@ -412,9 +421,11 @@ impl<'a> Watch<'a> {
 }
 
 /// How much the command line prints: `Quiet` no progress and no table (only
-/// warnings and errors), `Normal`, `Verbose` a progress line at every
-/// progress event off a terminal (every [`crate::time_loop::PROGRESS_SECONDS`]
-/// of a run; every item of a study) instead of one per tenth.
+/// warnings and errors), `Normal`, `Verbose` also each run's time-series rows
+/// (step, t, dt, mass, smallest density and pressure: the rows of
+/// `history.csv`) and, off a terminal, a progress line at every progress event
+/// (every [`crate::time_loop::PROGRESS_SECONDS`] of a run; every item of a
+/// study) instead of one per tenth.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u8)]
 pub enum Verbosity {
@@ -484,6 +495,14 @@ impl Progress {
                     }
                 }
             },
+        }
+    }
+
+    /// Print `line` on stderr above the bar (or alone, off a terminal).
+    pub fn println(&self, line: &str) {
+        match &self.bar {
+            Some(bar) => bar.println(line),
+            None => eprintln!("{line}"),
         }
     }
 

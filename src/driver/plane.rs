@@ -88,7 +88,13 @@ impl Driven for Scene2d {
         let outputs = runs.outputs(self.outputs);
         let watch = Watch::new(method.clone(), self.t_end, cells, &self.out, outputs);
         let check = |steps, t, state: &State2d| oscillation.check(steps, t, &fields(state), &shape);
-        let scene = format!("{} {method} {} x {}", self.case_name(), grid.nx, grid.ny);
+        let (cfl, gamma) = (n.cfl, self.gamma);
+        let scene = format!(
+            "{} {method} {} x {}, CFL {cfl}, gamma {gamma}",
+            self.case_name(),
+            grid.nx,
+            grid.ny
+        );
         let options = image::ImageOptions {
             contours: self.contours,
             schlieren: self.schlieren,
