@@ -107,6 +107,31 @@ impl State {
     }
 }
 
+/// Kahan's compensated sum (Kahan, Comm. ACM 8, 1965), branch-free: the
+/// running sum and the low-order part lost from it, error about
+/// `2 eps sum |v|` whatever the count. The time series' totals (one pass
+/// over the cells per row, several sums at once); [`compensated_sum`] is the
+/// more robust (and slower) Neumaier form for single totals.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Kahan {
+    sum: f64,
+    lost: f64,
+}
+
+impl Kahan {
+    #[inline]
+    pub fn add(&mut self, v: f64) {
+        let y = v - self.lost;
+        let t = self.sum + y;
+        self.lost = (t - self.sum) - y;
+        self.sum = t;
+    }
+
+    pub fn value(self) -> f64 {
+        self.sum
+    }
+}
+
 /// Neumaier's compensated sum (Neumaier, ZAMM 54, 1974).
 pub fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
     let (mut sum, mut c) = (0.0f64, 0.0f64);

@@ -387,12 +387,12 @@ fn history(dir: &Path) -> Vec<(String, Vec<std::collections::BTreeMap<String, f6
 
 /// `history.csv` on periodic domains (1D Sod on a ring, every kinetic flux
 /// and Godunov at both orders; the 2D vortex): the totals of every row equal
-/// the first row's to round-off (1e-13 relative: about a thousand
-/// compensated sums of updates of size 1), and each method's rows run from
-/// step 0 at t = 0 to the step and time `summary.json` gives; with the
-/// default interval (t_end / 1000) every step of these short runs is a row,
-/// so the `dt` column adds up to t_end; `--history-every` keeps the first
-/// step at or past each multiple of it.
+/// the first row's to round-off (1e-13 relative: a few hundred steps of
+/// updates of size 1, summed with Kahan's compensation), and each method's
+/// rows run from step 0 at t = 0 to the step and time `summary.json` gives;
+/// with `--history-every 1e-9` every step is a row, so the `dt` column adds
+/// up to t_end; `--history-every 0.03` keeps the first step at or past each
+/// multiple of it.
 #[test]
 fn history_of_a_periodic_run_keeps_the_totals_to_round_off() {
     let dir = tempfile::tempdir().unwrap();
@@ -406,11 +406,29 @@ fn history_of_a_periodic_run_keeps_the_totals_to_round_off() {
         "--n",
         "100",
     ];
-    let methods = ["--flux", "kaniel,maxwell,godunov", "--order", "1,2"];
+    let methods = [
+        "--flux",
+        "kaniel,maxwell,godunov",
+        "--order",
+        "1,2",
+        "--history-every",
+        "1e-9",
+    ];
     run_ok(&[&sod[..], &methods, &["--out", ring.to_str().unwrap()]].concat());
     let vortex = dir.path().join("vortex");
     let v = vortex.to_str().unwrap();
-    let small = ["--nx", "24", "--ny", "24", "--flux", "kaniel", "--out", v];
+    let small = [
+        "--nx",
+        "24",
+        "--ny",
+        "24",
+        "--flux",
+        "kaniel",
+        "--history-every",
+        "1e-9",
+        "--out",
+        v,
+    ];
     run_ok(&[&["run", "runs/vortex.toml"][..], &small].concat());
     for out in [&ring, &vortex] {
         let summary: serde_json::Value =
@@ -488,7 +506,7 @@ fn history_of_the_double_mach_run_shows_its_inflow() {
     let (cos30, sin30) = (sqrt3 / 2.0, 0.5);
     let rate0 = q * (cos30 - sin30 / 6.0 + sin30 * (1.0 / 6.0 + 1.0 / sqrt3));
     let growth = q * sin30 * 20.0 / sqrt3;
-    assert!(rows.len() > 100, "{} rows", rows.len());
+    assert!(rows.len() >= 100, "{} rows", rows.len());
     for row in &rows[1..] {
         let t = row["t"];
         let exact = rate0 * t + growth * t * t / 2.0;

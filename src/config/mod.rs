@@ -294,7 +294,7 @@ layer! {
         #[arg(allow_hyphen_values = true)]
         every: f64,
         /// Time-series rows (history.csv) at least this far apart in time
-        /// (default t_end / 1000; the first and last states always).
+        /// (default t_end / 100; the first and last states always).
         #[arg(allow_hyphen_values = true)]
         history_every: f64,
         /// Write VTK image data (.vti) of all fields: true (default) or false.
@@ -492,12 +492,13 @@ pub struct Outputs {
     /// The snapshot interval in time (none: no snapshots).
     pub every: Option<f64>,
     /// The interval of the time-series rows in `history.csv` (default
-    /// `t_end / 1000`, [`HISTORY_ROWS`]).
+    /// `t_end / 100`, [`HISTORY_ROWS`]: a row costs a pass over the cells,
+    /// about a third of a first-order 1D step).
     pub history_every: f64,
 }
 
 /// The time-series rows of a run by default (besides its first state).
-pub const HISTORY_ROWS: f64 = 1000.0;
+pub const HISTORY_ROWS: f64 = 100.0;
 
 impl Outputs {
     fn of(merged: &Layer, t_end: f64) -> Self {

@@ -16,7 +16,7 @@ use crate::config::RunConfig;
 use crate::error::{KfvsError, Result};
 use crate::flux::FluxName;
 use crate::gas::{Gas, Primitive};
-use crate::grid::{Grid, State};
+use crate::grid::{Grid, Kahan, State};
 use crate::output::{self, RunSummary, TotalsChange};
 use crate::particles::line::primitives_with_vacuum;
 use crate::particles::{self, CellKinds, Mode};
@@ -39,10 +39,13 @@ pub fn method_label(flux: FluxName, order: Order) -> String {
 /// pressure of `s`, a row of `history.csv` (a particle cell left empty is
 /// vacuum: density and pressure 0).
 fn history_row(gas: Gas, grid: Grid, s: &State) -> Vec<f64> {
-    let totals = s.totals(grid.dx);
-    let mut min = [f64::INFINITY; 2];
+    // One pass, Kahan sums in cell order (the same bits for any thread count).
+    let (mut totals, mut min) = ([Kahan::default(); 3], [f64::INFINITY; 2]);
     for i in 0..s.n() {
         let c = s.get(i);
+        for (total, v) in totals.iter_mut().zip([c.rho, c.mom, c.e_total]) {
+            total.add(v);
+        }
         let p = if c.rho == 0.0 {
             0.0
         } else {
@@ -50,7 +53,8 @@ fn history_row(gas: Gas, grid: Grid, s: &State) -> Vec<f64> {
         };
         min = [min[0].min(c.rho), min[1].min(p)];
     }
-    vec![totals.rho, totals.mom, totals.e_total, min[0], min[1]]
+    let totals = totals.map(|t| t.value() * grid.dx);
+    vec![totals[0], totals[1], totals[2], min[0], min[1]]
 }
 
 /// What the methods of a 1D scene share.

@@ -11,6 +11,7 @@ use crate::config::Scene2d;
 use crate::error::Result;
 use crate::flux::FluxName;
 use crate::gas::Gas;
+use crate::grid::Kahan;
 use crate::output::{RunSummary, TotalsChange};
 use crate::particles::{CellKinds, Mode};
 use crate::scheme::Order;
@@ -193,21 +194,19 @@ impl Driven for Scene2d {
 /// The totals (mass, momentum along x and y, energy) and the smallest
 /// density and pressure of `state`, a row of `history.csv`.
 fn history_row(gas: Gas, grid: &Grid2d, state: &State2d) -> Vec<f64> {
-    let totals = state.totals(grid.dx, grid.dy);
-    let mut min = [f64::INFINITY; 2];
+    // One pass, Kahan sums in cell order (the same bits for any thread count).
+    let (mut totals, mut min) = ([Kahan::default(); 4], [f64::INFINITY; 2]);
     for j in 0..grid.ny {
         for i in 0..grid.nx {
             let c = state.get(i, j);
+            for (total, v) in totals.iter_mut().zip([c.rho, c.mom_x, c.mom_y, c.e_total]) {
+                total.add(v);
+            }
             min = [min[0].min(c.rho), min[1].min(c.primitive(gas).p)];
         }
     }
-    let momentum = [totals.mom_x, totals.mom_y];
-    [
-        &[totals.rho][..],
-        &momentum,
-        &[totals.e_total, min[0], min[1]],
-    ]
-    .concat()
+    let totals = totals.map(|t| t.value() * grid.dx * grid.dy);
+    vec![totals[0], totals[1], totals[2], totals[3], min[0], min[1]]
 }
 
 /// Write the state files of one method at one time: VTK and the cuts into
