@@ -16,6 +16,9 @@
 //! appended section (`encoding="raw"`, `header_type="UInt64"`, little
 //! endian): each block is its byte count as a `u64`, then the values.
 //!
+//! **NumPy.** [`write_npz`] writes a `.npz` archive of named `f64` arrays
+//! (the state files of a run with `npz = true`).
+//!
 //! Profile CSV columns: `x,rho,u,p,T,mom,e_total` (one row per cell centre; `T = p/rho`).
 
 use std::fs::File;
@@ -190,6 +193,32 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
     let io = |e| KfvsError::io("write", path, e);
     atomically(path, io, |partial| {
         std::fs::write(partial, text).map_err(io)
+    })
+}
+
+/// One array of a `.npz` file: its name in the archive (without `.npy`),
+/// its shape (C order, the last index fastest) and its values.
+pub type NpzArray<'a> = (&'a str, Vec<usize>, Vec<f64>);
+
+/// Write a NumPy `.npz` archive ([`atomically`]): one `<name>.npy` member
+/// per array, little-endian `f64` (`<f8`), C order, stored without
+/// compression (NumPy's `savez`; format described in NumPy's
+/// `numpy.lib.format`, NEP 1), so `numpy.load(path)["rho"]` is the array.
+/// A shape whose product is not the number of values is a bug of the
+/// caller and panics.
+pub fn write_npz(path: &Path, arrays: Vec<NpzArray<'_>>) -> Result<()> {
+    let io = |e| KfvsError::io("write", path, e);
+    let npz = |e: ndarray_npy::WriteNpzError| io(std::io::Error::other(e.to_string()));
+    atomically(path, io, |partial| {
+        let file = File::create(partial).map_err(io)?;
+        let mut npz_file = ndarray_npy::NpzWriter::new(BufWriter::new(file));
+        for (name, shape, values) in arrays {
+            let array = ndarray::ArrayD::from_shape_vec(shape, values)
+                .expect("an npz array's shape matches its values");
+            npz_file.add_array(name, &array).map_err(npz)?;
+        }
+        let mut writer = npz_file.finish().map_err(npz)?;
+        writer.flush().map_err(io)
     })
 }
 

@@ -1,7 +1,8 @@
 //! What a run leaves on disk: every file complete under its name (written
 //! under a temporary name and renamed), the files of an earlier run into the
 //! same folder removed (and only those), nothing touched by a run that is
-//! refused, the VTK image data of 1D and 2D states, and 1D snapshots.
+//! refused, the VTK image data and NumPy archives of 1D and 2D states, and
+//! 1D snapshots.
 
 mod common;
 
@@ -363,6 +364,116 @@ fn a_1d_run_takes_snapshots_every_dt() {
         now.contains(&"snapshots/kaniel-0004.csv".to_string()),
         "{now:?}"
     );
+}
+
+/// The arrays of the `.npz` archive at `path`, by name (without `.npy`),
+/// each with its shape.
+fn read_npz(path: &Path) -> std::collections::BTreeMap<String, (Vec<usize>, Vec<f64>)> {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut npz = ndarray_npy::NpzReader::new(file).unwrap();
+    let names = npz.names().unwrap();
+    names
+        .into_iter()
+        .map(|name| {
+            let array: ndarray::ArrayD<f64> = npz.by_name(&name).unwrap();
+            let shape = array.shape().to_vec();
+            let name = name.trim_end_matches(".npy").to_string();
+            (name, (shape, array.iter().copied().collect()))
+        })
+        .collect()
+}
+
+/// `--npz true` in 1D: `<method>.npz` and `exact.npz` hold the CSV's
+/// columns `x, rho, u, p, T` (the same values to the CSV's 16 digits) and
+/// the time; a snapshot's archive at t_end is the final one byte for byte.
+/// Without the flag no archive is written.
+#[test]
+fn a_1d_run_writes_its_state_as_a_numpy_archive() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, flags: &[&str]| {
+        let out = dir.path().join(name);
+        let sod = ["riemann", "--case", "sod", "--flux", "kaniel", "--n", "40"];
+        run_ok(&[&sod[..], flags, &["--out", out.to_str().unwrap()]].concat());
+        out
+    };
+    let out = run("npz", &["--npz", "true", "--order", "1,2", "--every", "0.1"]);
+    for stem in ["kaniel", "kaniel-o2", "exact"] {
+        let arrays = read_npz(&out.join(format!("{stem}.npz")));
+        let names: Vec<&str> = arrays.keys().map(String::as_str).collect();
+        assert_eq!(names, ["T", "p", "rho", "t", "u", "x"], "{stem}");
+        assert_eq!(arrays["t"], (vec![], vec![0.2]), "{stem}: Sod's t_end");
+        let mut csv = csv::Reader::from_path(out.join(format!("{stem}.csv"))).unwrap();
+        let header = csv.headers().unwrap().clone();
+        let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+        for name in ["x", "rho", "u", "p", "T"] {
+            let (shape, values) = &arrays[name];
+            assert_eq!(shape, &[40], "{stem} {name}");
+            let k = header.iter().position(|h| h == name).unwrap();
+            for (i, row) in rows.iter().enumerate() {
+                assert_eq!(format!("{:.15e}", values[i]), &row[k], "{stem} {name} {i}");
+            }
+        }
+    }
+    let last = std::fs::read(out.join("snapshots/kaniel-0002.npz")).unwrap();
+    assert_eq!(last, std::fs::read(out.join("kaniel.npz")).unwrap());
+    let first = read_npz(&out.join("snapshots/kaniel-0000.npz"));
+    assert_eq!(first["t"].1, [0.0]);
+    assert_eq!(first["rho"].1[..2], [1.0, 1.0], "Sod's left state");
+    let plain = run("plain", &["--every", "0.1"]);
+    let now = files(&plain);
+    assert!(now.iter().all(|f| !f.ends_with(".npz")), "{now:?}");
+}
+
+/// `--npz true` in 2D: `x` (nx) and `y` (ny) are the cell centres and each
+/// field is an `ny x nx` array whose row `j` is the VTK image's row `j`,
+/// every bit (VTK is raw binary, x fastest).
+#[test]
+fn a_2d_run_writes_its_state_as_a_numpy_archive() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("explosion");
+    run_ok(&[
+        "run",
+        "explosion",
+        "--flux",
+        "kaniel",
+        "--order",
+        "2",
+        "--nx",
+        "24",
+        "--ny",
+        "16",
+        "--t-end",
+        "0.05",
+        "--npz",
+        "true",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let arrays = read_npz(&out.join("kaniel-o2.npz"));
+    let names: Vec<&str> = arrays.keys().map(String::as_str).collect();
+    assert_eq!(names, ["T", "p", "rho", "t", "u", "v", "x", "y"]);
+    assert_eq!(arrays["t"], (vec![], vec![0.05]));
+    // The explosion's domain is [-1, 1]^2.
+    let centres = |n: usize| {
+        let dx = 2.0 / n as f64;
+        (0..n).map(move |i| -1.0 + (i as f64 + 0.5) * dx)
+    };
+    assert_eq!(arrays["x"], (vec![24], centres(24).collect()));
+    assert_eq!(arrays["y"], (vec![16], centres(16).collect()));
+    let vti = read_vti(&out.join("kaniel-o2.vti"));
+    let velocity = vti.array("velocity");
+    let u: Vec<f64> = velocity.iter().step_by(3).copied().collect();
+    let v: Vec<f64> = velocity.iter().skip(1).step_by(3).copied().collect();
+    for (name, expected) in [
+        ("rho", vti.array("rho")),
+        ("u", &u[..]),
+        ("v", &v[..]),
+        ("p", vti.array("p")),
+        ("T", vti.array("T")),
+    ] {
+        assert_eq!(arrays[name].0, [16, 24], "{name}");
+        assert_eq!(arrays[name].1, expected, "{name}");
+    }
 }
 
 /// The rows of `history.csv` in `dir`: per method, each row's columns by name.

@@ -180,6 +180,24 @@ def test_out_writes_the_clis_files(tmp_path):
     assert as_csv(r["rho"]) == columns["rho"]
 
 
+def test_npz_files_load_as_the_returned_arrays(tmp_path):
+    # The archives `npz=True` writes are the arrays the call returns, every
+    # bit, in 1D (with the exact solution) and in 2D (ny x nx).
+    r = kfvs.riemann(case="sod", flux="kaniel", n=40, npz=True, out=tmp_path / "sod")
+    for stem, state in (("kaniel", r), ("exact", r["exact"])):
+        with np.load(tmp_path / "sod" / f"{stem}.npz") as f:
+            assert sorted(f.files) == ["T", "p", "rho", "t", "u", "x"]
+            for key in ("x", "rho", "u", "p", "T"):
+                assert np.array_equal(f[key], state[key]), (stem, key)
+            assert f["t"] == 0.2
+    scene = ROOT / "runs" / "explosion.toml"
+    two = kfvs.run(scene, flux="hllc", order=2, nx=12, ny=8, t_end=0.02, npz=True, out=tmp_path / "x")
+    with np.load(tmp_path / "x" / "hllc-o2.npz") as f:
+        for key in ("x", "y", "rho", "u", "v", "p", "T"):
+            assert np.array_equal(f[key], two[key]), key
+        assert f["rho"].shape == (8, 12)
+
+
 def test_run_of_a_2d_scene_gives_arrays_of_its_grid(tmp_path):
     scene = tmp_path / "blast.toml"
     scene.write_text(

@@ -300,6 +300,11 @@ layer! {
         /// Write VTK image data (.vti) of all fields: true (default) or false.
         #[arg(value_name = "true|false")]
         vtk: bool,
+        /// Write each state file as a NumPy archive (.npz: x, rho, u, p, T
+        /// in 1D; x, y and rho, u, v, p, T as ny x nx arrays in 2D) too: true
+        /// or false (default).
+        #[arg(value_name = "true|false")]
+        npz: bool,
         /// Regions that run as particles in an fv run: intervals A,B[;A,B...]
         /// in 1D, rectangles X0,X1,Y0,Y1[;...] in 2D (default none).
         // In a file `[[a, b], ...]` or `[[x0, x1, y0, y1], ...]`. The full
@@ -489,6 +494,8 @@ impl Numerics {
 pub struct Outputs {
     /// VTK image data of every state written (default true).
     pub vtk: bool,
+    /// A NumPy `.npz` archive of every state written (default false).
+    pub npz: bool,
     /// The snapshot interval in time (none: no snapshots).
     pub every: Option<f64>,
     /// The interval of the time-series rows in `history.csv` (default
@@ -504,6 +511,7 @@ impl Outputs {
     fn of(merged: &Layer, t_end: f64) -> Self {
         Outputs {
             vtk: merged.vtk.unwrap_or(true),
+            npz: merged.npz.unwrap_or(false),
             every: merged.every,
             history_every: merged.history_every.unwrap_or(t_end / HISTORY_ROWS),
         }

@@ -1,8 +1,9 @@
 //! The 1D part of the driver ([`super::Driven`] for a [`RunConfig`]): the
 //! exact solution (the reference of the L1 errors when no wave reached a
 //! non-transmissive end by `t_end`), the state files of each snapshot
-//! ([`super::Watch`]) and of the end (the CSV profile `<method>.csv` and the
-//! VTK image `<method>.vti`), `exact.csv`, the particle or hybrid twin of
+//! ([`super::Watch`]) and of the end (the CSV profile `<method>.csv`, the
+//! VTK image `<method>.vti` and on request the NumPy archive `<method>.npz`),
+//! `exact.csv` (and `exact.npz`), the particle or hybrid twin of
 //! each first-order kinetic method, the figures `density.png`, `velocity.png`, `temperature.png`, and
 //! the table of L1 errors.
 
@@ -68,16 +69,32 @@ pub struct Line {
     exact_is_reference: bool,
     /// Every profile run so far, with its legend, for the figures.
     drawn: Vec<(String, Vec<Primitive>)>,
-    /// Whether the states are written as VTK too.
+    /// Whether the states are written as VTK and as NumPy archives too.
     vtk: bool,
+    npz: bool,
 }
 
 impl Line {
+    /// Write `cells` at time `t` as a NumPy archive: the arrays of
+    /// [`profile_fields`] and `t`.
+    fn write_npz(&self, path: &Path, t: f64, cells: &[Primitive]) -> Result<()> {
+        let n = cells.len();
+        let fields = profile_fields(&self.x, cells).into_iter();
+        let mut arrays: Vec<output::NpzArray> =
+            fields.map(|(name, values)| (name, vec![n], values)).collect();
+        arrays.push(("t", vec![], vec![t]));
+        output::write_npz(path, arrays)
+    }
+
     /// Write the state files of one method at time `t` into `dir`: the
-    /// profile `<stem>.csv` of `cells` and, with VTK, `<stem>.vti`, an image
-    /// of `n x 1` cells from `(x_min, 0)`, spacing `dx` both ways.
+    /// profile `<stem>.csv` of `cells`; with `npz`, `<stem>.npz` of its
+    /// [`profile_fields`] and `t`; with VTK, `<stem>.vti`, an image of
+    /// `n x 1` cells from `(x_min, 0)`, spacing `dx` both ways.
     fn write_state(&self, dir: &Path, stem: &str, t: f64, cells: &[Primitive]) -> Result<()> {
         output::write_profile(&dir.join(format!("{stem}.csv")), self.gas, &self.x, cells)?;
+        if self.npz {
+            self.write_npz(&dir.join(format!("{stem}.npz")), t, cells)?;
+        }
         if !self.vtk {
             return Ok(());
         }
@@ -155,6 +172,7 @@ impl Driven for RunConfig {
             exact_is_reference: inside || transmissive,
             drawn: Vec::new(),
             vtk: self.outputs.vtk,
+            npz: self.outputs.npz,
         })
     }
 
@@ -326,6 +344,9 @@ impl Driven for RunConfig {
     /// discontinuities sharply.
     fn finish(&self, l: &Line) -> Result<()> {
         output::write_profile(&self.out.join("exact.csv"), l.gas, &l.x, &l.exact_cells)?;
+        if l.npz {
+            l.write_npz(&self.out.join("exact.npz"), self.t_end, &l.exact_cells)?;
+        }
         let fine = Grid::new(2000.max(2 * self.n).min(20_000), l.grid.x_min, l.grid.x_max);
         let exact_x = fine.centres();
         let exact_fine = l.exact.sample_at(&exact_x, self.x0, self.t_end);

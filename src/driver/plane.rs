@@ -12,12 +12,15 @@ use crate::error::Result;
 use crate::flux::FluxName;
 use crate::gas::Gas;
 use crate::grid::Kahan;
-use crate::output::{RunSummary, TotalsChange};
+use crate::output::{write_npz, NpzArray, RunSummary, TotalsChange};
 use crate::particles::{CellKinds, Mode};
 use crate::scheme::Order;
 use crate::two_d::output::{write_line_cut, write_vti, Cut};
 use crate::two_d::{image, run2d_observed, run_particles2d_observed};
 use crate::two_d::{Field, Grid2d, ParticleParams2d, State2d};
+
+/// The fields of a state that the Python module keeps and `.npz` holds.
+const KEPT: [Field; 5] = [Field::Rho, Field::U, Field::V, Field::P, Field::Temperature];
 
 impl Driven for Scene2d {
     /// The gas and the grid.
@@ -132,9 +135,8 @@ impl Driven for Scene2d {
             let names = (method.as_str(), scene.as_str(), result.t);
             image::write_field_pngs(&self.out, names, images, gas, &grid, state)?;
         }
-        let kept = [Field::Rho, Field::U, Field::V, Field::P, Field::Temperature];
         runs.keep(&method, || {
-            kept.map(|f| (f.name(), f.values(gas, state))).into()
+            KEPT.map(|f| (f.name(), f.values(gas, state))).into()
         });
         let totals = state.totals(grid.dx, grid.dy);
         let min = [Field::Rho, Field::P].map(|f| {
@@ -209,8 +211,10 @@ fn history_row(gas: Gas, grid: &Grid2d, state: &State2d) -> Vec<f64> {
     vec![totals[0], totals[1], totals[2], totals[3], min[0], min[1]]
 }
 
-/// Write the state files of one method at one time: VTK and the cuts into
-/// `dir`, named `<stem>.vti` and `<stem>-cut-<cut>.csv`.
+/// Write the state files of one method at one time: VTK, the NumPy archive
+/// (cell centres `x`, `y`, the fields as `ny x nx` arrays, row `j` at
+/// `y[j]`, and `t`) and the cuts into `dir`, named `<stem>.vti`,
+/// `<stem>.npz` and `<stem>-cut-<cut>.csv`.
 fn write_state(
     scene: &Scene2d,
     dir: &Path,
@@ -222,6 +226,18 @@ fn write_state(
 ) -> Result<()> {
     if scene.outputs.vtk {
         write_vti(&dir.join(format!("{stem}.vti")), gas, grid, state, t)?;
+    }
+    if scene.outputs.npz {
+        let shape = vec![grid.ny, grid.nx];
+        let mut arrays: Vec<NpzArray> = vec![
+            ("x", vec![grid.nx], (0..grid.nx).map(|i| grid.x(i)).collect()),
+            ("y", vec![grid.ny], (0..grid.ny).map(|j| grid.y(j)).collect()),
+        ];
+        for f in KEPT {
+            arrays.push((f.name(), shape.clone(), f.values(gas, state)));
+        }
+        arrays.push(("t", vec![], vec![t]));
+        write_npz(&dir.join(format!("{stem}.npz")), arrays)?;
     }
     for spec in &scene.cuts {
         let cut: Cut = spec.parse()?;
