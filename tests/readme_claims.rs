@@ -101,6 +101,10 @@ fn work_precision_conclusions() {
             .iter()
             .fold((f64::MAX, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
         assert!(hi < 1.3 * lo, "second-order spread at n={n}: {e:?}");
+        // The gas-kinetic flux is below all of them, and below Godunov at first order.
+        let gks = f(at("gks-o2", n), "l1_rho");
+        assert!(gks < lo.min(f(at("hllc-o2", n), "l1_rho")), "gks-o2 n={n}: {gks}");
+        assert!(f(at("gks", n), "l1_rho") < f(at("godunov", n), "l1_rho"), "gks n={n}");
     }
 }
 
