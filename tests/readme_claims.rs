@@ -231,11 +231,26 @@ fn stability_over_grids_conclusions() {
         f(k, "overshoot")
     );
     assert!((0.068..0.078).contains(&f(mx, "overshoot")));
-    // No odd-even mode there: the indicator stays below 1e-3 of the range.
-    assert!(rows
-        .iter()
-        .filter(|r| r["case"] == "toro5")
-        .all(|r| f(r, "odd_even") < 1e-3));
+    // No odd-even mode there: the indicator stays below 1e-3 of the range,
+    // but for the gas-kinetic flux's small one (below 3e-3).
+    let gks = |r: &&HashMap<String, String>| r["method"].starts_with("gks");
+    let toro5 = rows.iter().filter(|r| r["case"] == "toro5");
+    assert!(toro5.clone().filter(|r| !gks(r)).all(|r| f(r, "odd_even") < 1e-3));
+    assert!(toro5.clone().filter(gks).all(|r| f(r, "odd_even") < 3e-3));
+    // gks: ok on every other case; on toro5 oscillatory at 400 ... 1600 only
+    // (the overshoot between 5% and 6%), gks-o2 ok everywhere.
+    for c in cases.iter().filter(|&&c| c != "toro5") {
+        assert_eq!(largest_ok("gks", c), Some(6400.0), "gks {c}");
+    }
+    for c in &cases {
+        assert_eq!(largest_ok("gks-o2", c), Some(6400.0), "gks-o2 {c}");
+    }
+    for n in [100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0] {
+        let r = row("gks", "toro5", n);
+        let failing = (400.0..=1600.0).contains(&n);
+        assert_eq!(r["status"] == "oscillatory", failing, "gks toro5 {n}");
+        assert!(f(r, "overshoot") < 0.06, "gks toro5 {n}");
+    }
     // The seed case: the original fails only at 6400, the stable variant never.
     for m in ["sanders-prendergast", "sanders-prendergast-o2"] {
         assert_eq!(largest_ok(m, "seed"), Some(3200.0), "{m}");
