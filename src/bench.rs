@@ -43,7 +43,7 @@ pub const MAX_BYTES_2D: f64 = 4e9;
 
 /// Bytes the two states of an `n x n` run take per interior cell.
 pub fn bytes_per_cell_2d(n: usize) -> f64 {
-    let stored = ((n + 2 * crate::grid::GHOSTS) as f64).powi(2);
+    let stored = ((n + 2 * crate::two_d::grid::GHOSTS) as f64).powi(2);
     2.0 * crate::two_d::grid::BYTES_PER_CELL_STATE as f64 * stored / (n as f64 * n as f64)
 }
 

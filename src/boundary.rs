@@ -482,30 +482,33 @@ mod tests {
         let mut s = ramp(n);
         let interior = |s: &State, i: usize| s.get(i);
         let raw = |s: &State, k: usize| Conserved::new(s.rho[k], s.mom[k], s.e_total[k]);
+        let mirrored = |c: Conserved| Conserved::new(c.rho, -c.mom, c.e_total);
+        // Ghost layer d = 0, 1, ... counted from the boundary: stored at
+        // GHOSTS - 1 - d on the left and GHOSTS + n + d on the right.
+        let (left, right) = (|d: usize| GHOSTS - 1 - d, |d: usize| GHOSTS + n + d);
 
         Boundaries::both(Side::Periodic).fill(gas, &mut s);
-        assert_eq!(raw(&s, GHOSTS - 1), interior(&s, n - 1));
-        assert_eq!(raw(&s, 0), interior(&s, n - 2));
-        assert_eq!(raw(&s, GHOSTS + n), interior(&s, 0));
-        assert_eq!(raw(&s, GHOSTS + n + 1), interior(&s, 1));
+        for d in 0..GHOSTS {
+            assert_eq!(raw(&s, left(d)), interior(&s, n - 1 - d), "periodic {d}");
+            assert_eq!(raw(&s, right(d)), interior(&s, d), "periodic {d}");
+        }
 
         Boundaries::both(Side::Reflective).fill(gas, &mut s);
-        let c0 = interior(&s, 0);
-        assert_eq!(
-            raw(&s, GHOSTS - 1),
-            Conserved::new(c0.rho, -c0.mom, c0.e_total)
-        );
-        let c1 = interior(&s, 1);
-        assert_eq!(raw(&s, 0), Conserved::new(c1.rho, -c1.mom, c1.e_total));
-        let cn = interior(&s, n - 1);
-        assert_eq!(
-            raw(&s, GHOSTS + n),
-            Conserved::new(cn.rho, -cn.mom, cn.e_total)
-        );
+        for d in 0..GHOSTS {
+            assert_eq!(
+                raw(&s, left(d)),
+                mirrored(interior(&s, d)),
+                "reflective {d}"
+            );
+            let near = interior(&s, n - 1 - d);
+            assert_eq!(raw(&s, right(d)), mirrored(near), "reflective {d}");
+        }
 
         Boundaries::both(Side::Transmissive).fill(gas, &mut s);
-        assert_eq!(raw(&s, 0), interior(&s, 0));
-        assert_eq!(raw(&s, GHOSTS + n + 1), interior(&s, n - 1));
+        for d in 0..GHOSTS {
+            assert_eq!(raw(&s, left(d)), interior(&s, 0), "transmissive {d}");
+            assert_eq!(raw(&s, right(d)), interior(&s, n - 1), "transmissive {d}");
+        }
 
         let w = Primitive::new(2.0, 0.5, 3.0);
         let b = Boundaries {
@@ -513,9 +516,10 @@ mod tests {
             right: Side::Transmissive,
         };
         b.fill(gas, &mut s);
-        assert_eq!(raw(&s, 0), gas.conserved(&w));
-        assert_eq!(raw(&s, GHOSTS - 1), gas.conserved(&w));
-        assert_eq!(raw(&s, GHOSTS + n), interior(&s, n - 1));
+        for d in 0..GHOSTS {
+            assert_eq!(raw(&s, left(d)), gas.conserved(&w), "inflow {d}");
+            assert_eq!(raw(&s, right(d)), interior(&s, n - 1), "inflow {d}");
+        }
     }
 
     #[test]

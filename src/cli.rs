@@ -267,7 +267,7 @@ pub struct VortexArgs {
 pub struct StudyArgs {
     #[arg(long, default_value = "all", help = FluxName::help("Fluxes (comma list or all)"))]
     pub flux: String,
-    /// Orders: 1, 2 or 1,2.
+    /// Orders: 1, 2, 3 (WENO5-Z + SSP-RK3, 1D studies only) or a list, 1,2.
     #[arg(long, default_value = "1,2")]
     pub order: String,
     /// Limiter at second order.
@@ -287,6 +287,11 @@ impl StudyArgs {
         let orders = OrderList::Text(self.order.clone())
             .parse()
             .map_err(|msg| KfvsError::invalid("--order", &self.order, msg))?;
+        let two_d = matches!(study, "quirk" | "vortex");
+        if two_d && orders.contains(&Order::Third) {
+            let refused = config::NO_THIRD_ORDER_IN_2D;
+            return Err(KfvsError::invalid("--order", &self.order, refused));
+        }
         Ok(Common {
             fluxes,
             orders,
@@ -322,7 +327,7 @@ pub struct BenchArgs {
     /// Threads (K > 1 uses rayon).
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
-    /// Spatial order, 1 or 2.
+    /// Spatial order: 1, 2 (MUSCL + SSP-RK2) or 3 (WENO5-Z + SSP-RK3; 1D only).
     #[arg(long, default_value_t = 1)]
     pub order: u8,
     /// Slope limiter at second order.
@@ -435,8 +440,8 @@ pub fn read_run(scene: &std::path::Path, args: Layer) -> crate::error::Result<Sc
 }
 
 impl BenchArgs {
-    /// The flags, checked: one flux, order 1 or 2, and with `--mode
-    /// particles` a valid ppc at first order.
+    /// The flags, checked: one flux, order 1, 2 or 3 (1 or 2 in 2D), and
+    /// with `--mode particles` a valid ppc at first order.
     fn params(&self) -> crate::error::Result<BenchParams> {
         use crate::particles::{self, ParticleParams};
         let flux = FluxName::parse(&self.flux).ok_or_else(|| {
@@ -444,15 +449,19 @@ impl BenchArgs {
             KfvsError::invalid("--flux", &self.flux, valid)
         })?;
         let order = Order::from_number(self.order)
-            .ok_or_else(|| KfvsError::invalid("--order", self.order, "1 or 2"))?;
+            .ok_or_else(|| KfvsError::invalid("--order", self.order, "1, 2 or 3"))?;
+        if self.dim == 2 && order == Order::Third {
+            let refused = config::NO_THIRD_ORDER_IN_2D;
+            return Err(KfvsError::invalid("--order", self.order, refused));
+        }
         let particles = if self.mode == Mode::Fv {
             None
         } else {
             particles::check_ppc("--ppc", self.ppc, self.n, self.threads)?;
-            if order == Order::Second {
+            if order != Order::First {
                 return Err(KfvsError::invalid(
                     "--order",
-                    2,
+                    self.order,
                     "the particle mode is the first-order kinetic scheme's twin: use --order 1 with --mode particles",
                 ));
             }

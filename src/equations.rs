@@ -29,6 +29,11 @@ pub trait Tangent: Copy + Default + PartialEq + std::fmt::Debug + Send + Sync + 
     fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self;
     /// `f(f(init, v_1), v_2) ...`: `init` itself when there is no component.
     fn fold(self, init: f64, f: impl Fn(f64, f64) -> f64) -> f64;
+    /// The velocities whose component `k` is `f(k)` (for a function of
+    /// several states' components, such as a reconstruction).
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self;
+    /// Component `k` (`k` below the number of components).
+    fn component(self, k: usize) -> f64;
 
     /// `x + |v|^2 / 2` (`x` when there is no component).
     #[inline(always)]
@@ -58,6 +63,12 @@ impl Tangent for () {
     fn fold(self, init: f64, _: impl Fn(f64, f64) -> f64) -> f64 {
         init
     }
+    #[inline(always)]
+    fn from_fn(_: impl Fn(usize) -> f64) -> Self {}
+    #[inline(always)]
+    fn component(self, _: usize) -> f64 {
+        unreachable!("no tangential velocity in 1D")
+    }
 }
 
 impl Tangent for f64 {
@@ -73,6 +84,14 @@ impl Tangent for f64 {
     fn fold(self, init: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
         f(init, self)
     }
+    #[inline(always)]
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn component(self, _: usize) -> f64 {
+        self
+    }
 }
 
 impl Tangent for [f64; 2] {
@@ -87,6 +106,14 @@ impl Tangent for [f64; 2] {
     #[inline(always)]
     fn fold(self, init: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
         f(f(init, self[0]), self[1])
+    }
+    #[inline(always)]
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+        [f(0), f(1)]
+    }
+    #[inline(always)]
+    fn component(self, k: usize) -> f64 {
+        self[k]
     }
 }
 

@@ -2,15 +2,16 @@
 //!
 //! Cells `i = 0..n` cover `[x_min, x_max]` with width `dx = (x_max - x_min)/n`;
 //! cell `i` is centred at `x_min + (i + 1/2) dx`. The state arrays carry
-//! [`GHOSTS`] ghost cells on each side (two: enough for the three-point scheme
-//! and for a second-order reconstruction), so cell `i` is stored at `i + GHOSTS`.
+//! [`GHOSTS`] ghost cells on each side (three: the face fluxes of a cell's
+//! neighbour with WENO5's five-cell stencil reach three cells out), so cell `i`
+//! is stored at `i + GHOSTS`.
 
 use ndarray::Array1;
 
 use crate::gas::{Conserved, Gas, Primitive};
 
 /// Ghost cells on each side of the domain.
-pub const GHOSTS: usize = 2;
+pub const GHOSTS: usize = 3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {

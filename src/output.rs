@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{L1Errors, Oscillation};
 use crate::error::{KfvsError, Result};
 use crate::gas::{Gas, Primitive};
-use crate::plot::{draw_panels_png, draw_png, is_second_order, Figure, Series, Style};
+use crate::plot::{draw_panels_png, draw_png, order_of, Figure, Series, Style};
 use crate::scheme::{LimiterName, Order};
 use crate::time_loop::{Mesh, RunResult};
 use crate::two_d::{Field, Primitive2d};
@@ -650,15 +650,24 @@ pub fn write_figures(
         let fig = c.figure(xs, style, (format!("{title}: {label}"), subtitle));
         draw_png(&fig, &dir.join(format!("{file}.png")), 1000, 700)?;
     }
-    let second = |legend: &str| is_second_order(legend);
+    // One panel per order drawn, when there are two or more.
     let density = (quantities[0].1, quantities[0].2);
-    if profiles.iter().any(|p| second(&p.0)) && profiles.iter().any(|p| !second(&p.0)) {
-        let (first, both) = (curves(density, &|l| !second(l)), curves(density, &second));
-        let panels = [
-            first.figure(xs, style, (format!("{title}: first order"), subtitle)),
-            both.figure(xs, style, (format!("{title}: second order"), subtitle)),
-        ];
-        draw_panels_png(&panels, &dir.join("compare.png"), 1600, 700)?;
+    let mut orders: Vec<u8> = profiles.iter().map(|p| order_of(&p.0)).collect();
+    orders.sort_unstable();
+    orders.dedup();
+    if orders.len() > 1 {
+        let names = ["first", "second", "third"];
+        let each: Vec<(Curves, String)> = (orders.iter())
+            .map(|&o| {
+                let c = curves(density, &|l| order_of(l) == o);
+                (c, format!("{title}: {} order", names[o as usize - 1]))
+            })
+            .collect();
+        let panels: Vec<Figure> = (each.iter())
+            .map(|(c, title)| c.figure(xs, style, (title.clone(), subtitle)))
+            .collect();
+        let width = 800 * panels.len() as u32;
+        draw_panels_png(&panels, &dir.join("compare.png"), width, 700)?;
     }
     Ok(())
 }

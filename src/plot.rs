@@ -71,11 +71,12 @@ pub struct Figure<'a> {
 }
 
 /// The line pattern of a series: solid for first order, dashed for second,
-/// dotted for particles.
+/// long dashes for third, dotted for particles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Dash {
     Solid,
     Dashed,
+    Long,
     Dotted,
 }
 
@@ -85,6 +86,7 @@ impl Dash {
         match self {
             Dash::Solid => None,
             Dash::Dashed => Some((5.0, 3.0)),
+            Dash::Long => Some((12.0, 4.0)),
             Dash::Dotted => Some((1.0, 2.0)),
         }
     }
@@ -108,7 +110,8 @@ const SLOPE_GREY: RGBColor = RGBColor(120, 120, 120);
 
 /// The flux (index in [`crate::flux::FluxName::EVERY`]) and line pattern a
 /// method's label names: `kaniel`, `kaniel-o2`, `kaniel (2nd order, van-leer)`,
-/// `kaniel-particles ppc=100`, `kaniel (hybrid)`; `None` for another label.
+/// `kaniel-o3`, `kaniel (WENO5-Z + SSP-RK3)`, `kaniel-particles ppc=100`,
+/// `kaniel (hybrid)`; `None` for another label.
 fn method_of(label: &str) -> Option<(usize, Dash)> {
     let names = crate::flux::FluxName::EVERY.iter().map(ToString::to_string);
     let named = names
@@ -120,6 +123,8 @@ fn method_of(label: &str) -> Option<(usize, Dash)> {
         Dash::Dotted
     } else if rest.starts_with("-o2") || rest.contains("2nd order") {
         Dash::Dashed
+    } else if rest.starts_with("-o3") || rest.contains("WENO5") {
+        Dash::Long
     } else {
         Dash::Solid
     };
@@ -161,20 +166,25 @@ pub fn looks(fig: &Figure) -> Vec<Look> {
 
 /// The reference slopes' looks, in the order of [`Figure::slopes`].
 fn slope_looks(fig: &Figure) -> Vec<Look> {
-    let dashes = [Dash::Solid, Dash::Dashed, Dash::Dotted];
+    let dashes = [Dash::Solid, Dash::Dashed, Dash::Long];
     (0..fig.slopes.len())
         .map(|k| Look {
             colour: SLOPE_GREY,
             dash: dashes[k % 3],
-            marker: (k >= 3).then_some(k / 3 - 1),
+            marker: (k >= 3).then(|| k / 3 - 1),
             thick: false,
         })
         .collect()
 }
 
-/// Whether a method's label (see [`method_of`]) names second order.
-pub fn is_second_order(label: &str) -> bool {
-    method_of(label).is_some_and(|(_, dash)| dash == Dash::Dashed)
+/// The order a method's label (see [`method_of`]) names: 2 dashed, 3 long
+/// dashes, else 1 (particles and hybrids too).
+pub fn order_of(label: &str) -> u8 {
+    match method_of(label) {
+        Some((_, Dash::Dashed)) => 2,
+        Some((_, Dash::Long)) => 3,
+        _ => 1,
+    }
 }
 
 /// Label of a reference slope of order `p`: `slope −2`.

@@ -139,7 +139,13 @@ impl<K: FaceKernel<()>> Stepper for LaneStepper<'_, K> {
         self.measure.state(s).max_speed
     }
 
-    fn stage(&mut self, input: &State, base: Option<&State>, out: &mut State, dt: f64) -> Stage {
+    fn stage(
+        &mut self,
+        input: &State,
+        base: Option<(&State, f64)>,
+        out: &mut State,
+        dt: f64,
+    ) -> Stage {
         let step = Step {
             dt,
             dt_dx: dt / self.grid.dx,

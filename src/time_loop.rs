@@ -1,6 +1,6 @@
 //! The one time loop of every run (finite volume, particles, their hybrid),
-//! for every dimension: the time step from the CFL number, forward Euler or
-//! SSP-RK2 stages, admissibility after every stage, a structured stop on a
+//! for every dimension: the time step from the CFL number, forward Euler,
+//! SSP-RK2 or SSP-RK3 stages, admissibility after every stage, a structured stop on a
 //! non-physical state ([`NonPhysical`]), and observers for snapshots at fixed
 //! times and progress.
 //!
@@ -27,6 +27,11 @@
 //!   time step `CFL` gives on `U1`'s speeds, if that is shorter (and again,
 //!   at most [`MAX_RETRIES`] times). Runs whose stages never fail take the
 //!   usual step, bit for bit;
+//! - third order is SSP-RK3 (Shu and Osher 1988 eq. 2.18; Gottlieb, Shu and
+//!   Tadmor eq. 4.2, SSP coefficient 1): `U1 = E(U^n)`, `U2 = 3/4 U^n +
+//!   1/4 E(U1)`, `U^{n+1} = 1/3 U^n + 2/3 E(U2)`, the ghosts of `U1` filled at
+//!   `t + dt` and of `U2` at `t + dt/2`, with the same retry on the fastest
+//!   of the stages' speeds ([`later_stages`]);
 //! - a stage whose new state has a cell that is not finite with `rho > 0` and
 //!   `p > 0` stops the run: the result keeps the last good state and names the
 //!   step, the time it would have reached, the first bad cell and its state;
@@ -83,10 +88,11 @@ pub trait Mesh: Copy + std::fmt::Debug + PartialEq + Send + Sync {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunParams<B> {
     pub flux: FluxName,
-    /// First order, or second order (MUSCL + SSP-RK2; one stage for a
-    /// gas-kinetic flux).
+    /// First order, second order (MUSCL + SSP-RK2; one stage for a
+    /// gas-kinetic flux) or third (WENO5-Z + SSP-RK3).
     pub order: Order,
-    /// Slope limiter of the second-order reconstruction.
+    /// Slope limiter of the second-order reconstruction (unused at first
+    /// and third order).
     pub limiter: LimiterName,
     pub cfl: f64,
     pub t_end: f64,
@@ -287,12 +293,13 @@ pub trait Stepper {
     /// vacuum or cold gas at rest): the run ends there.
     fn measure(&self, s: &<Self::Mesh as Mesh>::State) -> f64;
     /// One forward-Euler stage `out = E(input)` of length `dt` (ghosts of
-    /// `input` filled), or with `base`, the SSP-RK2 completion
-    /// `out = (base + E(input)) / 2`.
+    /// `input` filled), or with `base = (U, w)` a later Runge–Kutta stage
+    /// `out = w U + (1 - w) E(input)` ([`later_stages`]; `w = 1/2` is
+    /// computed as `(U + E(input)) / 2`).
     fn stage(
         &mut self,
         input: &<Self::Mesh as Mesh>::State,
-        base: Option<&<Self::Mesh as Mesh>::State>,
+        base: Option<(&<Self::Mesh as Mesh>::State, f64)>,
         out: &mut <Self::Mesh as Mesh>::State,
         dt: f64,
     ) -> Stage;
@@ -325,6 +332,22 @@ pub trait Stepper {
     }
 }
 
+/// The Runge–Kutta stages of a step after the first forward-Euler stage
+/// `U1 = E(U^n)`, in Shu & Osher's form (J. Comput. Phys. 77, 1988): each is
+/// `w U^n + (1 - w) E(U_prev)`, given as (the time of `U_prev` as a fraction
+/// of `dt` after `t^n`, where its ghosts are filled; `w`). SSP-RK2 (eq.
+/// 2.15): `U^{n+1} = (U^n + E(U1)) / 2`. SSP-RK3 (eq. 2.18):
+/// `U2 = 3/4 U^n + 1/4 E(U1)` (U1 at `t + dt`), `U^{n+1} = 1/3 U^n +
+/// 2/3 E(U2)` (U2 at `t + dt/2`). None at first order, nor for a flux whose
+/// second order is one stage (the gas-kinetic flux).
+fn later_stages(order: Order, one_stage: bool) -> &'static [(f64, f64)] {
+    match (order, one_stage) {
+        (Order::First, _) | (Order::Second, true) => &[],
+        (Order::Second, false) => &[(1.0, 0.5)],
+        (Order::Third, _) => &[(1.0, 0.75), (0.5, 1.0 / 3.0)],
+    }
+}
+
 /// Whether a speed measure is that of an admissible state (0 included).
 #[inline]
 fn admissible(speed: f64) -> bool {
@@ -353,12 +376,11 @@ pub fn run<St: Stepper, B>(
         .map_or((0.0f64, 0usize), |at| (at.t, at.steps));
     stepper.fill(t, &mut old);
     let mut new = old.clone();
-    // The first stage of SSP-RK2; not allocated at first order nor for a
+    // The Runge–Kutta stages after the first ([`later_stages`]) and a state
+    // for each stage before the last: none at first order nor for a
     // one-stage second order.
-    let mut stage = match (params.order, params.flux.one_stage()) {
-        (Order::Second, false) => Some(old.clone()),
-        _ => None,
-    };
+    let later = later_stages(params.order, params.flux.one_stage());
+    let mut stages: Vec<_> = later.iter().map(|_| old.clone()).collect();
     let (mut fallbacks, mut corrected_faces, mut floored_cells) = (0u64, 0u64, 0u64);
     let mut retaken_steps = 0u64;
     let mut speed = match &resumed {
@@ -389,33 +411,51 @@ pub fn run<St: Stepper, B>(
         let (mut dt, mut t_new) = schedule.clamp(t, stepper.time_step(params.cfl, speed));
         let mut retries = 0;
         let last = loop {
-            let Some(stage) = stage.as_mut() else {
+            if stages.is_empty() {
                 break stepper.stage(&old, None, &mut new, dt);
-            };
-            let first = stepper.stage(&old, None, stage, dt);
+            }
+            // Stage k + 1 reads stage k; the last writes `new`.
+            let first = stepper.stage(&old, None, &mut stages[0], dt);
             fallbacks += first.fallbacks;
             corrected_faces += first.corrected_faces;
             floored_cells += first.floored_cells;
             if !admissible(first.speed) {
                 break first;
             }
-            stepper.fill(t_new, stage);
-            let second = stepper.stage(stage, Some(&old), &mut new, dt);
-            // The second stage is a forward-Euler step from U1 with the dt
-            // chosen on U^n's speeds: if it failed past the one-cell limit
-            // of U1's speeds, the step is taken again on U1's speeds.
-            if admissible(second.speed) {
-                break second;
+            let mut fastest = first.speed;
+            let mut stage = first;
+            for (k, &(time, weight)) in later.iter().enumerate() {
+                // At t + dt exactly as the step ends (t_new may be t_end).
+                let at = if time == 1.0 { t_new } else { t + time * dt };
+                stepper.fill(at, &mut stages[k]);
+                let (done, rest) = stages.split_at_mut(k + 1);
+                let out = rest.first_mut().unwrap_or(&mut new);
+                stage = stepper.stage(&done[k], Some((&old, weight)), out, dt);
+                if !admissible(stage.speed) || k + 1 == later.len() {
+                    break;
+                }
+                fallbacks += stage.fallbacks;
+                corrected_faces += stage.corrected_faces;
+                floored_cells += stage.floored_cells;
+                fastest = fastest.max(stage.speed);
             }
-            let retry = stepper.time_step(params.cfl, first.speed);
-            let limit = stepper.time_step(FV_CFL_LIMIT, first.speed);
+            // The last stage's counters are added below.
+            if admissible(stage.speed) {
+                break stage;
+            }
+            let failed = stage;
+            // A later stage is a forward-Euler step from an earlier one with
+            // the dt chosen on U^n's speeds: if it failed past the one-cell
+            // limit of the stages' speeds, the step is taken again on them.
+            let retry = stepper.time_step(params.cfl, fastest);
+            let limit = stepper.time_step(FV_CFL_LIMIT, fastest);
             retries += 1;
             if dt <= limit || retry >= dt || retries > MAX_RETRIES {
-                break second;
+                break failed;
             }
-            fallbacks += second.fallbacks;
-            corrected_faces += second.corrected_faces;
-            floored_cells += second.floored_cells;
+            fallbacks += failed.fallbacks;
+            corrected_faces += failed.corrected_faces;
+            floored_cells += failed.floored_cells;
             retaken_steps += 1;
             (dt, t_new) = (retry, t + retry);
         };
@@ -423,10 +463,10 @@ pub fn run<St: Stepper, B>(
         corrected_faces += last.corrected_faces;
         floored_cells += last.floored_cells;
         if !admissible(last.speed) {
-            let bad = match stage.as_ref() {
-                Some(stage) if !admissible(stepper.measure(stage)) => stage,
-                _ => &new,
-            };
+            let bad = stages
+                .iter()
+                .find(|s| !admissible(stepper.measure(s)))
+                .unwrap_or(&new);
             failure = Some(stepper.non_physical(bad, steps + 1, t_new));
             break;
         }

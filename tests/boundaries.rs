@@ -32,10 +32,11 @@ fn inflow_error(flux: FluxName, order: Order, n: usize) -> f64 {
         left: Side::Inflow(inflow),
         right: Side::Transmissive,
     };
-    let mut params = RunParams::new(flux, 0.8, t_end, boundaries);
-    if order == Order::Second {
-        params = params.second_order(LimiterName::VanLeer);
-    }
+    let params = RunParams {
+        order,
+        limiter: LimiterName::VanLeer,
+        ..RunParams::new(flux, 0.8, t_end, boundaries)
+    };
     let r = run(gas, grid, &vec![rest; n], &params);
     assert!(r.failure.is_none(), "{flux:?} {order:?}: {:?}", r.failure);
     let centres = grid.centres();
@@ -50,7 +51,7 @@ fn inflow_error(flux: FluxName, order: Order, n: usize) -> f64 {
 #[test]
 fn supersonic_inflow_is_the_riemann_problem_at_the_inflow_end() {
     for flux in FluxName::ALL.iter().copied() {
-        for order in [Order::First, Order::Second] {
+        for order in [Order::First, Order::Second, Order::Third] {
             let coarse = inflow_error(flux, order, 100);
             let fine = inflow_error(flux, order, 400);
             // A strong shock and a contact: the L1 error falls at least like
@@ -59,10 +60,12 @@ fn supersonic_inflow_is_the_riemann_problem_at_the_inflow_end() {
             // at first order, 0.33 at second, for every flux). The bounds on
             // the fine grid are about 1.4 times the largest errors measured
             // (0.073 and 0.028, maxwell); a ghost that did not hold the inflow
-            // state would leave the gas at rest, an error of order 1.
+            // state would leave the gas at rest, an error of order 1. Third
+            // order (whose stencils reach the third ghost) keeps the
+            // second-order bound.
             let bound = match order {
                 Order::First => 0.1,
-                Order::Second => 0.04,
+                Order::Second | Order::Third => 0.04,
             };
             assert!(
                 fine < 0.5 * coarse,

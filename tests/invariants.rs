@@ -115,7 +115,7 @@ fn mirror_image_problems_give_mirror_image_solutions() {
 }
 
 #[test]
-fn positivity_on_toro_tests_at_the_default_cfl_at_both_orders() {
+fn positivity_on_toro_tests_at_the_default_cfl_at_every_order() {
     let cfl = kfvs::config::DEFAULT_CFL;
     for case in ["toro1", "toro2", "toro3", "toro4", "toro5", "toro1-sonic"] {
         let p = problem(case);

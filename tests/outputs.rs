@@ -396,7 +396,10 @@ fn a_1d_run_writes_its_state_as_a_numpy_archive() {
         run_ok(&[&sod[..], flags, &["--out", out.to_str().unwrap()]].concat());
         out
     };
-    let out = run("npz", &["--npz", "true", "--order", "1,2", "--every", "0.1"]);
+    let out = run(
+        "npz",
+        &["--npz", "true", "--order", "1,2", "--every", "0.1"],
+    );
     for stem in ["kaniel", "kaniel-o2", "exact"] {
         let arrays = read_npz(&out.join(format!("{stem}.npz")));
         let names: Vec<&str> = arrays.keys().map(String::as_str).collect();

@@ -103,8 +103,14 @@ fn work_precision_conclusions() {
         assert!(hi < 1.3 * lo, "second-order spread at n={n}: {e:?}");
         // The gas-kinetic flux is below all of them, and below Godunov at first order.
         let gks = f(at("gks-o2", n), "l1_rho");
-        assert!(gks < lo.min(f(at("hllc-o2", n), "l1_rho")), "gks-o2 n={n}: {gks}");
-        assert!(f(at("gks", n), "l1_rho") < f(at("godunov", n), "l1_rho"), "gks n={n}");
+        assert!(
+            gks < lo.min(f(at("hllc-o2", n), "l1_rho")),
+            "gks-o2 n={n}: {gks}"
+        );
+        assert!(
+            f(at("gks", n), "l1_rho") < f(at("godunov", n), "l1_rho"),
+            "gks n={n}"
+        );
     }
 }
 
@@ -235,7 +241,10 @@ fn stability_over_grids_conclusions() {
     // but for the gas-kinetic flux's small one (below 3e-3).
     let gks = |r: &&HashMap<String, String>| r["method"].starts_with("gks");
     let toro5 = rows.iter().filter(|r| r["case"] == "toro5");
-    assert!(toro5.clone().filter(|r| !gks(r)).all(|r| f(r, "odd_even") < 1e-3));
+    assert!(toro5
+        .clone()
+        .filter(|r| !gks(r))
+        .all(|r| f(r, "odd_even") < 1e-3));
     assert!(toro5.clone().filter(gks).all(|r| f(r, "odd_even") < 3e-3));
     // gks: ok on every other case; on toro5 oscillatory at 400 ... 1600 only
     // (the overshoot between 5% and 6%), gks-o2 ok everywhere.

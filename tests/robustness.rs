@@ -2,7 +2,8 @@
 //! with vacuum, near vacuum, strong shocks and generic data, every method.
 //! No run may stop, turn non-finite or lose conservation: first order by
 //! itself, second order through the first-order flux correction
-//! (`kfvs::scheme::correction`). The whole table: `kfvs study robustness`.
+//! (`kfvs::scheme::correction`), third order through the same and the
+//! scaling of its face values. The whole table: `kfvs study robustness`.
 
 use kfvs::flux::FluxName;
 use kfvs::scheme::{LimiterName, Order};
@@ -70,6 +71,16 @@ fn no_method_fails_on_random_problems() {
     for limiter in [LimiterName::Minmod, LimiterName::Mc, LimiterName::Superbee] {
         never_fails(&second_order(limiter), 500, 3);
     }
+}
+
+/// The same 3000 problems at third order (WENO5-Z + SSP-RK3), every flux:
+/// none stops or loses conservation. The WENO face values are made
+/// admissible by their scaling toward the cell state, the new cells by the
+/// first-order flux correction (`kfvs::scheme::weno`).
+#[test]
+fn no_third_order_method_fails_on_random_problems() {
+    let third = methods(FluxName::ALL, &[Order::Third], LimiterName::VanLeer);
+    never_fails(&third, 3000, 1);
 }
 
 /// At the one-cell limit itself (CFL 1), a strong collision can make

@@ -1,5 +1,5 @@
-//! Second order: convergence orders on smooth waves, the seed case against
-//! first order.
+//! Second and third order: convergence orders on smooth waves, the seed case
+//! against the lower orders.
 
 mod common;
 
@@ -25,7 +25,7 @@ fn observed_orders_on_the_density_wave() {
         let rate = rate.unwrap_or_else(|| panic!("{label} failed"));
         let bound = match m.order {
             Order::First => 0.9,
-            Order::Second => 1.8,
+            _ => 1.8,
         };
         assert!(rate >= bound, "{label}: observed order {rate} < {bound}");
         // And no better than the formal order allows (a sign of a wrong reference).
@@ -34,6 +34,38 @@ fn observed_orders_on_the_density_wave() {
             "{label}: order {rate}"
         );
     }
+}
+
+/// Observed L1(rho) orders at third order (WENO5-Z + SSP-RK3) on the
+/// density wave, n = 50 ... 400, the time step shrinking like `dx^(5/3)`
+/// (CFL 0.8 at n = 50; `kfvs::study::order`'s doc): the spatial order, five.
+/// Measured 4.97-5.00 (the study on n = 50 ... 800: 4.80-4.99, maxwell the
+/// lowest, its errors reaching 1e-12 at 800). Bounds: at least 4.5 (the
+/// issue's), below 5.3 (a wrong reference would show more).
+#[test]
+fn fifth_order_on_the_density_wave() {
+    let s = scenario::find("density-wave").unwrap();
+    let ms = methods(FluxName::ALL, &[Order::Third], LimiterName::VanLeer);
+    let (_, rates) = order::run(&s, &ms, &[50, 100, 200, 400], 0.8, &|_, _, _| {});
+    for (label, rate) in rates {
+        let rate = rate.unwrap_or_else(|| panic!("{label} failed"));
+        assert!((4.5..5.3).contains(&rate), "{label}: observed order {rate}");
+    }
+}
+
+/// At a fixed CFL number the same ladder shows SSP-RK3's third order: the
+/// time error dominates (measured 3.0-3.1), which is why the order study
+/// shrinks the time step at third order.
+#[test]
+fn third_order_in_time_at_a_fixed_time_step_ratio() {
+    let s = scenario::find("density-wave").unwrap();
+    let ms = methods(&[FluxName::Kaniel], &[Order::Third], LimiterName::VanLeer);
+    let errors: Vec<f64> = [100, 200]
+        .iter()
+        .map(|&n| kfvs::study::run_once(&s, &ms[0], n, 0.8).1.unwrap().rho)
+        .collect();
+    let rate = (errors[0] / errors[1]).log2();
+    assert!((2.7..3.5).contains(&rate), "order {rate}: {errors:?}");
 }
 
 /// The acoustic wave (amplitude 1e-6) at second order with every limiter
@@ -76,4 +108,31 @@ fn second_order_improves_the_seed_case() {
             "{flux}: limited face values of positive cells are positive"
         );
     }
+}
+
+/// Seed case at n = 100, CFL 0.8: third order (WENO5-Z + SSP-RK3) has at
+/// most 0.8 of the second-order L1(rho) of the same flux (measured
+/// 0.62-0.75), except gks, whose second order is its own one-stage BGK
+/// solution with slopes (gks-o2 0.00626, gks-o3 0.00649); the best third-order
+/// method is below 0.0065 (the goal; measured gks-o3 0.006489, so
+/// this bound is tight: an error 0.02% larger fails it).
+#[test]
+fn third_order_improves_the_seed_case() {
+    let p = problem("seed");
+    let mut best = f64::INFINITY;
+    for &flux in FluxName::ALL {
+        let (_, second) = solve_order(&p, flux, Order::Second, 100, 0.8);
+        let (r, third) = solve_order(&p, flux, Order::Third, 100, 0.8);
+        assert!(r.failure.is_none(), "{flux}: {:?}", r.failure);
+        if !flux.one_stage() {
+            assert!(
+                third.rho <= 0.8 * second.rho,
+                "{flux}: {} vs {}",
+                third.rho,
+                second.rho
+            );
+        }
+        best = best.min(third.rho);
+    }
+    assert!(best < 0.0065, "best third order L1(rho) {best}");
 }

@@ -149,10 +149,10 @@ fn particle_study_prints_its_table() {
 
 #[test]
 fn study_bad_input_exits_2() {
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["study", "precision", "--ladder", ""], "ladder"),
         (&["study", "precision", "--limiter", "smooth"], "van-leer"),
-        (&["study", "order", "--order", "3"], "order"),
+        (&["study", "order", "--order", "4"], "order"),
         (
             &["study", "stability", "--cfl-min", "1", "--cfl-max", "0.5"],
             "cfl-min",
@@ -162,7 +162,19 @@ fn study_bad_input_exits_2() {
             &["study", "order", "--case", "blast-waves"],
             "exact solution",
         ),
-        (&["riemann", "--order", "3"], "valid orders are 1 and 2"),
+        (&["riemann", "--order", "4"], "valid orders are 1, 2 and 3"),
+        (
+            &["study", "vortex", "--order", "3"],
+            "valid orders in 2D are 1 and 2",
+        ),
+        (
+            &["run", "runs/explosion.toml", "--order", "1,3"],
+            "valid orders in 2D are 1 and 2",
+        ),
+        (
+            &["bench", "--dim", "2", "--order", "3"],
+            "valid orders in 2D are 1 and 2",
+        ),
         // Typed by clap: the value and the valid ones are named.
         (
             &["riemann", "--order", "2", "--limiter", "smooth"],

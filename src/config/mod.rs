@@ -104,6 +104,9 @@ impl FluxList {
     }
 }
 
+/// Why order 3 is refused in 2D (scenes, studies, the benchmark).
+pub const NO_THIRD_ORDER_IN_2D: &str = "valid orders in 2D are 1 and 2 (order 3, WENO5-Z + SSP-RK3, is 1D only for now: the 2D face loop holds one neighbour each side of a cell, WENO5 reads two)";
+
 /// Orders in a file: `2` or `[1, 2]`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(untagged)]
@@ -132,7 +135,7 @@ impl OrderList {
                 .map(|p| {
                     p.trim()
                         .parse::<i64>()
-                        .map_err(|_| format!("{:?} is not 1 or 2", p.trim()))
+                        .map_err(|_| format!("{:?} is not 1, 2 or 3", p.trim()))
                 })
                 .collect::<std::result::Result<_, _>>()?,
         };
@@ -141,13 +144,15 @@ impl OrderList {
             let o = u8::try_from(n)
                 .ok()
                 .and_then(Order::from_number)
-                .ok_or_else(|| format!("order {n}: valid orders are 1 and 2 (or a list, 1,2)"))?;
+                .ok_or_else(|| {
+                    format!("order {n}: valid orders are 1, 2 and 3 (or a list, 1,2)")
+                })?;
             if !out.contains(&o) {
                 out.push(o);
             }
         }
         if out.is_empty() {
-            return Err("empty order list: valid orders are 1 and 2".into());
+            return Err("empty order list: valid orders are 1, 2 and 3".into());
         }
         Ok(out)
     }

@@ -290,6 +290,13 @@ pub(super) fn resolve(
         ));
     }
     check_numerics(layers, &s.numerics, s.gamma, particles, true, case_name)?;
+    if s.numerics.order.contains(&3) {
+        return Err(KfvsError::invalid(
+            what("order"),
+            format!("{:?}", s.numerics.order),
+            super::NO_THIRD_ORDER_IN_2D,
+        ));
+    }
     if particles && s.numerics.order.iter().any(|&o| o != 1) {
         return Err(KfvsError::invalid(
             what("order"),

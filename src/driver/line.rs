@@ -33,6 +33,7 @@ pub fn method_label(flux: FluxName, order: Order) -> String {
     match order {
         Order::First => flux.to_string(),
         Order::Second => format!("{flux}-o2"),
+        Order::Third => format!("{flux}-o3"),
     }
 }
 
@@ -80,8 +81,9 @@ impl Line {
     fn write_npz(&self, path: &Path, t: f64, cells: &[Primitive]) -> Result<()> {
         let n = cells.len();
         let fields = profile_fields(&self.x, cells).into_iter();
-        let mut arrays: Vec<output::NpzArray> =
-            fields.map(|(name, values)| (name, vec![n], values)).collect();
+        let mut arrays: Vec<output::NpzArray> = fields
+            .map(|(name, values)| (name, vec![n], values))
+            .collect();
         arrays.push(("t", vec![], vec![t]));
         output::write_npz(path, arrays)
     }
@@ -230,6 +232,7 @@ impl Driven for RunConfig {
         let legend = match order {
             Order::First => flux.to_string(),
             Order::Second => format!("{flux} (2nd order, {})", n.limiter),
+            Order::Third => format!("{flux} (WENO5-Z + SSP-RK3)"),
         };
         // The finite-volume run, then its particle twin: (method, legend,
         // particle cells, cfl when it is not the scene's).

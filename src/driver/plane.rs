@@ -230,8 +230,16 @@ fn write_state(
     if scene.outputs.npz {
         let shape = vec![grid.ny, grid.nx];
         let mut arrays: Vec<NpzArray> = vec![
-            ("x", vec![grid.nx], (0..grid.nx).map(|i| grid.x(i)).collect()),
-            ("y", vec![grid.ny], (0..grid.ny).map(|j| grid.y(j)).collect()),
+            (
+                "x",
+                vec![grid.nx],
+                (0..grid.nx).map(|i| grid.x(i)).collect(),
+            ),
+            (
+                "y",
+                vec![grid.ny],
+                (0..grid.ny).map(|j| grid.y(j)).collect(),
+            ),
         ];
         for f in KEPT {
             arrays.push((f.name(), shape.clone(), f.values(gas, state)));

@@ -591,7 +591,7 @@ impl<S: Splitting, Sp: Space> Stepper for Particles<'_, S, Sp> {
     fn stage(
         &mut self,
         input: &Sp::State,
-        base: Option<&Sp::State>,
+        base: Option<(&Sp::State, f64)>,
         out: &mut Sp::State,
         dt: f64,
     ) -> Stage {

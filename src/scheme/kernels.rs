@@ -16,10 +16,12 @@
 //!   primitive variables `(rho, u_n, u_t, p)`, face values `W_j -+ sigma_j / 2`,
 //!   and the first-order flux of the two face values next to each face:
 //!   `F+(W_j + sigma_j/2) + F-(W_{j+1} - sigma_{j+1}/2)` (Deshpande & Mandal's
-//!   second-order KFVS, [`MusclSplitKernel`]), or the interface flux between
-//!   them (Toro sec. 14.4, [`MusclStateKernel`]). A cell whose face values are
-//!   not admissible falls back to zero slope (first order in that cell) and is
-//!   counted.
+//!   second-order KFVS, [`ReconstructedSplitKernel`]), or the interface flux
+//!   between them (Toro sec. 14.4, [`ReconstructedStateKernel`]). A cell whose
+//!   face values are not admissible falls back to zero slope (first order in
+//!   that cell) and is counted.
+//! - Fifth order: the same two kernels with the WENO5-Z face values of
+//!   [`super::weno`] in place of MUSCL's ([`Reconstruction`]).
 
 use std::marker::PhantomData;
 
@@ -31,17 +33,66 @@ use crate::flux::{
 };
 use crate::gas::Gas;
 
-/// A cell and its two neighbours along one direction.
+/// A cell and its neighbours along one direction: two on each side (the
+/// five-cell stencil of [`super::weno`]; the three-point kernels and MUSCL
+/// read `left`, `centre`, `right` only).
 #[derive(Debug, Clone, Copy)]
 pub struct Stencil<T> {
+    pub far_left: FaceState<T>,
     pub left: FaceState<T>,
     pub centre: FaceState<T>,
     pub right: FaceState<T>,
+    pub far_right: FaceState<T>,
+}
+
+impl<T: Tangent> Stencil<T> {
+    /// The stencil of a loop that holds one neighbour each side (the 2D
+    /// faces, whose ghost layers are two deep): the far cells repeat the
+    /// near ones, so it serves only kernels of half-width 1
+    /// ([`Reconstruction::HALF_WIDTH`]; the 2D stepper checks it).
+    #[inline(always)]
+    pub fn three(left: FaceState<T>, centre: FaceState<T>, right: FaceState<T>) -> Self {
+        Self {
+            far_left: left,
+            left,
+            centre,
+            right,
+            far_right: right,
+        }
+    }
+}
+
+/// How a cell's two face values come from its stencil: MUSCL with a limiter
+/// ([`Muscl`]) or WENO5-Z ([`super::weno::Weno5Z`]).
+pub trait Reconstruction: Sync + Send {
+    /// Neighbours each side the reconstruction reads: 1 (MUSCL) or 2 (WENO5).
+    const HALF_WIDTH: usize;
+    fn new(gas: Gas) -> Self;
+    /// The face values `at_left` (at `x_{j-1/2}`) and `at_right`, and whether
+    /// they were limited toward the cell state (a fallback).
+    fn faces<T: Tangent>(&self, s: &Stencil<T>) -> (FaceStates<T>, bool);
+}
+
+/// MUSCL face values with limiter `L` ([`reconstruct`]).
+pub struct Muscl<L>(PhantomData<L>);
+
+impl<L: Limiter> Reconstruction for Muscl<L> {
+    const HALF_WIDTH: usize = 1;
+    fn new(_: Gas) -> Self {
+        Muscl(PhantomData)
+    }
+    #[inline(always)]
+    fn faces<T: Tangent>(&self, s: &Stencil<T>) -> (FaceStates<T>, bool) {
+        reconstruct::<L, T>(s)
+    }
 }
 
 /// An interface flux in two parts, for faces with tangential velocities `T`.
 pub trait FaceKernel<T: Tangent>: Sync {
     type Data: Copy + Default + Send + Sync;
+    /// Neighbours each side [`Self::cell`] reads (1: `left`, `centre`,
+    /// `right`; 2: the whole five-cell stencil).
+    const HALF_WIDTH: usize = 1;
     /// The cell's data, and whether its reconstruction fell back to first order.
     fn cell(&self, s: &Stencil<T>) -> (Self::Data, bool);
     /// The cell's data at first order (zero slope, the centre state as the
@@ -174,28 +225,32 @@ fn reconstruct<L: Limiter, T: Tangent>(s: &Stencil<T>) -> (FaceStates<T>, bool) 
     }
 }
 
-/// Second-order (MUSCL) kinetic splitting `S` with limiter `L`.
-pub struct MusclSplitKernel<S, L> {
+/// Kinetic splitting `S` at the face values of reconstruction `R` (MUSCL:
+/// second order; WENO5-Z: fifth).
+pub struct ReconstructedSplitKernel<S, R> {
     constants: SplitConstants,
-    _marker: PhantomData<(S, L)>,
+    reconstruction: R,
+    _splitting: PhantomData<S>,
 }
 
-impl<S: Splitting, L: Limiter> MusclSplitKernel<S, L> {
+impl<S: Splitting, R: Reconstruction> ReconstructedSplitKernel<S, R> {
     pub fn new(gas: Gas) -> Self {
         Self {
             constants: SplitConstants::new(gas),
-            _marker: PhantomData,
+            reconstruction: R::new(gas),
+            _splitting: PhantomData,
         }
     }
 }
 
-impl<S: Splitting, L: Limiter, T: Tangent> FaceKernel<T> for MusclSplitKernel<S, L> {
+impl<S: Splitting, R: Reconstruction, T: Tangent> FaceKernel<T> for ReconstructedSplitKernel<S, R> {
     /// `plus` is `F+` at the right face value, `minus` is `F-` at the left one.
     type Data = SplitFlux<T>;
+    const HALF_WIDTH: usize = R::HALF_WIDTH;
 
     #[inline(always)]
     fn cell(&self, s: &Stencil<T>) -> (SplitFlux<T>, bool) {
-        let (w, fell_back) = reconstruct::<L, T>(s);
+        let (w, fell_back) = self.reconstruction.faces(s);
         let (l, r) = (&w.at_left, &w.at_right);
         let c = &self.constants;
         let at_right = split_flux::<S, T>(c, r.rho, r.u_n, r.u_t, r.p / r.rho);
@@ -222,28 +277,31 @@ impl<S: Splitting, L: Limiter, T: Tangent> FaceKernel<T> for MusclSplitKernel<S,
     }
 }
 
-/// Second-order (MUSCL) interface flux `F` with limiter `L`: the flux between
-/// the two face values next to the face.
-pub struct MusclStateKernel<F, L> {
+/// Interface flux `F` at the face values of reconstruction `R`: the flux
+/// between the two face values next to the face.
+pub struct ReconstructedStateKernel<F, R> {
     flux: F,
-    _limiter: PhantomData<L>,
+    reconstruction: R,
 }
 
-impl<F: InterfaceFlux, L: Limiter> MusclStateKernel<F, L> {
+impl<F: InterfaceFlux, R: Reconstruction> ReconstructedStateKernel<F, R> {
     pub fn new(gas: Gas) -> Self {
         Self {
             flux: F::new(gas),
-            _limiter: PhantomData,
+            reconstruction: R::new(gas),
         }
     }
 }
 
-impl<F: InterfaceFlux, L: Limiter, T: Tangent> FaceKernel<T> for MusclStateKernel<F, L> {
+impl<F: InterfaceFlux, R: Reconstruction, T: Tangent> FaceKernel<T>
+    for ReconstructedStateKernel<F, R>
+{
     type Data = FaceStates<T>;
+    const HALF_WIDTH: usize = R::HALF_WIDTH;
 
     #[inline(always)]
     fn cell(&self, s: &Stencil<T>) -> (FaceStates<T>, bool) {
-        reconstruct::<L, T>(s)
+        self.reconstruction.faces(s)
     }
 
     /// Both face values the centre state, as [`StateKernel`] takes it.
@@ -343,5 +401,64 @@ impl<G: GasKinetic, L: Limiter, T: Tangent, const SECOND: bool> FaceKernel<T>
             &side(right, right.faces.at_left),
             step,
         )
+    }
+}
+
+/// A gas-kinetic flux `G` between the face values of reconstruction `R`
+/// (order 3: every SSP-RK3 stage takes the BGK flux of the two WENO5-Z face
+/// values over the stage's `dt`, without slopes). Faces of the first-order
+/// correction take the collisionless limit, as at second order
+/// ([`GasKineticKernel`]).
+pub struct ReconstructedGasKineticKernel<G, R> {
+    flux: G,
+    reconstruction: R,
+}
+
+impl<G: GasKinetic, R: Reconstruction> ReconstructedGasKineticKernel<G, R> {
+    pub fn new(gas: Gas) -> Self {
+        Self {
+            flux: G::new(gas),
+            reconstruction: R::new(gas),
+        }
+    }
+}
+
+impl<G: GasKinetic, R: Reconstruction, T: Tangent> FaceKernel<T>
+    for ReconstructedGasKineticKernel<G, R>
+{
+    type Data = CellSides<T>;
+    const HALF_WIDTH: usize = R::HALF_WIDTH;
+
+    #[inline(always)]
+    fn cell(&self, s: &Stencil<T>) -> (CellSides<T>, bool) {
+        let (faces, fell_back) = self.reconstruction.faces(s);
+        let sides = CellSides {
+            faces,
+            centre: s.centre,
+            slopes: false,
+            safe: false,
+        };
+        (sides, fell_back)
+    }
+
+    #[inline(always)]
+    fn cell_first_order(&self, s: &Stencil<T>) -> CellSides<T> {
+        CellSides {
+            faces: FaceStates {
+                at_left: s.centre,
+                at_right: s.centre,
+            },
+            centre: s.centre,
+            slopes: false,
+            safe: true,
+        }
+    }
+
+    #[inline(always)]
+    fn face(&self, left: &CellSides<T>, right: &CellSides<T>, step: Step) -> FaceFlux<T> {
+        if left.safe | right.safe {
+            return self.flux.flux_collisionless(&left.centre, &right.centre);
+        }
+        (self.flux).flux(&left.faces.at_right, &right.faces.at_left, step.dt)
     }
 }

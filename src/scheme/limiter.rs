@@ -163,6 +163,9 @@ pub enum Order {
     First,
     /// MUSCL reconstruction of (rho, u, p) with a limiter, SSP-RK2 in time.
     Second,
+    /// WENO5-Z face values in characteristic variables, SSP-RK3 in time
+    /// (`--order 3`; fifth order in space, third in time).
+    Third,
 }
 
 impl Order {
@@ -170,6 +173,7 @@ impl Order {
         match self {
             Order::First => 1,
             Order::Second => 2,
+            Order::Third => 3,
         }
     }
 
@@ -177,6 +181,7 @@ impl Order {
         match n {
             1 => Some(Order::First),
             2 => Some(Order::Second),
+            3 => Some(Order::Third),
             _ => None,
         }
     }

@@ -27,12 +27,14 @@
 pub mod correction;
 pub mod kernels;
 pub mod limiter;
+pub mod weno;
 
 use rayon::prelude::*;
 
 pub use kernels::{
-    CellSides, FaceKernel, FaceStates, GasKineticKernel, MusclSplitKernel, MusclStateKernel,
-    SplitKernel, StateKernel, Stencil,
+    CellSides, FaceKernel, FaceStates, GasKineticKernel, Muscl, ReconstructedGasKineticKernel,
+    ReconstructedSplitKernel, ReconstructedStateKernel, Reconstruction, SplitKernel, StateKernel,
+    Stencil,
 };
 pub use limiter::{LimiterName, Order};
 
@@ -44,6 +46,7 @@ use crate::grid::{State, GHOSTS};
 use crate::simd::Variant;
 use correction::CorrectableStage;
 use limiter::{Limiter, LimiterVisitor};
+use weno::Weno5Z;
 
 /// The CFL number at which no finite-volume method here moves information
 /// more than one cell a step (the CFL is measured against each flux's own
@@ -76,6 +79,22 @@ impl Method {
         }
     }
 
+    /// WENO5-Z + SSP-RK3 (the limiter is not used).
+    pub const fn third(flux: FluxName) -> Self {
+        Self {
+            flux,
+            order: Order::Third,
+            limiter: LimiterName::VanLeer,
+        }
+    }
+
+    /// [`Self::every`] and every flux at third order: the methods of a 1D
+    /// test of "every method" (2D runs orders 1 and 2 only).
+    pub fn every_1d() -> Vec<Method> {
+        let third = FluxName::ALL.iter().map(|&f| Method::third(f));
+        Self::every().into_iter().chain(third).collect()
+    }
+
     /// Every flux of the table at first order, then every flux at second order
     /// with the limiters taken in turn (so each limiter is used): the methods
     /// a test of "every method" runs, from the tables alone.
@@ -94,6 +113,7 @@ impl std::fmt::Display for Method {
         match self.order {
             Order::First => write!(f, "{} order 1", self.flux),
             Order::Second => write!(f, "{} order 2 {}", self.flux, self.limiter),
+            Order::Third => write!(f, "{} order 3 weno5-z", self.flux),
         }
     }
 }
@@ -126,31 +146,31 @@ pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V:
         method: Method,
         visitor: V,
     }
-    struct Muscl<V, M> {
+    struct Limited<V, M> {
         gas: Gas,
         visitor: V,
         _marker: std::marker::PhantomData<M>,
     }
     /// Marks a splitting `S`, an interface flux `F` or a gas-kinetic flux
-    /// `G` for [`Muscl`].
+    /// `G` for [`Limited`].
     struct Split<S>(S);
     struct Interface<F>(F);
     struct Kinetic<G>(G);
-    impl<V: KernelVisitor, S: Splitting> LimiterVisitor for Muscl<V, Split<S>> {
+    impl<V: KernelVisitor, S: Splitting> LimiterVisitor for Limited<V, Split<S>> {
         type Output = V::Output;
         fn limiter<L: Limiter>(self) -> V::Output {
             self.visitor
-                .kernel(&MusclSplitKernel::<S, L>::new(self.gas))
+                .kernel(&ReconstructedSplitKernel::<S, Muscl<L>>::new(self.gas))
         }
     }
-    impl<V: KernelVisitor, F: InterfaceFlux> LimiterVisitor for Muscl<V, Interface<F>> {
+    impl<V: KernelVisitor, F: InterfaceFlux> LimiterVisitor for Limited<V, Interface<F>> {
         type Output = V::Output;
         fn limiter<L: Limiter>(self) -> V::Output {
             self.visitor
-                .kernel(&MusclStateKernel::<F, L>::new(self.gas))
+                .kernel(&ReconstructedStateKernel::<F, Muscl<L>>::new(self.gas))
         }
     }
-    impl<V: KernelVisitor, G: GasKinetic> LimiterVisitor for Muscl<V, Kinetic<G>> {
+    impl<V: KernelVisitor, G: GasKinetic> LimiterVisitor for Limited<V, Kinetic<G>> {
         type Output = V::Output;
         fn limiter<L: Limiter>(self) -> V::Output {
             self.visitor
@@ -162,21 +182,27 @@ pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V:
         fn splitting<S: Splitting>(self) -> V::Output {
             match self.method.order {
                 Order::First => self.visitor.first_order_splitting::<S>(self.gas),
-                Order::Second => self.method.limiter.visit(Muscl::<V, Split<S>> {
+                Order::Second => self.method.limiter.visit(Limited::<V, Split<S>> {
                     gas: self.gas,
                     visitor: self.visitor,
                     _marker: std::marker::PhantomData,
                 }),
+                Order::Third => self
+                    .visitor
+                    .kernel(&ReconstructedSplitKernel::<S, Weno5Z>::new(self.gas)),
             }
         }
         fn interface<F: InterfaceFlux>(self) -> V::Output {
             match self.method.order {
                 Order::First => self.visitor.kernel(&StateKernel::<F>::new(self.gas)),
-                Order::Second => self.method.limiter.visit(Muscl::<V, Interface<F>> {
+                Order::Second => self.method.limiter.visit(Limited::<V, Interface<F>> {
                     gas: self.gas,
                     visitor: self.visitor,
                     _marker: std::marker::PhantomData,
                 }),
+                Order::Third => self
+                    .visitor
+                    .kernel(&ReconstructedStateKernel::<F, Weno5Z>::new(self.gas)),
             }
         }
         fn gas_kinetic<G: GasKinetic>(self) -> V::Output {
@@ -187,11 +213,15 @@ pub fn with_kernel<V: KernelVisitor>(gas: Gas, method: Method, visitor: V) -> V:
                             self.gas,
                         ))
                 }
-                Order::Second => self.method.limiter.visit(Muscl::<V, Kinetic<G>> {
+                Order::Second => self.method.limiter.visit(Limited::<V, Kinetic<G>> {
                     gas: self.gas,
                     visitor: self.visitor,
                     _marker: std::marker::PhantomData,
                 }),
+                // The BGK flux between the WENO face values, each stage.
+                Order::Third => self
+                    .visitor
+                    .kernel(&ReconstructedGasKineticKernel::<G, Weno5Z>::new(self.gas)),
             }
         }
     }
@@ -347,12 +377,22 @@ fn primitive(gamma_minus_1: f64, rho: f64, mom: f64, e_total: f64) -> FaceState<
     }
 }
 
+/// How a stage combines its forward-Euler result with the step's start
+/// ([`crate::time_loop::Stepper::stage`]): not at all.
+const PLAIN: u8 = 0;
+/// `(base + E) / 2`: SSP-RK2's second stage.
+const HALF: u8 = 1;
+/// `w base + (1 - w) E`, computed as `base + (1 - w) (E - base)` (so that a
+/// stage that changes nothing leaves the cell's bits): SSP-RK3's later stages.
+const WEIGHTED: u8 = 2;
+
 /// The new `(rho, m, E)` of a cell from its old value, the fluxes through its
-/// left (`lo`) and right (`hi`) faces, and with `BLEND` the SSP-RK2 base.
+/// left (`lo`) and right (`hi`) faces, and as `BLEND` says the step's start
+/// `base` with weight `w`.
 #[inline(always)]
-fn new_cell<const BLEND: bool>(
+fn new_cell<const BLEND: u8>(
     old: [f64; 3],
-    base: [f64; 3],
+    (base, w): ([f64; 3], f64),
     dt_dx: f64,
     lo: [f64; 3],
     hi: [f64; 3],
@@ -360,31 +400,35 @@ fn new_cell<const BLEND: bool>(
     let mut new = [0.0; 3];
     for c in 0..3 {
         new[c] = old[c] - dt_dx * (hi[c] - lo[c]);
-        if BLEND {
-            new[c] = 0.5 * (base[c] + new[c]);
+        match BLEND {
+            HALF => new[c] = 0.5 * (base[c] + new[c]),
+            WEIGHTED => new[c] = base[c] + (1.0 - w) * (new[c] - base[c]),
+            _ => {}
         }
     }
     new
 }
 
 /// Advance the cells `first .. first + new.rho.len()` of the lane by one
-/// forward-Euler step from `input`; with `BLEND`, store `(base + E(input)) / 2`
-/// instead (the second stage of SSP-RK2).
+/// forward-Euler step from `input`, combined with `base` as `BLEND` says
+/// ([`new_cell`]).
 #[inline(always)]
-fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
+fn advance_chunk_body<K: FaceKernel<()>, const BLEND: u8>(
     kernel: &K,
     measure: &Measure,
     input: OldLane<'_>,
-    base: OldLane<'_>,
+    (base, weight): (OldLane<'_>, f64),
     first: usize,
     step: Step,
     new: NewLane<'_>,
 ) -> StepStats {
     let Step { dt_dx, .. } = step;
-    let mut prim_rho = [0.0f64; BLOCK + 4];
-    let mut prim_u = [0.0f64; BLOCK + 4];
-    let mut prim_p = [0.0f64; BLOCK + 4];
-    let mut prim_t = [0.0f64; BLOCK + 4];
+    // The block, the one neighbour each side whose data the faces need, and
+    // the two cells each side of those that five-cell stencils read.
+    let mut prim_rho = [0.0f64; BLOCK + 6];
+    let mut prim_u = [0.0f64; BLOCK + 6];
+    let mut prim_p = [0.0f64; BLOCK + 6];
+    let mut prim_t = [0.0f64; BLOCK + 6];
     let mut data = [K::Data::default(); BLOCK + 2];
     let mut face_rho = [0.0f64; BLOCK + 1];
     let mut face_mom = [0.0f64; BLOCK + 1];
@@ -397,14 +441,14 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
     let mut start = 0;
     while start < len {
         let m = BLOCK.min(len - start);
-        // Stored index of the cell two to the left of the block.
-        let lo = first + start + GHOSTS - 2;
+        // Stored index of the cell three to the left of the block.
+        let lo = first + start + GHOSTS - 3;
         let (rho, mom, e_total) = (
-            &input.rho[lo..lo + m + 4],
-            &input.mom[lo..lo + m + 4],
-            &input.e_total[lo..lo + m + 4],
+            &input.rho[lo..lo + m + 6],
+            &input.mom[lo..lo + m + 6],
+            &input.e_total[lo..lo + m + 6],
         );
-        for i in 0..m + 4 {
+        for i in 0..m + 6 {
             let w = primitive(gamma_minus_1, rho[i], mom[i], e_total[i]);
             prim_rho[i] = w.rho;
             prim_u[i] = w.u_n;
@@ -421,9 +465,11 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
         let mut fell_back = 0u64;
         for (i, d) in data[..m + 2].iter_mut().enumerate() {
             let stencil = Stencil {
-                left: cell(i),
-                centre: cell(i + 1),
-                right: cell(i + 2),
+                far_left: cell(i),
+                left: cell(i + 1),
+                centre: cell(i + 2),
+                right: cell(i + 3),
+                far_right: cell(i + 4),
             };
             let (value, f) = kernel.cell(&stencil);
             *d = value;
@@ -440,9 +486,9 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
         let rho_out = &mut new.rho[start..start + m];
         let mom_out = &mut new.mom[start..start + m];
         let e_out = &mut new.e_total[start..start + m];
-        let (rho_in, mom_in, e_in) = (&rho[2..m + 2], &mom[2..m + 2], &e_total[2..m + 2]);
-        let (rho_base, mom_base, e_base) = if BLEND {
-            let b = lo + 2;
+        let (rho_in, mom_in, e_in) = (&rho[3..m + 3], &mom[3..m + 3], &e_total[3..m + 3]);
+        let (rho_base, mom_base, e_base) = if BLEND != PLAIN {
+            let b = lo + 3;
             (
                 &base.rho[b..b + m],
                 &base.mom[b..b + m],
@@ -454,7 +500,7 @@ fn advance_chunk_body<K: FaceKernel<()>, const BLEND: bool>(
         for i in 0..m {
             let [r, q, e] = new_cell::<BLEND>(
                 [rho_in[i], mom_in[i], e_in[i]],
-                [rho_base[i], mom_base[i], e_base[i]],
+                ([rho_base[i], mom_base[i], e_base[i]], weight),
                 dt_dx,
                 [face_rho[i], face_mom[i], face_e[i]],
                 [face_rho[i + 1], face_mom[i + 1], face_e[i + 1]],
@@ -478,11 +524,11 @@ macro_rules! simd_variant {
         /// The CPU must support the enabled target features.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<K: FaceKernel<()>, const BLEND: bool>(
+        unsafe fn $name<K: FaceKernel<()>, const BLEND: u8>(
             kernel: &K,
             measure: &Measure,
             input: OldLane<'_>,
-            base: OldLane<'_>,
+            base: (OldLane<'_>, f64),
             first: usize,
             step: Step,
             new: NewLane<'_>,
@@ -495,11 +541,11 @@ macro_rules! simd_variant {
 simd_variant!(advance_chunk_avx512, "avx512f,avx2,fma");
 simd_variant!(advance_chunk_avx2, "avx2,fma");
 
-fn advance_chunk<K: FaceKernel<()>, const BLEND: bool>(
+fn advance_chunk<K: FaceKernel<()>, const BLEND: u8>(
     kernel: &K,
     measure: &Measure,
     input: OldLane<'_>,
-    base: OldLane<'_>,
+    base: (OldLane<'_>, f64),
     first: usize,
     step: Step,
     new: NewLane<'_>,
@@ -530,35 +576,40 @@ fn lane(s: &State) -> OldLane<'_> {
 }
 
 /// One forward-Euler step `out = E(input)` (ghosts of `input` filled), or with
-/// `base`, the SSP-RK2 completion `out = (base + E(input)) / 2`.
+/// `base = (U, w)` a later Runge–Kutta stage `out = w U + (1 - w) E(input)`
+/// (`w = 1/2`, SSP-RK2's completion, as `(U + E(input)) / 2`).
 /// `threads > 1` cuts the lane into that many chunks run by rayon (in the
 /// current pool); the result is bitwise the same for any thread count.
 pub fn advance<K: FaceKernel<()>>(
     kernel: &K,
     measure: &Measure,
     input: &State,
-    base: Option<&State>,
+    base: Option<(&State, f64)>,
     out: &mut State,
     step: Step,
     threads: usize,
 ) -> StepStats {
+    let (k, m) = (kernel, measure);
     match base {
-        None => advance_lane::<K, false>(kernel, measure, input, input, out, step, threads),
-        Some(b) => advance_lane::<K, true>(kernel, measure, input, b, out, step, threads),
+        None => advance_lane::<K, PLAIN>(k, m, input, (input, 0.0), out, step, threads),
+        Some((b, w)) if w == 0.5 => {
+            advance_lane::<K, HALF>(k, m, input, (b, w), out, step, threads)
+        }
+        Some((b, w)) => advance_lane::<K, WEIGHTED>(k, m, input, (b, w), out, step, threads),
     }
 }
 
-fn advance_lane<K: FaceKernel<()>, const BLEND: bool>(
+fn advance_lane<K: FaceKernel<()>, const BLEND: u8>(
     kernel: &K,
     measure: &Measure,
     input: &State,
-    base: &State,
+    (base, weight): (&State, f64),
     out: &mut State,
     step: Step,
     threads: usize,
 ) -> StepStats {
     let n = input.n();
-    let (input, base) = (lane(input), lane(base));
+    let (input, base) = (lane(input), (lane(base), weight));
     let rho_new = &mut out.rho.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
     let mom_new = &mut out.mom.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
     let e_new = &mut out.e_total.as_slice_mut().expect("contiguous")[GHOSTS..GHOSTS + n];
@@ -589,7 +640,7 @@ struct LaneStage<'a, K> {
     kernel: &'a K,
     measure: &'a Measure,
     input: OldLane<'a>,
-    base: Option<OldLane<'a>>,
+    base: Option<(OldLane<'a>, f64)>,
     out: &'a mut State,
     step: Step,
     periodic: bool,
@@ -603,9 +654,11 @@ impl<K: FaceKernel<()>> LaneStage<'_, K> {
             primitive(gamma_minus_1, i.rho[k], i.mom[k], i.e_total[k])
         };
         Stencil {
+            far_left: at(k - 2),
             left: at(k - 1),
             centre: at(k),
             right: at(k + 1),
+            far_right: at(k + 2),
         }
     }
 
@@ -667,8 +720,14 @@ impl<K: FaceKernel<()>> CorrectableStage for LaneStage<'_, K> {
         let old = [i.rho[k], i.mom[k], i.e_total[k]];
         let dt_dx = self.step.dt_dx;
         let new = match self.base {
-            None => new_cell::<false>(old, old, dt_dx, lo, hi),
-            Some(b) => new_cell::<true>(old, [b.rho[k], b.mom[k], b.e_total[k]], dt_dx, lo, hi),
+            None => new_cell::<PLAIN>(old, (old, 0.0), dt_dx, lo, hi),
+            Some((b, w)) => {
+                let base = ([b.rho[k], b.mom[k], b.e_total[k]], w);
+                match w == 0.5 {
+                    true => new_cell::<HALF>(old, base, dt_dx, lo, hi),
+                    false => new_cell::<WEIGHTED>(old, base, dt_dx, lo, hi),
+                }
+            }
         };
         [self.out.rho[k], self.out.mom[k], self.out.e_total[k]] = new;
     }
@@ -693,7 +752,7 @@ pub fn correct<K: FaceKernel<()>>(
     kernel: &K,
     measure: &Measure,
     input: &State,
-    base: Option<&State>,
+    base: Option<(&State, f64)>,
     out: &mut State,
     step: Step,
     boundaries: &Boundaries,
@@ -702,7 +761,7 @@ pub fn correct<K: FaceKernel<()>>(
         kernel,
         measure,
         input: lane(input),
-        base: base.map(lane),
+        base: base.map(|(b, w)| (lane(b), w)),
         out,
         step,
         periodic: matches!(boundaries.left, Side::Periodic),
@@ -747,28 +806,42 @@ mod tests {
             speed_coefficient: 3.0,
         };
         let lane = lane(&old);
-        let run = |variant: Variant| {
+        // SSP-RK2's and SSP-RK3's blends of the stage with a base.
+        fn blended<K: FaceKernel<()>, const BLEND: u8>(
+            variant: Variant,
+            kernel: &K,
+            measure: &Measure,
+            lane: OldLane<'_>,
+            n: usize,
+        ) -> (State, StepStats) {
             let mut new = State::zeros(n);
             let nl = NewLane {
                 rho: &mut new.rho.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
                 mom: &mut new.mom.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
                 e_total: &mut new.e_total.as_slice_mut().unwrap()[GHOSTS..GHOSTS + n],
             };
+            let base = (lane, if BLEND == HALF { 0.5 } else { 0.75 });
             let stats = match variant {
                 Variant::Portable => {
-                    advance_chunk_body::<K, true>(kernel, &measure, lane, lane, 0, STEP, nl)
+                    advance_chunk_body::<K, BLEND>(kernel, measure, lane, base, 0, STEP, nl)
                 }
                 // SAFETY: only variants this CPU runs are passed.
                 #[cfg(target_arch = "x86_64")]
                 Variant::Avx2 => unsafe {
-                    advance_chunk_avx2::<K, true>(kernel, &measure, lane, lane, 0, STEP, nl)
+                    advance_chunk_avx2::<K, BLEND>(kernel, measure, lane, base, 0, STEP, nl)
                 },
                 #[cfg(target_arch = "x86_64")]
                 Variant::Avx512 => unsafe {
-                    advance_chunk_avx512::<K, true>(kernel, &measure, lane, lane, 0, STEP, nl)
+                    advance_chunk_avx512::<K, BLEND>(kernel, measure, lane, base, 0, STEP, nl)
                 },
             };
             (new, stats)
+        }
+        let run = |variant: Variant| {
+            (
+                blended::<K, HALF>(variant, kernel, &measure, lane, n),
+                blended::<K, WEIGHTED>(variant, kernel, &measure, lane, n),
+            )
         };
         let portable = run(Variant::Portable);
         for v in Variant::available() {
@@ -805,7 +878,7 @@ mod tests {
     }
 
     /// The first-order stage of a method, from the one dispatch.
-    struct FirstOrderStage<'a>(&'a State, Option<&'a State>, Measure);
+    struct FirstOrderStage<'a>(&'a State, Option<(&'a State, f64)>, Measure);
     impl KernelVisitor for FirstOrderStage<'_> {
         type Output = State;
         fn kernel<K: Kernel>(self, kernel: &K) -> State {
@@ -830,7 +903,7 @@ mod tests {
                 gamma_minus_1: gas.gamma - 1.0,
                 speed_coefficient: 3.0,
             };
-            for base in [None, Some(&other)] {
+            for base in [None, Some((&other, 0.5)), Some((&other, 0.75))] {
                 let mut stage = old.clone();
                 advance(kernel, &measure, &old, base, &mut stage, STEP, 1);
                 // A gas-kinetic flux corrects to its collisionless limit,
@@ -851,7 +924,7 @@ mod tests {
                         kernel,
                         measure: &measure,
                         input: lane(&old),
-                        base: base.map(lane),
+                        base: base.map(|(b, w)| (lane(b), w)),
                         out: &mut out,
                         step: STEP,
                         periodic: false,
@@ -860,7 +933,8 @@ mod tests {
                     for c in 0..n {
                         lane_stage.recompute(c, &faces);
                     }
-                    let what = format!("{flux}, corrected {corrected}, blend {}", base.is_some());
+                    let blend = base.map(|b| b.1);
+                    let what = format!("{flux}, corrected {corrected}, blend {blend:?}");
                     assert_eq!(out.rho, want.rho, "{what}");
                     assert_eq!(out.mom, want.mom, "{what}");
                     assert_eq!(out.e_total, want.e_total, "{what}");
@@ -872,7 +946,7 @@ mod tests {
     #[test]
     fn correction_recomputes_the_stage_and_the_first_order_stage_bit_for_bit() {
         let gas = Gas::new(1.4);
-        for method in Method::every() {
+        for method in Method::every_1d() {
             with_kernel(gas, method, CorrectionIsTheStage(gas, method.flux));
         }
     }
@@ -886,6 +960,7 @@ mod tests {
                 (Order::First, LimiterName::VanLeer),
                 (Order::Second, LimiterName::VanLeer),
                 (Order::Second, LimiterName::Superbee),
+                (Order::Third, LimiterName::VanLeer),
             ] {
                 let method = Method {
                     flux,
@@ -924,11 +999,7 @@ mod tests {
                     let (rho, u, p) = cells[i];
                     FaceState::new(rho, u, u_t[i], p)
                 };
-                let stencil = |i: usize| Stencil {
-                    left: s(i - 1),
-                    centre: s(i),
-                    right: s(i + 1),
-                };
+                let stencil = |i: usize| Stencil::three(s(i - 1), s(i), s(i + 1));
                 let (l, _) = k.cell(&stencil(1));
                 let (r, _) = k.cell(&stencil(2));
                 k.face(

@@ -76,10 +76,15 @@ impl Method {
     /// so at second order this is the reference line of the map, not a
     /// guarantee (what keeps second order admissible is the first-order flux
     /// correction, [`crate::scheme::correction`], at first order's limit).
+    /// At third order 1/12, Zhang & Shu's limit (J. Comput. Phys. 229, 2010)
+    /// for fifth-order WENO face values with their positivity limiter (the
+    /// Gauss–Lobatto weight 1/12 of the face points); ours limits the face
+    /// values only ([`crate::scheme::weno`]), so this too is a reference line.
     pub fn theoretical_cfl(&self) -> f64 {
         match self.order {
             Order::First => 1.0,
             Order::Second => 0.5,
+            Order::Third => 1.0 / 12.0,
         }
     }
 }

@@ -4,6 +4,14 @@
 //! on a ladder of grids give the observed order between neighbouring grids,
 //! `log(e_coarse/e_fine) / log(n_fine/n_coarse)`, and the least-squares rate
 //! over the whole ladder.
+//!
+//! At third order (WENO5-Z + SSP-RK3) the time step shrinks like `dx^(5/3)`,
+//! the CFL number at `n` being `CFL (n_0 / n)^(2/3)` with `n_0` the coarsest
+//! grid (Jiang & Shu 1996, J. Comput. Phys. 126, sec. 4, for the same
+//! purpose), so that the `O(dt^3)` error of SSP-RK3 falls like the
+//! reconstruction's `O(dx^5)` and the table shows the spatial order; at a
+//! fixed CFL number it shows 3, the time integrator's. The CFL number of
+//! each run is in `order.csv`.
 
 use super::command::{exact_case, Common};
 use super::report::{aligned, rates_text, write_csv};
@@ -11,11 +19,14 @@ use super::{each_on_ladder, ladder_rates, observed_orders, run_once, status};
 use super::{LadderPoint, Method, Progress, Rates, Scenario};
 use crate::error::Result;
 use crate::output::prepare_dir;
+use crate::scheme::Order;
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct OrderRow {
     pub method: String,
     pub n: usize,
+    /// The CFL number of the run (module doc).
+    pub cfl: f64,
     pub l1_rho: Option<f64>,
     pub l1_u: Option<f64>,
     pub l1_p: Option<f64>,
@@ -33,11 +44,17 @@ pub fn run(
     cfl: f64,
     progress: Progress<'_>,
 ) -> (Vec<OrderRow>, Rates) {
+    let coarsest = ladder.iter().copied().min().unwrap_or(1) as f64;
     let mut rows = each_on_ladder(methods, ladder, progress, |m, n| {
+        let cfl = match m.order {
+            Order::Third => cfl * (coarsest / n as f64).powf(2.0 / 3.0),
+            _ => cfl,
+        };
         let (r, e) = run_once(s, m, n, cfl);
         OrderRow {
             method: m.label(),
             n,
+            cfl,
             l1_rho: e.map(|e| e.rho),
             l1_u: e.map(|e| e.u),
             l1_p: e.map(|e| e.p),

@@ -35,7 +35,7 @@ use crate::two_d::{run2d, Case2d, Initial2d};
 pub fn default_t_end(order: Order) -> f64 {
     match order {
         Order::First => 0.25,
-        Order::Second => 1.0,
+        Order::Second | Order::Third => 1.0,
     }
 }
 

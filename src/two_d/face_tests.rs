@@ -104,10 +104,11 @@ fn face_path_consistent_with_1d<K: Kernel>(
             },
         );
         let mut lane_stage_of = |input: &State, base: Option<&State>, out: &mut State| {
-            let a = scheme1d::advance(k1, &measure, input, base, out, step1, 1);
+            let blend = base.map(|b| (b, 0.5));
+            let a = scheme1d::advance(k1, &measure, input, blend, out, step1, 1);
             fallbacks.0 += a.fallbacks;
             if !a.admissible {
-                let c = scheme1d::correct(k1, &measure, input, base, out, step1, &lane_b);
+                let c = scheme1d::correct(k1, &measure, input, blend, out, step1, &lane_b);
                 corrected.0 += c
                     .unwrap_or_else(|| panic!("{what}: first order is admissible here"))
                     .corrected_faces;

@@ -299,11 +299,11 @@ fn y_data_row<K: FaceKernel<f64>>(
         above.view(GHOSTS, n),
     );
     for (i, d) in out.iter_mut().enumerate() {
-        let stencil = Stencil {
-            left: below.normal(i, false),
-            centre: here.normal(i, false),
-            right: above.normal(i, false),
-        };
+        let stencil = Stencil::three(
+            below.normal(i, false),
+            here.normal(i, false),
+            above.normal(i, false),
+        );
         let (value, f) = kernel.cell(&stencil);
         *d = value;
         fell_back += f as u64;
@@ -344,11 +344,11 @@ fn x_faces_row<K: FaceKernel<f64>>(
         row.view(GHOSTS, n),
     );
     for (b, d) in data.iter_mut().enumerate() {
-        let stencil = Stencil {
-            left: left.normal(b, true),
-            centre: centre.normal(b, true),
-            right: right.normal(b, true),
-        };
+        let stencil = Stencil::three(
+            left.normal(b, true),
+            centre.normal(b, true),
+            right.normal(b, true),
+        );
         let (value, f) = kernel.cell(&stencil);
         *d = value;
         fell_back += (f & (b >= 1) & (b + 1 < n)) as u64;
@@ -585,11 +585,7 @@ impl<K: FaceKernel<f64>> PlaneStage<'_, K> {
                 let (a, b) = step(d + e);
                 self.state(a, b, along_x)
             };
-            Stencil {
-                left: at(-1),
-                centre: at(0),
-                right: at(1),
-            }
+            Stencil::three(at(-1), at(0), at(1))
         };
         let (left, right) = (stencil(0), stencil(1));
         let k = self.kernel;

@@ -12,7 +12,11 @@
 use rayon::prelude::*;
 
 use crate::gas::Gas;
-pub use crate::grid::GHOSTS;
+
+/// Ghost layers on every side: two, the three-cell stencils of orders 1
+/// and 2 and one more for the faces of the neighbour cells (1D has three,
+/// [`crate::grid::GHOSTS`], for WENO5; 2D runs orders 1 and 2 only).
+pub const GHOSTS: usize = 2;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid2d {

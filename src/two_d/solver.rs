@@ -175,6 +175,12 @@ pub fn run2d_observed(
     impl KernelVisitor for Plane<'_, '_> {
         type Output = Result<RunResult<Grid2d>>;
         fn kernel<K: Kernel>(self, kernel: &K) -> Self::Output {
+            // The 2D stencils are three cells wide (Stencil::three).
+            let half_width = <K as FaceKernel<f64>>::HALF_WIDTH;
+            assert_eq!(
+                half_width, 1,
+                "order 3 in 2D is refused by the configuration"
+            );
             let update = FaceUpdate::new(kernel, self.grid.nx, self.grid.ny);
             let plane = self.plane();
             self.run(FaceStepper { plane, update })
@@ -267,10 +273,16 @@ impl<K: FaceKernel<f64>> Stepper for FaceStepper<'_, K> {
     fn stage(
         &mut self,
         input: &State2d,
-        base: Option<&State2d>,
+        base: Option<(&State2d, f64)>,
         out: &mut State2d,
         dt: f64,
     ) -> Stage {
+        // The 2D faces have SSP-RK2's completion only (order 3 is refused
+        // in 2D by the configuration).
+        let base = base.map(|(b, w)| {
+            assert_eq!(w, 0.5, "the 2D stage takes SSP-RK2 stages only");
+            b
+        });
         let p = &self.plane;
         let step = Step2d {
             dt,
@@ -303,7 +315,7 @@ impl<S: Splitting> Stepper for BandStepper<S> {
     fn stage(
         &mut self,
         input: &State2d,
-        base: Option<&State2d>,
+        base: Option<(&State2d, f64)>,
         out: &mut State2d,
         dt: f64,
     ) -> Stage {

@@ -25,9 +25,10 @@ pub fn params(flux: FluxName, cfl: f64, t_end: f64, b: Side<Primitive>) -> RunPa
     RunParams::new(flux, cfl, t_end, Boundaries::both(b))
 }
 
-/// Every method: each flux at first order and at second order with van Leer.
+/// Every method: each flux at first order, at second order with van Leer and
+/// at third (WENO5-Z + SSP-RK3).
 pub fn methods() -> Vec<(FluxName, Order)> {
-    [Order::First, Order::Second]
+    [Order::First, Order::Second, Order::Third]
         .into_iter()
         .flat_map(|o| FluxName::ALL.iter().map(move |&f| (f, o)))
         .collect()
