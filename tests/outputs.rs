@@ -305,6 +305,14 @@ fn a_1d_run_writes_the_values_of_its_csv_as_vtk() {
     }
 }
 
+/// Sod with kaniel on 40 cells and `flags`, into `dir/name`.
+fn sod_run(dir: &Path, name: &str, flags: &[&str]) -> std::path::PathBuf {
+    let out = dir.join(name);
+    let sod = ["riemann", "--case", "sod", "--flux", "kaniel", "--n", "40"];
+    run_ok(&[&sod[..], flags, &["--out", out.to_str().unwrap()]].concat());
+    out
+}
+
 /// `--every` in 1D as in 2D: the state files at t = 0, every, 2 every, ... <
 /// t_end and at t_end in `snapshots/`, the `.pvd` series of them and their
 /// times in `summary.json`; the snapshot at t = every is the run ended there,
@@ -313,12 +321,7 @@ fn a_1d_run_writes_the_values_of_its_csv_as_vtk() {
 #[test]
 fn a_1d_run_takes_snapshots_every_dt() {
     let dir = tempfile::tempdir().unwrap();
-    let run = |name: &str, flags: &[&str]| {
-        let out = dir.path().join(name);
-        let sod = ["riemann", "--case", "sod", "--flux", "kaniel", "--n", "40"];
-        run_ok(&[&sod[..], flags, &["--out", out.to_str().unwrap()]].concat());
-        out
-    };
+    let run = |name: &str, flags: &[&str]| sod_run(dir.path(), name, flags);
     let snapshots = run("every", &["--every", "0.05"]);
     // Sod ends at t = 0.2 = 4 x 0.05: frames 0 ... 4.
     let times: Vec<f64> = (0..=4).map(|k| k as f64 * 0.05).collect();
@@ -390,12 +393,7 @@ fn read_npz(path: &Path) -> std::collections::BTreeMap<String, (Vec<usize>, Vec<
 #[test]
 fn a_1d_run_writes_its_state_as_a_numpy_archive() {
     let dir = tempfile::tempdir().unwrap();
-    let run = |name: &str, flags: &[&str]| {
-        let out = dir.path().join(name);
-        let sod = ["riemann", "--case", "sod", "--flux", "kaniel", "--n", "40"];
-        run_ok(&[&sod[..], flags, &["--out", out.to_str().unwrap()]].concat());
-        out
-    };
+    let run = |name: &str, flags: &[&str]| sod_run(dir.path(), name, flags);
     let out = run(
         "npz",
         &["--npz", "true", "--order", "1,2", "--every", "0.1"],

@@ -331,6 +331,23 @@ pub struct CellSides<T> {
     pub safe: bool,
 }
 
+impl<T: Tangent> CellSides<T> {
+    /// A cell at first order whose faces take the collisionless
+    /// (positivity-preserving) flux: the first-order correction's.
+    #[inline(always)]
+    fn safe(centre: FaceState<T>) -> Self {
+        CellSides {
+            faces: FaceStates {
+                at_left: centre,
+                at_right: centre,
+            },
+            centre,
+            slopes: false,
+            safe: true,
+        }
+    }
+}
+
 /// A gas-kinetic flux `G` ([`GasKinetic`]) at first order (`SECOND = false`:
 /// the flux between the cell states) or at second order in one stage (the
 /// MUSCL face values limited by `L` and the centre states, evolved over the
@@ -373,15 +390,7 @@ impl<G: GasKinetic, L: Limiter, T: Tangent, const SECOND: bool> FaceKernel<T>
 
     #[inline(always)]
     fn cell_first_order(&self, s: &Stencil<T>) -> CellSides<T> {
-        CellSides {
-            faces: FaceStates {
-                at_left: s.centre,
-                at_right: s.centre,
-            },
-            centre: s.centre,
-            slopes: false,
-            safe: true,
-        }
+        CellSides::safe(s.centre)
     }
 
     #[inline(always)]
@@ -409,17 +418,12 @@ impl<G: GasKinetic, L: Limiter, T: Tangent, const SECOND: bool> FaceKernel<T>
 /// values over the stage's `dt`, without slopes). Faces of the first-order
 /// correction take the collisionless limit, as at second order
 /// ([`GasKineticKernel`]).
-pub struct ReconstructedGasKineticKernel<G, R> {
-    flux: G,
-    reconstruction: R,
-}
+/// It holds what [`ReconstructedStateKernel`] holds; only its data differ.
+pub struct ReconstructedGasKineticKernel<G, R>(ReconstructedStateKernel<G, R>);
 
 impl<G: GasKinetic, R: Reconstruction> ReconstructedGasKineticKernel<G, R> {
     pub fn new(gas: Gas) -> Self {
-        Self {
-            flux: G::new(gas),
-            reconstruction: R::new(gas),
-        }
+        Self(ReconstructedStateKernel::new(gas))
     }
 }
 
@@ -431,7 +435,7 @@ impl<G: GasKinetic, R: Reconstruction, T: Tangent> FaceKernel<T>
 
     #[inline(always)]
     fn cell(&self, s: &Stencil<T>) -> (CellSides<T>, bool) {
-        let (faces, fell_back) = self.reconstruction.faces(s);
+        let (faces, fell_back) = self.0.reconstruction.faces(s);
         let sides = CellSides {
             faces,
             centre: s.centre,
@@ -443,22 +447,14 @@ impl<G: GasKinetic, R: Reconstruction, T: Tangent> FaceKernel<T>
 
     #[inline(always)]
     fn cell_first_order(&self, s: &Stencil<T>) -> CellSides<T> {
-        CellSides {
-            faces: FaceStates {
-                at_left: s.centre,
-                at_right: s.centre,
-            },
-            centre: s.centre,
-            slopes: false,
-            safe: true,
-        }
+        CellSides::safe(s.centre)
     }
 
     #[inline(always)]
     fn face(&self, left: &CellSides<T>, right: &CellSides<T>, step: Step) -> FaceFlux<T> {
         if left.safe | right.safe {
-            return self.flux.flux_collisionless(&left.centre, &right.centre);
+            return self.0.flux.flux_collisionless(&left.centre, &right.centre);
         }
-        (self.flux).flux(&left.faces.at_right, &right.faces.at_left, step.dt)
+        (self.0.flux).flux(&left.faces.at_right, &right.faces.at_left, step.dt)
     }
 }
