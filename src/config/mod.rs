@@ -241,9 +241,9 @@ layer! {
         #[arg(value_name = "NAME[,NAME...]|all", help = FluxName::help("Flux or comma-separated fluxes (default all)"))]
         #[arg(value_parser = StringValueParser::new().map(FluxList::One))]
         flux: FluxList,
-        /// Spatial order: 1 (three-point, the default), 2 (MUSCL + SSP-RK2), or
-        /// 1,2 for both.
-        #[arg(value_name = "1|2|1,2", value_parser = StringValueParser::new().map(OrderList::Text))]
+        /// Spatial order: 1 (three-point, the default), 2 (MUSCL + SSP-RK2),
+        /// 3 (WENO5-Z + SSP-RK3; 1D only), or a list such as 1,2.
+        #[arg(value_name = "1|2|3|1,2", value_parser = StringValueParser::new().map(OrderList::Text))]
         order: OrderList,
         /// Slope limiter at second order (default van-leer).
         limiter: LimiterName,
