@@ -28,7 +28,7 @@
 //!   at most [`MAX_RETRIES`] times). Runs whose stages never fail take the
 //!   usual step, bit for bit;
 //! - third order is SSP-RK3 (Shu and Osher 1988 eq. 2.18; Gottlieb, Shu and
-//!   Tadmor eq. 4.2, SSP coefficient 1): `U1 = E(U^n)`, `U2 = 3/4 U^n +
+//!   Tadmor 2001: SSP coefficient 1): `U1 = E(U^n)`, `U2 = 3/4 U^n +
 //!   1/4 E(U1)`, `U^{n+1} = 1/3 U^n + 2/3 E(U2)`, the ghosts of `U1` filled at
 //!   `t + dt` and of `U2` at `t + dt/2`, with the same retry on the fastest
 //!   of the stages' speeds ([`later_stages`]);

@@ -1,5 +1,5 @@
 //! Fifth-order WENO-Z face values (Borges, Carmona, Costa & Don 2008,
-//! J. Comput. Phys. 227, 3191, eqs. 2.4–2.9 and 3.1–3.4, with the exponent
+//! J. Comput. Phys. 227, 3191: the Z weights of its sec. 3, with the exponent
 //! `p = 2` of Castro, Costa & Don 2011, J. Comput. Phys. 230, 1766, which
 //! keeps fifth order at first-order critical points) from a cell's five-cell
 //! stencil, in the local characteristic variables of the primitive Euler
@@ -11,7 +11,7 @@
 //! the eigenvectors of the cell's own state (frozen at the centre) lets each
 //! wave family be reconstructed on its own (Qiu & Shu 2002, J. Comput.
 //! Phys. 183, 187). The primitive system `W_t + A(W) W_x = 0`, `W = (rho, u_n,
-//! p)`, has the characteristic variables (Toro 2009, sec. 3.1.3)
+//! p)`, has the characteristic variables (Toro 2009, ch. 3, the primitive-variable eigenvectors)
 //! `q1 = (p - rho_c c u_n) / (2 c^2)`, `q2 = rho - p / c^2`,
 //! `q3 = (p + rho_c c u_n) / (2 c^2)` (speeds `u - c`, `u`, `u + c`), and
 //! each tangential velocity its own (speed `u`); back:
@@ -42,8 +42,9 @@ const EPSILON: f64 = 1e-40;
 
 /// The WENO5-Z value at the right face `x_{i+1/2}` of the middle cell of
 /// `[v_{i-2}, v_{i-1}, v_i, v_{i+1}, v_{i+2}]` (the left face: the stencil
-/// reversed). Candidates (Jiang & Shu 1996 eq. 2.11), smoothness indicators
-/// (eq. 3.2), `tau5 = |beta_0 - beta_2|` and the weights
+/// reversed). The three candidates and their smoothness indicators of Jiang
+/// & Shu (1996, J. Comput. Phys. 126, sec. 2), `tau5 = |beta_0 - beta_2|`
+/// and the weights
 /// `alpha_k = d_k (1 + (tau5 / (beta_k + eps))^2)`, `d = (1, 6, 3) / 10`.
 #[inline(always)]
 pub fn weno5z([a, b, c, d, e]: [f64; 5]) -> f64 {
