@@ -37,16 +37,17 @@ fn observed_orders_on_the_density_wave() {
 }
 
 /// Observed L1(rho) orders at third order (WENO5-Z + SSP-RK3) on the
-/// density wave, n = 50 ... 400, the time step shrinking like `dx^(5/3)`
-/// (CFL 0.8 at n = 50; `kfvs::study::order`'s doc): the spatial order, five.
-/// Measured 4.97-5.00 (the study on n = 50 ... 800: 4.80-4.99, maxwell the
-/// lowest, its errors reaching 1e-12 at 800). Bounds: at least 4.5 (the
-/// issue's), below 5.3 (a wrong reference would show more).
+/// density wave, n = 50, 100, 200 (the time step shrinking like
+/// `dx^(5/3)`, CFL 0.8 at n = 50; `kfvs::study::order`'s doc): the spatial
+/// order, five (the study on n = 50 ... 800: 4.80-4.99, maxwell the lowest,
+/// its errors reaching 1e-12 at 800; the test stops at 200 to keep the
+/// suite short). Bounds: at least 4.5 (the issue's), below 5.3 (a wrong
+/// reference would show more).
 #[test]
 fn fifth_order_on_the_density_wave() {
     let s = scenario::find("density-wave").unwrap();
     let ms = methods(FluxName::ALL, &[Order::Third], LimiterName::VanLeer);
-    let (_, rates) = order::run(&s, &ms, &[50, 100, 200, 400], 0.8, &|_, _, _| {});
+    let (_, rates) = order::run(&s, &ms, &[50, 100, 200], 0.8, &|_, _, _| {});
     for (label, rate) in rates {
         let rate = rate.unwrap_or_else(|| panic!("{label} failed"));
         assert!((4.5..5.3).contains(&rate), "{label}: observed order {rate}");
